@@ -1,0 +1,1 @@
+"""The embedded urban driving world (pure numpy, no rendering)."""

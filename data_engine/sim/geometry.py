@@ -1,0 +1,110 @@
+"""Small planar geometry helpers shared by the road network, traffic and affordances."""
+
+from __future__ import annotations
+
+import numpy as np
+
+TWO_PI = 2.0 * np.pi
+
+
+def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
+    """Wrap angles to (-pi, pi]."""
+    wrapped = np.pi - np.mod(np.pi - np.asarray(angle, dtype=np.float64), TWO_PI)
+    if np.ndim(wrapped) == 0:
+        return float(wrapped)
+    return wrapped
+
+
+def polyline_length(points: np.ndarray) -> float:
+    if len(points) < 2:
+        return 0.0
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+
+
+def dedupe_polyline(points: np.ndarray, eps: float = 1e-6) -> np.ndarray:
+    """Drop consecutive duplicate vertices (SUMO shapes of chained internal lanes share ends)."""
+    points = np.asarray(points, dtype=np.float64)
+    if len(points) < 2:
+        return points
+    keep = np.ones(len(points), dtype=bool)
+    keep[1:] = np.linalg.norm(np.diff(points, axis=0), axis=1) > eps
+    return points[keep]
+
+
+def resample_polyline(points: np.ndarray, max_spacing: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """Resample a polyline at equal arc-length steps no longer than ``max_spacing``.
+
+    Returns ``(xy, s, spacing)`` with both end points included, so ``len(xy) = n + 1``
+    for ``n = ceil(length / max_spacing)`` segments.
+    """
+    points = dedupe_polyline(points)
+    seg = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    length = float(cum[-1])
+    n = max(1, int(np.ceil(length / max_spacing - 1e-9)))
+    s = np.linspace(0.0, length, n + 1)
+    xy = np.stack([np.interp(s, cum, points[:, 0]), np.interp(s, cum, points[:, 1])], axis=1)
+    return xy, s, length / n
+
+
+def polyline_headings(xy: np.ndarray) -> np.ndarray:
+    """Heading of each vertex: direction of the outgoing segment (incoming one for the last)."""
+    d = np.diff(xy, axis=0)
+    h = np.arctan2(d[:, 1], d[:, 0])
+    return np.concatenate([h, h[-1:]])
+
+
+def offset_polyline(points: np.ndarray, offset: float) -> np.ndarray:
+    """Offset a polyline sideways (+ = left of travel direction) using vertex normals."""
+    points = np.asarray(points, dtype=np.float64)
+    d = np.diff(points, axis=0)
+    seg_dir = d / np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-9)
+    vert_dir = np.vstack([seg_dir[:1], seg_dir[:-1] + seg_dir[1:], seg_dir[-1:]])
+    vert_dir /= np.maximum(np.linalg.norm(vert_dir, axis=1, keepdims=True), 1e-9)
+    normal = np.stack([-vert_dir[:, 1], vert_dir[:, 0]], axis=1)
+    return points + offset * normal
+
+
+def box_corners(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, length: np.ndarray, width: np.ndarray) -> np.ndarray:
+    """Corners of oriented boxes, shape (N, 4, 2), counter-clockwise from front-left."""
+    x, y, yaw, length, width = (np.atleast_1d(np.asarray(a, dtype=np.float64)) for a in (x, y, yaw, length, width))
+    c, s = np.cos(yaw), np.sin(yaw)
+    hl, hw = length / 2.0, width / 2.0
+    local = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    lx = local[None, :, 0] * hl[:, None]
+    ly = local[None, :, 1] * hw[:, None]
+    cx = x[:, None] + lx * c[:, None] - ly * s[:, None]
+    cy = y[:, None] + lx * s[:, None] + ly * c[:, None]
+    return np.stack([cx, cy], axis=-1)
+
+
+def boxes_overlap(corners_a: np.ndarray, corners_b: np.ndarray) -> np.ndarray:
+    """Separating-axis test for pairs of convex quads, shapes (P, 4, 2) each -> bool (P,)."""
+    overlap = np.ones(len(corners_a), dtype=bool)
+    for poly in (corners_a, corners_b):
+        edges = np.roll(poly, -1, axis=1) - poly
+        axes = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)  # (P, 4, 2)
+        proj_a = np.einsum("pkd,pjd->pkj", axes, corners_a)
+        proj_b = np.einsum("pkd,pjd->pkj", axes, corners_b)
+        separated = (proj_a.max(axis=2) < proj_b.min(axis=2)) | (proj_b.max(axis=2) < proj_a.min(axis=2))
+        overlap &= ~separated.any(axis=1)
+    return overlap
+
+
+def point_in_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Even-odd rule point-in-polygon for (N, 2) points and one (M, 2) polygon."""
+    points = np.atleast_2d(points)
+    x, y = points[:, 0:1], points[:, 1:2]
+    px, py = polygon[:, 0][None, :], polygon[:, 1][None, :]
+    qx, qy = np.roll(px, -1, axis=1), np.roll(py, -1, axis=1)
+    cond = (py > y) != (qy > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xint = px + (y - py) * (qx - px) / (qy - py)
+    crossings = cond & (x < xint)
+    return (crossings.sum(axis=1) % 2) == 1
+
+
+def segments_min_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Minimum distance between two densely sampled polylines (vertex-to-vertex)."""
+    d = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2)
+    return float(d.min())

@@ -1,0 +1,113 @@
+"""Pedestrian crossing events: a walker waits at the curb, then crosses the road at 1-1.6 m/s."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from data_engine.sim.road_network import LaneKind, RoadNetwork
+
+PEDESTRIAN_RADIUS = 0.3
+
+
+@dataclass
+class Pedestrian:
+    ped_id: int
+    x: float
+    y: float
+    heading: float
+    speed: float
+    remaining: float  # metres left to walk
+    wait: float  # seconds to stand at the curb before stepping off
+    ego_triggered: bool
+
+    @property
+    def walking(self) -> bool:
+        return self.wait <= 0.0
+
+
+def road_cross_section(network: RoadNetwork, x: float, y: float, heading: float,
+                       max_half_width: float = 25.0, step: float = 0.5) -> tuple[float, float] | None:
+    """Signed offsets (right < 0 < left) of the drivable surface edges along the normal at (x, y)."""
+    nx, ny = -math.sin(heading), math.cos(heading)
+    kinds = (LaneKind.DRIVING, LaneKind.PARKING)
+
+    def on_road(offset: float) -> bool:
+        lanes = network.surface_lanes_at(x + nx * offset, y + ny * offset)
+        return any(network.lanes[int(ln)].kind in kinds for ln in lanes)
+
+    if not on_road(0.0):
+        return None
+    right = 0.0
+    while right > -max_half_width and on_road(right - step):
+        right -= step
+    left = 0.0
+    while left < max_half_width and on_road(left + step):
+        left += step
+    return right, left
+
+
+def plan_crossing(network: RoadNetwork, x: float, y: float, heading: float, from_right: bool,
+                  curb_offset: float = 1.2) -> tuple[float, float, float, float] | None:
+    """Start point, walking heading and distance for a crossing through (x, y) across the road."""
+    section = road_cross_section(network, x, y, heading)
+    if section is None:
+        return None
+    right, left = section
+    nx, ny = -math.sin(heading), math.cos(heading)
+    start_off, end_off = (right - curb_offset, left + curb_offset) if from_right else (left + curb_offset,
+                                                                                          right - curb_offset)
+    sx, sy = x + nx * start_off, y + ny * start_off
+    walk_heading = math.atan2(ny, nx) if from_right else math.atan2(-ny, -nx)
+    return sx, sy, walk_heading, abs(end_off - start_off)
+
+
+class Pedestrians:
+    def __init__(self, network: RoadNetwork, max_pedestrians: int) -> None:
+        self.network = network
+        self.max_pedestrians = max_pedestrians
+        self.active: list[Pedestrian] = []
+        self._next_id = 0
+
+    def reset(self) -> None:
+        self.active = []
+        self._next_id = 0
+
+    def spawn(self, x: float, y: float, heading: float, speed: float, distance: float, wait: float = 0.0,
+              ego_triggered: bool = False) -> Pedestrian | None:
+        if len(self.active) >= self.max_pedestrians:
+            return None
+        ped = Pedestrian(self._next_id, x, y, heading, speed, distance, wait, ego_triggered)
+        self._next_id += 1
+        self.active.append(ped)
+        return ped
+
+    def step(self, dt: float) -> None:
+        keep = []
+        for ped in self.active:
+            if ped.wait > 0.0:
+                ped.wait -= dt
+            else:
+                d = min(ped.speed * dt, ped.remaining)
+                ped.x += d * math.cos(ped.heading)
+                ped.y += d * math.sin(ped.heading)
+                ped.remaining -= d
+            if ped.remaining > 1e-6:
+                keep.append(ped)
+        self.active = keep
+
+    def positions(self) -> np.ndarray:
+        if not self.active:
+            return np.zeros((0, 2))
+        return np.array([[p.x, p.y] for p in self.active])
+
+    def occupancy_marks(self, first_id: int, radius: float = 2.0) -> list[tuple[int, np.ndarray]]:
+        """Waypoints a pedestrian blocks for background vehicles (occupant ids from ``first_id``)."""
+        marks = []
+        for k, ped in enumerate(self.active):
+            gids = self.network.nearby_waypoints(ped.x, ped.y, radius)
+            if len(gids):
+                marks.append((first_id + k, gids))
+        return marks

@@ -1,0 +1,194 @@
+"""Global route planner: A* on the lane graph, dense waypoints and CARLA-style turn commands."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from data_engine.sim.geometry import resample_polyline, wrap_angle
+from data_engine.sim.road_network import RoadNetwork
+
+
+class RoadOption(IntEnum):
+    """Turn commands, numbered like CARLA's ``RoadOption`` (TransFuser's command input)."""
+
+    VOID = -1
+    LEFT = 1
+    RIGHT = 2
+    STRAIGHT = 3
+    LANEFOLLOW = 4
+    CHANGELANELEFT = 5
+    CHANGELANERIGHT = 6
+
+
+class RouteError(RuntimeError):
+    """No connected route exists between the requested lanes."""
+
+
+@dataclass
+class Route:
+    """A planned route: the lane sequence plus dense waypoints every <= 1 m.
+
+    ``lanes`` may contain lane changes (consecutive lanes that are neighbours, not
+    successors); the waypoints blend across the change over ``lane_change_length`` metres.
+    """
+
+    lanes: list[int]
+    xy: np.ndarray  # (W, 2)
+    heading: np.ndarray  # (W,)
+    s: np.ndarray  # (W,) cumulative arc length
+    lane: np.ndarray  # (W,) lane index at each waypoint
+    command: np.ndarray  # (W,) RoadOption of the next manoeuvre at or after each waypoint
+    lane_entry_s: np.ndarray  # (len(lanes),) route s where each lane starts
+
+    @property
+    def length(self) -> float:
+        return float(self.s[-1])
+
+    def index_at(self, s: float) -> int:
+        return int(min(max(np.searchsorted(self.s, s, side="right") - 1, 0), len(self.s) - 1))
+
+
+def turn_option(network: RoadNetwork, connector: int) -> RoadOption:
+    """LEFT / RIGHT / STRAIGHT from the heading change through a connector (35 deg threshold, as
+    CARLA's GlobalRoutePlanner), falling back to SUMO's ``dir`` for very short connectors."""
+    lane = network.lanes[connector]
+    start = lane.wp_start
+    h0 = network.wp_heading[start]
+    h1 = network.wp_heading[start + lane.wp_count - 1]
+    dh = float(wrap_angle(h1 - h0))
+    if abs(dh) < math.radians(35):
+        return RoadOption.STRAIGHT
+    return RoadOption.LEFT if dh > 0 else RoadOption.RIGHT
+
+
+class RoutePlanner:
+    """Plans lane-level routes and turns them into dense waypoints with commands."""
+
+    def __init__(self, network: RoadNetwork, lane_change_length: float = 12.0) -> None:
+        self.network = network
+        self.lane_change_length = lane_change_length
+
+    def plan(self, start_lane: int, goal_lane: int, start_s: float = 0.0, goal_s: float | None = None) -> Route:
+        path = self.network.shortest_lane_path(start_lane, goal_lane)
+        if path is None:
+            raise RouteError(f"no route from lane {self.network.lanes[start_lane].lane_id} to "
+                             f"{self.network.lanes[goal_lane].lane_id}")
+        return self.build_route(path, start_s=start_s, goal_s=goal_s)
+
+    def build_route(self, lanes: list[int], start_s: float = 0.0, goal_s: float | None = None) -> Route:
+        """Dense waypoints for a lane sequence (successor steps and lane changes)."""
+        net = self.network
+        segments: list[np.ndarray] = []
+        lane_tags: list[np.ndarray] = []
+        commands_per_lane: list[RoadOption] = []
+        # Lane changes: drive on the first lane up to the change point then blend to the neighbour.
+        i = 0
+        s_from = start_s
+        while i < len(lanes):
+            lane_index = lanes[i]
+            lane = net.lanes[lane_index]
+            nxt = lanes[i + 1] if i + 1 < len(lanes) else None
+            is_change = nxt is not None and nxt in (lane.left, lane.right)
+            s_to = lane.length if (goal_s is None or i < len(lanes) - 1) else min(goal_s, lane.length)
+            if is_change:
+                # Change across the middle part of the lane, from s_from onwards.
+                change_start = min(max(s_from, 0.0) + 2.0, max(lane.length - self.lane_change_length - 1.0, s_from))
+                change_end = min(change_start + self.lane_change_length, lane.length)
+                part = self._lane_slice(lane_index, s_from, change_start)
+                if len(part):
+                    segments.append(part)
+                    lane_tags.append(np.full(len(part), lane_index))
+                blend = self._blend(lane_index, nxt, change_start, change_end)
+                segments.append(blend)
+                lane_tags.append(np.full(len(blend), nxt))
+                commands_per_lane.append(RoadOption.CHANGELANELEFT if nxt == lane.left else RoadOption.CHANGELANERIGHT)
+                s_from = change_end
+                i += 1
+                continue
+            part = self._lane_slice(lane_index, s_from, s_to)
+            segments.append(part)
+            lane_tags.append(np.full(len(part), lane_index))
+            commands_per_lane.append(turn_option(net, lane_index) if lane.is_connector else RoadOption.LANEFOLLOW)
+            s_from = 0.0
+            i += 1
+        pts = np.concatenate(segments)
+        tags = np.concatenate(lane_tags)
+        keep = np.ones(len(pts), dtype=bool)
+        keep[1:] = np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-3
+        pts, tags = pts[keep], tags[keep]
+        if len(pts) < 2:
+            pts = np.vstack([pts, pts[-1:] + 1e-3])
+            tags = np.concatenate([tags, tags[-1:]])
+        # Resample to <= 1 m spacing while keeping lane tags (nearest original vertex).
+        xy, s, _ = resample_polyline(pts, 1.0)
+        cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+        idx = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(tags) - 1)
+        lane_at = tags[idx]
+        d = np.diff(xy, axis=0)
+        heading = np.arctan2(d[:, 1], d[:, 0])
+        heading = np.concatenate([heading, heading[-1:]])
+        entry = np.array([s[np.argmax(lane_at == ln)] if np.any(lane_at == ln) else s[-1] for ln in lanes])
+        command = self._commands(lanes, lane_at, commands_per_lane)
+        return Route(lanes=list(lanes), xy=xy, heading=heading, s=s, lane=lane_at.astype(np.int64),
+                     command=command, lane_entry_s=entry)
+
+    def _commands(self, lanes: list[int], lane_at: np.ndarray, per_lane: list[RoadOption]) -> np.ndarray:
+        """Each waypoint gets the next non-LANEFOLLOW manoeuvre ahead (as TransFuser's command)."""
+        option_of = {}
+        for ln, opt in zip(lanes, per_lane, strict=False):
+            option_of.setdefault(ln, opt)
+        raw = np.array([option_of.get(int(ln), RoadOption.LANEFOLLOW) for ln in lane_at], dtype=np.int64)
+        out = np.full(len(raw), int(RoadOption.LANEFOLLOW), dtype=np.int64)
+        upcoming = int(RoadOption.LANEFOLLOW)
+        # Look ahead at most 30 m of waypoints for the next manoeuvre.
+        last_seen = -10**9
+        for k in range(len(raw) - 1, -1, -1):
+            if raw[k] != RoadOption.LANEFOLLOW:
+                upcoming = int(raw[k])
+                last_seen = k
+            out[k] = upcoming if last_seen - k <= 30 else int(RoadOption.LANEFOLLOW)
+        return out
+
+    def _lane_slice(self, lane_index: int, s0: float, s1: float) -> np.ndarray:
+        net = self.network
+        lane = net.lanes[lane_index]
+        pts = net.wp_xy[lane.wp_start: lane.wp_start + lane.wp_count + 1]
+        ss = net.wp_s[lane.wp_start: lane.wp_start + lane.wp_count + 1]
+        s0, s1 = max(0.0, s0), min(lane.length, s1)
+        if s1 <= s0:
+            return np.zeros((0, 2))
+        inner = (ss > s0) & (ss < s1)
+        a = np.array(net.lane_point(lane_index, s0)[:2])
+        b = np.array(net.lane_point(lane_index, s1)[:2])
+        return np.vstack([a, pts[inner], b])
+
+    def _blend(self, lane_a: int, lane_b: int, s0: float, s1: float) -> np.ndarray:
+        net = self.network
+        n = max(2, int(math.ceil(s1 - s0)) + 1)
+        ss = np.linspace(s0, s1, n)
+        out = []
+        length_a, length_b = net.lanes[lane_a].length, net.lanes[lane_b].length
+        for k, sv in enumerate(ss):
+            w = 0.5 - 0.5 * math.cos(math.pi * k / (n - 1))  # smooth blend
+            pa = np.array(net.lane_point(lane_a, sv)[:2])
+            pb = np.array(net.lane_point(lane_b, sv * length_b / max(length_a, 1e-6))[:2])
+            out.append((1 - w) * pa + w * pb)
+        return np.array(out)
+
+    def random_route(self, rng: np.random.Generator, min_length: float = 200.0, max_tries: int = 50) -> Route:
+        """A route between two random lanes at least ``min_length`` metres apart along the route."""
+        net = self.network
+        driving = [lane.index for lane in net.lanes if lane.kind == 0 and lane.length > 8.0]
+        for _ in range(max_tries):
+            start, goal = rng.choice(driving, size=2, replace=False)
+            path = net.shortest_lane_path(int(start), int(goal))
+            if path is None:
+                continue
+            route = self.build_route(path)
+            if route.length >= min_length:
+                return route
+        raise RouteError(f"{net.name}: no route of at least {min_length} m found in {max_tries} tries")

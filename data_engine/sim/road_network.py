@@ -1,0 +1,426 @@
+"""Road network model: lanes with dense waypoints, junction connectors, signals, stop signs.
+
+The network is pure data plus a few vectorised lookups. Loaders (SUMO nets, the
+procedural generator) build :class:`Lane` / :class:`Junction` objects and call
+:meth:`RoadNetwork.build`, which resamples every lane to waypoints at most 1 m apart,
+stores them in flat arrays (global waypoint ids), and builds a spatial hash over them.
+
+Junction connectors are whole turning paths through a junction: SUMO splits some
+connections into a chain of internal lanes (internal junctions for left turns); we
+merge each chain into one connector lane so routing, reservations and signals work per
+movement, like CARLA's junction lanes.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections import defaultdict
+from dataclasses import dataclass, field
+from enum import IntEnum
+from pathlib import Path
+
+import numpy as np
+
+from data_engine.sim.geometry import polyline_headings, resample_polyline, wrap_angle
+
+WAYPOINT_SPACING = 1.0
+HASH_CELL = 4.0
+
+
+class LaneKind(IntEnum):
+    DRIVING = 0
+    CONNECTOR = 1  # a movement through a junction
+    PARKING = 2  # road surface, not routable; parked cars stand here
+
+
+class Signal(IntEnum):
+    """Per-connector signal state codes (SUMO link states)."""
+
+    NONE = 0  # no traffic light
+    GREEN = 1  # 'G' priority green
+    GREEN_MINOR = 2  # 'g' green, must yield (permissive left turn)
+    YELLOW = 3  # 'y'
+    RED = 4  # 'r' (and 'u' red-yellow, treated as red)
+    OFF = 5  # 'o'/'O' signal off
+
+
+SIGNAL_CODES = {"G": Signal.GREEN, "g": Signal.GREEN_MINOR, "y": Signal.YELLOW, "Y": Signal.YELLOW,
+                "r": Signal.RED, "R": Signal.RED, "u": Signal.RED, "s": Signal.RED,
+                "o": Signal.OFF, "O": Signal.OFF}
+
+
+@dataclass
+class Lane:
+    index: int
+    lane_id: str
+    edge_id: str
+    kind: LaneKind
+    shape: np.ndarray  # (K, 2) polyline, travel direction
+    width: float
+    speed_limit: float
+    lane_offset: int = 0  # SUMO lane index inside its edge (0 = rightmost)
+    successors: list[int] = field(default_factory=list)
+    predecessors: list[int] = field(default_factory=list)
+    left: int | None = None  # same-direction neighbour lanes of the same edge
+    right: int | None = None
+    junction_id: str | None = None
+    # Connector attributes (kind == CONNECTOR).
+    from_lane: int | None = None
+    to_lane: int | None = None
+    tl_id: str | None = None
+    link_index: int = -1
+    direction: str = "s"  # SUMO dir: s, l, r, t (turnaround), L, R (partial)
+    stop_sign: bool = False  # entering this connector requires a full stop first
+    # Filled by RoadNetwork.build().
+    length: float = 0.0
+    wp_start: int = 0
+    wp_count: int = 0  # segments; the lane owns waypoints wp_start .. wp_start + wp_count
+
+    @property
+    def is_connector(self) -> bool:
+        return self.kind == LaneKind.CONNECTOR
+
+    @property
+    def routable(self) -> bool:
+        return self.kind in (LaneKind.DRIVING, LaneKind.CONNECTOR)
+
+
+@dataclass
+class Junction:
+    junction_id: str
+    kind: str  # SUMO junction type: traffic_light, priority, ...
+    center: np.ndarray
+    shape: np.ndarray  # polygon (M, 2); may be empty
+    tl_id: str | None = None
+    connectors: list[int] = field(default_factory=list)
+    incoming_lanes: list[int] = field(default_factory=list)
+    num_approaches: int = 0  # distinct incoming roads
+
+
+@dataclass
+class TrafficLightProgram:
+    tl_id: str
+    junction_id: str
+    phases: list[tuple[float, str]]  # (duration s, state string indexed by link index)
+
+    @property
+    def cycle(self) -> float:
+        return float(sum(d for d, _ in self.phases))
+
+
+@dataclass(frozen=True)
+class StopSign:
+    junction_id: str
+    lane: int  # incoming lane whose end is the stop line
+    position: tuple[float, float]  # stop-line centre
+    heading: float  # travel direction at the stop line
+
+
+@dataclass(frozen=True)
+class LanePosition:
+    lane: int
+    s: float  # arc length along the lane
+    d: float  # signed lateral offset, + left
+    heading: float  # lane heading at s
+    distance: float  # |d| clipped to the segment (Euclidean distance to the centreline)
+
+
+class RoadNetwork:
+    """Lanes, junctions, signals and stop signs, with dense waypoint arrays and a spatial hash."""
+
+    def __init__(self, name: str, lanes: list[Lane], junctions: dict[str, Junction],
+                 traffic_lights: dict[str, TrafficLightProgram], source: str = "") -> None:
+        self.name = name
+        self.source = source
+        self.lanes = lanes
+        self.junctions = junctions
+        self.traffic_lights = traffic_lights
+        self.stop_signs: list[StopSign] = []
+        self.lane_by_id = {lane.lane_id: lane.index for lane in lanes}
+
+    # ------------------------------------------------------------------ build
+    def build(self) -> RoadNetwork:
+        """Resample lanes, link the graph, place stop signs, compute conflicts and the hash."""
+        xy_parts, s_parts, lane_parts, spacing_parts = [], [], [], []
+        offset = 0
+        for lane in self.lanes:
+            xy, s, spacing = resample_polyline(lane.shape, WAYPOINT_SPACING)
+            lane.length = float(s[-1])
+            lane.wp_start = offset
+            lane.wp_count = len(xy) - 1
+            offset += len(xy)
+            xy_parts.append(xy)
+            s_parts.append(s)
+            lane_parts.append(np.full(len(xy), lane.index, dtype=np.int32))
+            sp = np.full(len(xy), spacing)
+            sp[-1] = 0.0
+            spacing_parts.append(sp)
+        self.wp_xy = np.concatenate(xy_parts)
+        self.wp_s = np.concatenate(s_parts)
+        self.wp_lane = np.concatenate(lane_parts)
+        self.wp_spacing = np.concatenate(spacing_parts)
+        headings = [polyline_headings(xy) for xy in xy_parts]
+        self.wp_heading = np.concatenate(headings)
+        self.wp_dir = np.stack([np.cos(self.wp_heading), np.sin(self.wp_heading)], axis=1)
+        self.lane_length = np.array([lane.length for lane in self.lanes])
+        self.lane_width = np.array([lane.width for lane in self.lanes])
+        self.lane_speed = np.array([lane.speed_limit for lane in self.lanes])
+        self.lane_kind = np.array([int(lane.kind) for lane in self.lanes], dtype=np.int8)
+        self.lane_wp_start = np.array([lane.wp_start for lane in self.lanes], dtype=np.int64)
+        self.lane_wp_count = np.array([lane.wp_count for lane in self.lanes], dtype=np.int64)
+        self.wp_width = self.lane_width[self.wp_lane]
+        for lane in self.lanes:
+            lane.predecessors = []
+        for lane in self.lanes:
+            for succ in lane.successors:
+                self.lanes[succ].predecessors.append(lane.index)
+        self._build_hash()
+        self._place_stop_signs()
+        self._compute_conflicts()
+        self.connector_ids = np.array([lane.index for lane in self.lanes if lane.is_connector], dtype=np.int64)
+        return self
+
+    def _build_hash(self) -> None:
+        cells = np.floor(self.wp_xy / HASH_CELL).astype(np.int64)
+        buckets: dict[tuple[int, int], list[int]] = defaultdict(list)
+        for gid, (cx, cy) in enumerate(cells.tolist()):
+            buckets[(cx, cy)].append(gid)
+        self._hash = {k: np.array(v, dtype=np.int64) for k, v in buckets.items()}
+        self._empty = np.zeros(0, dtype=np.int64)
+
+    def _place_stop_signs(self) -> None:
+        """Deterministic stop-sign rule (documented in README):
+
+        at every unsignalized junction with at least three approaching roads, each approach
+        whose movements are all minor links (SUMO link state 'm', i.e. it must yield to
+        every other road) gets a stop sign on each of its lanes. Loaders may pre-mark
+        connectors with ``stop_sign=True`` (the procedural generator does).
+        """
+        signed: set[int] = set()
+        for junction in sorted(self.junctions.values(), key=lambda j: j.junction_id):
+            if junction.tl_id is not None or junction.num_approaches < 3:
+                continue
+            for lane_index in sorted(junction.incoming_lanes):
+                lane = self.lanes[lane_index]
+                conns = [self.lanes[c] for c in lane.successors if self.lanes[c].is_connector]
+                if conns and all(c.stop_sign for c in conns):
+                    end = lane.shape[-1]
+                    heading = math.atan2(*(lane.shape[-1] - lane.shape[-2])[::-1])
+                    self.stop_signs.append(StopSign(junction.junction_id, lane_index,
+                                                    (float(end[0]), float(end[1])), heading))
+                    signed.add(lane_index)
+        # Minor links without a sign (merges, two-road joints) only yield; they need no full stop.
+        for lane in self.lanes:
+            if lane.is_connector:
+                lane.stop_sign = lane.from_lane in signed
+        self.stop_sign_lanes = signed
+
+    def _compute_conflicts(self) -> None:
+        """Connectors of one junction conflict when their paths cross or merge.
+
+        Paths that start on the same incoming lane only diverge (the follower logic handles
+        them); parallel movements stay a lane width apart and do not conflict.
+        """
+        n = len(self.lanes)
+        self.conflicts: dict[int, np.ndarray] = {}
+        pairs: dict[int, set[int]] = defaultdict(set)
+        for junction in self.junctions.values():
+            conns = junction.connectors
+            samples = {c: self.wp_xy[self.lanes[c].wp_start: self.lanes[c].wp_start + self.lanes[c].wp_count + 1]
+                       for c in conns}
+            for i, a in enumerate(conns):
+                for b in conns[i + 1:]:
+                    la, lb = self.lanes[a], self.lanes[b]
+                    if la.from_lane == lb.from_lane:
+                        continue
+                    threshold = 0.5 * (la.width + lb.width) * 0.75
+                    pa, pb = samples[a], samples[b]
+                    d = np.sqrt(((pa[:, None, :] - pb[None, :, :]) ** 2).sum(axis=2))
+                    if d.min() < threshold:
+                        pairs[a].add(b)
+                        pairs[b].add(a)
+        self.conflict_matrix = np.zeros((n, n), dtype=bool) if n <= 4000 else None
+        for a, others in pairs.items():
+            self.conflicts[a] = np.array(sorted(others), dtype=np.int64)
+            if self.conflict_matrix is not None:
+                self.conflict_matrix[a, list(others)] = True
+
+    # ------------------------------------------------------------------ queries
+    def nearby_waypoints(self, x: float, y: float, radius: float = HASH_CELL) -> np.ndarray:
+        """Global waypoint ids within ``radius`` (<= HASH_CELL) of (x, y), unsorted."""
+        cx, cy = math.floor(x / HASH_CELL), math.floor(y / HASH_CELL)
+        parts = [self._hash[k] for k in ((cx + i, cy + j) for i in (-1, 0, 1) for j in (-1, 0, 1)) if k in self._hash]
+        if not parts:
+            return self._empty
+        gids = np.concatenate(parts)
+        d2 = ((self.wp_xy[gids] - (x, y)) ** 2).sum(axis=1)
+        return gids[d2 <= radius * radius]
+
+    def project_to_lane(self, lane_index: int, x: float, y: float, hint_s: float | None = None) -> LanePosition:
+        """Project a point onto one lane's centreline (exact segment projection)."""
+        lane = self.lanes[lane_index]
+        start, count = lane.wp_start, lane.wp_count
+        pts = self.wp_xy[start: start + count + 1]
+        a, b = pts[:-1], pts[1:]
+        ab = b - a
+        ab2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
+        t = np.clip((((x, y) - a) * ab).sum(axis=1) / ab2, 0.0, 1.0)
+        proj = a + ab * t[:, None]
+        d2 = ((proj - (x, y)) ** 2).sum(axis=1)
+        k = int(np.argmin(d2))
+        return self._lane_position(lane_index, start + k, t[k], x, y)
+
+    def _lane_position(self, lane_index: int, gid: int, t: float, x: float, y: float) -> LanePosition:
+        p0 = self.wp_xy[gid]
+        seg = self.wp_xy[gid + 1] - p0
+        proj = p0 + seg * t
+        heading = math.atan2(seg[1], seg[0]) if (seg[0] or seg[1]) else float(self.wp_heading[gid])
+        dx, dy = x - proj[0], y - proj[1]
+        d = -math.sin(heading) * dx + math.cos(heading) * dy
+        s = float(self.wp_s[gid] + t * math.hypot(seg[0], seg[1]))
+        return LanePosition(lane_index, s, d, heading, math.hypot(dx, dy))
+
+    def locate(self, x: float, y: float, yaw: float | None = None, radius: float = HASH_CELL,
+               kinds: tuple[LaneKind, ...] = (LaneKind.DRIVING, LaneKind.CONNECTOR),
+               heading_weight: float = 2.0) -> LanePosition | None:
+        """Best lane for a pose: nearest centreline, preferring lanes aligned with ``yaw``.
+
+        Returns None when no lane of the given kinds has a waypoint within ``radius``.
+        """
+        gids = self.nearby_waypoints(x, y, radius)
+        if len(gids) == 0:
+            return None
+        kind_ok = np.isin(self.lane_kind[self.wp_lane[gids]], [int(k) for k in kinds])
+        gids = gids[kind_ok]
+        if len(gids) == 0:
+            return None
+        # Segment projection for each candidate waypoint (its outgoing segment within the lane).
+        lane_of = self.wp_lane[gids]
+        last = self.lane_wp_start[lane_of] + self.lane_wp_count[lane_of]
+        seg_start = np.where(gids >= last, gids - 1, gids)
+        a = self.wp_xy[seg_start]
+        ab = self.wp_xy[seg_start + 1] - a
+        ab2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
+        t = np.clip((((x, y) - a) * ab).sum(axis=1) / ab2, 0.0, 1.0)
+        proj = a + ab * t[:, None]
+        dist = np.sqrt(((proj - (x, y)) ** 2).sum(axis=1))
+        cost = dist.copy()
+        if yaw is not None:
+            cost += heading_weight * np.abs(wrap_angle(self.wp_heading[seg_start] - yaw))
+        k = int(np.argmin(cost))
+        return self._lane_position(int(lane_of[k]), int(seg_start[k]), float(t[k]), x, y)
+
+    def surface_lanes_at(self, x: float, y: float, margin: float = 0.0) -> np.ndarray:
+        """Lanes (any kind) whose surface contains (x, y): lateral offset within width/2 + margin."""
+        gids = self.nearby_waypoints(x, y, HASH_CELL)
+        if len(gids) == 0:
+            return np.zeros(0, dtype=np.int64)
+        lane_of = self.wp_lane[gids]
+        last = self.lane_wp_start[lane_of] + self.lane_wp_count[lane_of]
+        seg_start = np.where(gids >= last, gids - 1, gids)
+        a = self.wp_xy[seg_start]
+        ab = self.wp_xy[seg_start + 1] - a
+        ab2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
+        t_raw = (((x, y) - a) * ab).sum(axis=1) / ab2
+        t = np.clip(t_raw, 0.0, 1.0)
+        proj = a + ab * t[:, None]
+        dist = np.sqrt(((proj - (x, y)) ** 2).sum(axis=1))
+        inside = dist <= self.lane_width[lane_of] / 2.0 + margin
+        return np.unique(lane_of[inside])
+
+    def waypoint_position(self, gid: int | np.ndarray) -> np.ndarray:
+        return self.wp_xy[gid]
+
+    def lane_point(self, lane_index: int, s: float) -> tuple[float, float, float]:
+        """(x, y, heading) at arc length s of a lane."""
+        lane = self.lanes[lane_index]
+        s = min(max(s, 0.0), lane.length)
+        spacing = lane.length / lane.wp_count
+        k = min(int(s / spacing), lane.wp_count - 1)
+        gid = lane.wp_start + k
+        t = (s - self.wp_s[gid]) / max(spacing, 1e-9)
+        p = self.wp_xy[gid] + (self.wp_xy[gid + 1] - self.wp_xy[gid]) * t
+        return float(p[0]), float(p[1]), float(self.wp_heading[gid])
+
+    # ------------------------------------------------------------------ stats
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        mn, mx = self.wp_xy.min(axis=0), self.wp_xy.max(axis=0)
+        return float(mn[0]), float(mn[1]), float(mx[0]), float(mx[1])
+
+    def routable_lanes(self) -> list[int]:
+        return [lane.index for lane in self.lanes if lane.routable]
+
+    def summary(self) -> dict:
+        driving = [lane for lane in self.lanes if lane.kind == LaneKind.DRIVING]
+        intersections = [j for j in self.junctions.values() if j.num_approaches >= 3 or j.tl_id is not None]
+        return {
+            "name": self.name,
+            "source": self.source,
+            "lanes": len(driving),
+            "lane_km": round(sum(lane.length for lane in driving) / 1000.0, 3),
+            "connectors": sum(1 for lane in self.lanes if lane.is_connector),
+            "junctions": len(intersections),
+            "traffic_lights": sum(1 for j in self.junctions.values() if j.tl_id is not None),
+            "stop_signs": len(self.stop_signs),
+            "stop_sign_junctions": len({s.junction_id for s in self.stop_signs}),
+        }
+
+    # ------------------------------------------------------------------ routing helpers
+    def shortest_lane_path(self, start: int, goal: int, lane_change_cost: float = 5.0) -> list[int] | None:
+        """A* over the lane graph (successors + same-direction lane changes), Euclidean heuristic."""
+        if start == goal:
+            return [start]
+        goal_xy = self.lanes[goal].shape[0]
+
+        def heuristic(lane_index: int) -> float:
+            end = self.lanes[lane_index].shape[-1]
+            return float(math.hypot(end[0] - goal_xy[0], end[1] - goal_xy[1]))
+
+        best = {start: 0.0}
+        parent: dict[int, int] = {}
+        heap = [(heuristic(start), 0.0, start)]
+        while heap:
+            _, cost, node = heapq.heappop(heap)
+            if node == goal:
+                path = [node]
+                while node in parent:
+                    node = parent[node]
+                    path.append(node)
+                return path[::-1]
+            if cost > best.get(node, math.inf):
+                continue
+            lane = self.lanes[node]
+            moves = [(succ, lane.length) for succ in lane.successors]
+            if not lane.is_connector:
+                for side in (lane.left, lane.right):
+                    if side is not None:
+                        moves.append((side, lane_change_cost))
+            for nxt, step in moves:
+                if not self.lanes[nxt].routable:
+                    continue
+                new_cost = cost + step
+                if new_cost < best.get(nxt, math.inf) - 1e-9:
+                    best[nxt] = new_cost
+                    parent[nxt] = node
+                    heapq.heappush(heap, (new_cost + heuristic(nxt), new_cost, nxt))
+        return None
+
+
+def link_neighbours(lanes: list[Lane]) -> None:
+    """Set left/right same-direction neighbours from each edge's lane order (0 = rightmost)."""
+    by_edge: dict[str, list[Lane]] = defaultdict(list)
+    for lane in lanes:
+        if lane.kind == LaneKind.DRIVING:
+            by_edge[lane.edge_id].append(lane)
+    for group in by_edge.values():
+        group.sort(key=lambda lane: lane.lane_offset)
+        for right, left in zip(group, group[1:], strict=False):
+            if left.lane_offset == right.lane_offset + 1:
+                right.left = left.index
+                left.right = right.index
+
+
+def resolve_path(path: str | Path) -> Path:
+    return Path(path).expanduser().resolve()

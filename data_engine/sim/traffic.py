@@ -1,0 +1,565 @@
+"""Background traffic (the CARLA Traffic Manager's role), vectorised over vehicles.
+
+Each vehicle drives along a *row*: a fixed-capacity array of global waypoint ids (its
+random route through the lane graph, 1 m apart). Its state is a fractional index into
+that row, a speed and a lateral offset (used while changing lanes).
+
+Interactions go through an occupancy array over all waypoints: every decision tick,
+vehicles, the ego, pedestrians and static obstacles write their id onto the waypoints
+they cover; each vehicle then scans the next waypoints of its own row and finds the
+first occupied one, which gives IDM its leader exactly along the path, across lane and
+junction boundaries, in O(N * lookahead) gathers. Crossing movements inside junctions
+never share waypoints, so they are handled by connector reservations: a vehicle may
+enter a junction connector only when its signal allows it, its stop (at a stop sign) is
+done, its exit lane has room, and no conflicting connector is held (first come, first
+served). Lights and unfinished stops act as stopped virtual leaders at the stop line.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
+
+ROW_CAPACITY = 768
+ROW_BACK = 12  # waypoints kept behind a vehicle when its row is rebuilt
+LOOKAHEAD = 48  # waypoints scanned for a leader (~48 m)
+EGO_ID_OFFSET = 0  # occupant ids: [0, N) vehicles, N ego, N+1.. pedestrians, then static
+
+
+@dataclass(frozen=True)
+class TrafficConfig:
+    """IDM / behaviour parameters (highway-env / MetaDrive defaults, tuned for towns)."""
+
+    num_vehicles: int = 20
+    max_accel: float = 2.5
+    comfort_decel: float = 3.5
+    max_decel: float = 9.0
+    time_headway: float = 1.2
+    min_gap: float = 2.5
+    delta: float = 4.0
+    speed_factor_range: tuple[float, float] = (0.75, 1.0)
+    decision_interval: int = 2  # sim steps between IDM / junction decisions
+    lane_change_interval: float = 1.0  # s between lane-change considerations per vehicle
+    lane_change_duration: float = 2.5  # s to move across one lane
+    stuck_respawn_time: float = 60.0  # s standing still before a far-away respawn
+    respawn_min_ego_distance: float = 60.0
+    spawn_min_gap: float = 12.0
+
+    def __post_init__(self) -> None:
+        if self.num_vehicles < 0:
+            raise ValueError(f"TrafficConfig.num_vehicles must be >= 0, got {self.num_vehicles}")
+        if self.decision_interval < 1:
+            raise ValueError(f"TrafficConfig.decision_interval must be >= 1, got {self.decision_interval}")
+        lo, hi = self.speed_factor_range
+        if not 0 < lo <= hi <= 1.5:
+            raise ValueError(f"TrafficConfig.speed_factor_range must satisfy 0 < lo <= hi <= 1.5, got {lo, hi}")
+
+
+VEHICLE_TYPES = np.array([  # length, width, height (m): compact, sedan, SUV, van, truck
+    [3.9, 1.75, 1.45], [4.6, 1.85, 1.45], [4.8, 1.95, 1.75], [5.2, 2.0, 2.1], [7.5, 2.4, 3.0]])
+VEHICLE_TYPE_PROB = np.array([0.25, 0.35, 0.2, 0.12, 0.08])
+
+
+class Traffic:
+    """N background vehicles with IDM car following, signals, stop signs and junction yielding."""
+
+    def __init__(self, network: RoadNetwork, config: TrafficConfig, dt: float) -> None:
+        self.net = network
+        self.cfg = config
+        self.dt = dt
+        n = config.num_vehicles
+        self.n = n
+        self.row = np.zeros((n, ROW_CAPACITY), dtype=np.int64)
+        self.row_len = np.zeros(n, dtype=np.int64)
+        self.row_lanes: list[list[tuple[int, int]]] = [[] for _ in range(n)]  # (lane, row start idx)
+        self.pos = np.zeros(n)
+        self.speed = np.zeros(n)
+        self.accel = np.zeros(n)
+        self.lat = np.zeros(n)
+        self.lat_rate = np.zeros(n)
+        self.length = np.zeros(n)
+        self.width = np.zeros(n)
+        self.height = np.zeros(n)
+        self.vtype = np.zeros(n, dtype=np.int64)
+        self.color = np.zeros(n, dtype=np.int64)
+        self.speed_factor = np.ones(n)
+        self.odometer = np.zeros(n)
+        self.stopped_time = np.zeros(n)
+        # Junction state: next connector on the row (row index of its first waypoint, lane id).
+        self.next_conn_idx = np.full(n, -1, dtype=np.int64)
+        self.next_conn = np.full(n, -1, dtype=np.int64)
+        self.held: list[list[int]] = [[] for _ in range(n)]  # connectors reserved by each vehicle
+        self.granted = np.zeros(n, dtype=bool)  # the next connector is reserved
+        self.dead_end = np.zeros(n, dtype=bool)  # the row ends where the road ends
+        self.request_time = np.full(n, np.inf)
+        self.stop_done = np.zeros(n, dtype=bool)
+        self.shadow_gid = np.full(n, -1, dtype=np.int64)  # old-lane waypoint while changing lanes
+        self.shadow_end = np.zeros(n, dtype=np.int64)
+        self.shadow_pos0 = np.zeros(n)
+        self.x = np.zeros(n)
+        self.y = np.zeros(n)
+        self.yaw = np.zeros(n)
+        self.respawns = 0
+        self.respawn_log: list[tuple[int, float, float, float, float]] = []  # (vehicle, from x,y, to x,y)
+        self._held_count = np.zeros(len(network.lanes), dtype=np.int64)
+        self._occ = np.full(len(network.wp_xy), -1, dtype=np.int64)
+        self._occ_static = np.full(len(network.wp_xy), -1, dtype=np.int64)
+        self._lookahead = np.arange(1, LOOKAHEAD + 1)
+        self._body = np.arange(-4, 5)
+        self._arange = np.arange(n)
+        self._step = 0
+        self.time = 0.0
+        self._spawn_lanes = np.array([ln.index for ln in network.lanes
+                                      if ln.kind == LaneKind.DRIVING and ln.length >= 15.0 and ln.successors])
+        self._conn_exit = np.array([ln.to_lane if ln.to_lane is not None else -1 for ln in network.lanes])
+        self._conn_stop = np.array([ln.stop_sign for ln in network.lanes], dtype=bool)
+        self._signal = np.zeros(len(network.lanes), dtype=np.int8)
+        self.ego_claim = -1  # connector the ego is on or about to enter
+        self.ego_state = (0.0, 0.0, 0.0, 0.0)  # x, y, yaw, speed of the ego
+
+    # ------------------------------------------------------------------ static obstacles
+    def set_static_obstacles(self, marks: list[tuple[int, np.ndarray]]) -> None:
+        """Waypoints covered by static obstacles (parked cars on driving lanes), as occupant ids."""
+        self._occ_static.fill(-1)
+        for occupant, gids in marks:
+            self._occ_static[gids] = occupant
+
+    # ------------------------------------------------------------------ rows
+    def _random_continuation(self, lane: int, rng: np.random.Generator, min_length: float) -> list[int]:
+        lanes = [lane]
+        total = 0.0
+        net = self.net
+        while total < min_length:
+            succ = net.lanes[lanes[-1]].successors
+            if not succ:
+                break
+            if len(succ) > 1:
+                # Avoid turnarounds unless there is nothing else.
+                non_u = [s for s in succ if net.lanes[s].direction not in ("t", "T")]
+                succ = non_u or succ
+            nxt = int(succ[int(rng.integers(len(succ)))]) if len(succ) > 1 else int(succ[0])
+            lanes.append(nxt)
+            total += net.lanes[nxt].length
+        return lanes
+
+    def _assign_row(self, i: int, lanes: list[int], first_offset: int = 0) -> None:
+        """Fill vehicle i's row with the waypoints of ``lanes`` (first lane from ``first_offset``)."""
+        net = self.net
+        parts = []
+        entries = []
+        idx = 0
+        for k, ln in enumerate(lanes):
+            start = int(net.lane_wp_start[ln])
+            count = int(net.lane_wp_count[ln])
+            lo = first_offset if k == 0 else 0
+            if idx + (count - lo) > ROW_CAPACITY - 1:
+                break
+            parts.append(np.arange(start + lo, start + count))
+            entries.append((ln, idx - lo))
+            idx += count - lo
+        last_lane = entries[-1][0]
+        self.dead_end[i] = len(entries) == len(lanes) and not net.lanes[last_lane].successors
+        end_gid = int(net.lane_wp_start[last_lane] + net.lane_wp_count[last_lane])
+        ids = np.concatenate([*parts, [end_gid]])
+        self.row[i, : len(ids)] = ids
+        self.row[i, len(ids):] = end_gid
+        self.row_len[i] = len(ids)
+        self.row_lanes[i] = entries
+        self._update_next_connector(i)
+
+    def _update_next_connector(self, i: int) -> None:
+        """The first connector whose entry the vehicle's rear has not passed yet."""
+        rear = self.pos[i] - self.length[i] / 2
+        self.next_conn[i] = -1
+        self.next_conn_idx[i] = -1
+        self.granted[i] = False
+        for ln, start in self.row_lanes[i]:
+            if start + 0.5 >= rear and self.net.lanes[ln].is_connector:
+                self.next_conn[i] = ln
+                self.next_conn_idx[i] = start
+                self.granted[i] = ln in self.held[i]
+                return
+
+    def _extend_row(self, i: int, rng: np.random.Generator) -> None:
+        """Rebuild the row from ROW_BACK waypoints behind the vehicle and append a random continuation."""
+        entries = self.row_lanes[i]
+        r0 = max(int(self.pos[i]) - ROW_BACK, 0)
+        keep_from = 0
+        for k, (_, start) in enumerate(entries):
+            if start <= r0:
+                keep_from = k
+        kept = [ln for ln, _ in entries[keep_from:]]
+        offset = r0 - entries[keep_from][1]
+        tail = self._random_continuation(kept[-1], rng, min_length=ROW_CAPACITY * 0.7)
+        self.pos[i] -= r0
+        self._assign_row(i, kept + tail[1:], first_offset=offset)
+
+    def current_lane(self) -> np.ndarray:
+        gid = self.row[self._arange, np.minimum(self.pos.astype(np.int64), self.row_len - 1)]
+        return self.net.wp_lane[gid]
+
+    # ------------------------------------------------------------------ spawning
+    def _spawn_candidate(self, rng: np.random.Generator, avoid_xy: np.ndarray, min_dist_xy: np.ndarray,
+                         tries: int = 200) -> tuple[int, float] | None:
+        net = self.net
+        lengths = net.lane_length[self._spawn_lanes]
+        prob = lengths / lengths.sum()
+        for _ in range(tries):
+            lane = int(rng.choice(self._spawn_lanes, p=prob))
+            s = float(rng.uniform(5.0, net.lanes[lane].length - 5.0))
+            x, y, _ = net.lane_point(lane, s)
+            if len(avoid_xy):
+                d = np.hypot(avoid_xy[:, 0] - x, avoid_xy[:, 1] - y)
+                if np.any(d < min_dist_xy):
+                    continue
+            return lane, s
+        return None
+
+    def _place(self, i: int, lane: int, s: float, rng: np.random.Generator) -> None:
+        net = self.net
+        spacing = net.lanes[lane].length / net.lanes[lane].wp_count
+        k = int(s / spacing)
+        back = min(k, ROW_BACK)
+        lanes = self._random_continuation(lane, rng, min_length=ROW_CAPACITY * 0.7)
+        self.pos[i] = back + (s - k * spacing) / spacing
+        self._assign_row(i, lanes, first_offset=k - back)
+        self.speed[i] = 0.0
+        self.accel[i] = 0.0
+        self.lat[i] = 0.0
+        self.lat_rate[i] = 0.0
+        self.stopped_time[i] = 0.0
+        self._release_all(i)
+        self.request_time[i] = np.inf
+        self.stop_done[i] = False
+        self.shadow_gid[i] = -1
+        self._update_next_connector(i)
+
+    def _release_all(self, i: int) -> None:
+        for c in self.held[i]:
+            self._held_count[c] -= 1
+        self.held[i] = []
+        self.granted[i] = False
+
+    def reset(self, rng: np.random.Generator, ego_xy: tuple[float, float]) -> None:
+        n = self.n
+        self._held_count.fill(0)
+        self.held = [[] for _ in range(n)]
+        self.time = 0.0
+        self._step = 0
+        self.respawns = 0
+        self.respawn_log = []
+        self.odometer.fill(0.0)
+        self.vtype = rng.choice(len(VEHICLE_TYPES), size=n, p=VEHICLE_TYPE_PROB)
+        self.length, self.width, self.height = (VEHICLE_TYPES[self.vtype, k].copy() for k in range(3))
+        self.color = rng.integers(0, 12, size=n)
+        self.speed_factor = rng.uniform(*self.cfg.speed_factor_range, size=n)
+        placed = [np.array(ego_xy, dtype=float)]
+        min_d = [self.cfg.spawn_min_gap + 3.0]
+        for i in range(n):
+            cand = self._spawn_candidate(rng, np.array(placed), np.array(min_d))
+            if cand is None:
+                cand = self._spawn_candidate(rng, np.array(placed[:1]), np.array(min_d[:1]), tries=1000)
+            if cand is None:
+                raise RuntimeError(f"{self.net.name}: could not place background vehicle {i} of {n}")
+            lane, s = cand
+            self._place(i, lane, s, rng)
+            x, y, _ = self.net.lane_point(lane, s)
+            placed.append(np.array([x, y]))
+            min_d.append(self.cfg.spawn_min_gap)
+        self.lane_change_phase = rng.uniform(0, self.cfg.lane_change_interval, size=n)
+        self._compute_poses()
+
+    # ------------------------------------------------------------------ poses
+    def _compute_poses(self) -> None:
+        net = self.net
+        base = np.minimum(self.pos.astype(np.int64), self.row_len - 2)
+        base = np.maximum(base, 0)
+        frac = self.pos - base
+        g0 = self.row[self._arange, base]
+        g1 = self.row[self._arange, base + 1]
+        p0 = net.wp_xy[g0]
+        p1 = net.wp_xy[g1]
+        p = p0 + (p1 - p0) * frac[:, None]
+        heading = net.wp_heading[g0]
+        c, s = np.cos(heading), np.sin(heading)
+        self.x = p[:, 0] - s * self.lat
+        self.y = p[:, 1] + c * self.lat
+        slip = np.arctan2(self.lat_rate, np.maximum(self.speed, 1.0))
+        self.yaw = heading + slip
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, rng: np.random.Generator, pedestrian_marks: list[tuple[int, np.ndarray]],
+             ego_marks: np.ndarray, ego_speed: float) -> None:
+        """Advance one sim step; decisions (IDM, junctions, lane changes) every few steps."""
+        if self.n == 0:
+            self.time += self.dt
+            return
+        if self._step % self.cfg.decision_interval == 0:
+            self._decide(rng, pedestrian_marks, ego_marks, ego_speed)
+        self._step += 1
+        self.time += self.dt
+        dt = self.dt
+        v_new = np.maximum(self.speed + self.accel * dt, 0.0)
+        ds = 0.5 * (self.speed + v_new) * dt
+        self.speed = v_new
+        self.odometer += ds
+        gid = self.row[self._arange, np.minimum(self.pos.astype(np.int64), self.row_len - 1)]
+        spacing = self.net.wp_spacing[gid]
+        self.pos = np.minimum(self.pos + ds / np.maximum(spacing, 1e-3), self.row_len - 1.0)
+        if self.lat_rate.any():
+            new_lat = self.lat + self.lat_rate * dt
+            done = np.sign(new_lat) != np.sign(self.lat)
+            new_lat[done] = 0.0
+            self.lat_rate[done] = 0.0
+            self.shadow_gid[done] = -1
+            self.lat = new_lat
+        self._compute_poses()
+
+    def _mark(self, occ: np.ndarray) -> None:
+        """Write vehicle ids onto the waypoints their bodies cover."""
+        idx = self.pos.astype(np.int64)[:, None] + self._body[None, :]
+        within = np.abs(self._body[None, :] + 0.5 - (self.pos % 1.0)[:, None]) <= (self.length[:, None] / 2 + 0.6)
+        idx = np.clip(idx, 0, self.row_len[:, None] - 1)
+        gids = self.row[self._arange[:, None], idx]
+        owners = np.broadcast_to(self._arange[:, None], gids.shape)
+        occ[gids[within]] = owners[within]
+        changing = np.nonzero(self.shadow_gid >= 0)[0]
+        if len(changing):
+            # The old lane stays blocked while the vehicle is still partly in it.
+            moved = self.pos[changing].astype(np.int64) - self.shadow_pos0[changing].astype(np.int64)
+            base = self.shadow_gid[changing] + moved
+            for k in (-2, -1, 0, 1, 2):
+                occ[np.clip(base + k, 0, self.shadow_end[changing])] = changing
+
+    def _decide(self, rng: np.random.Generator, pedestrian_marks: list[tuple[int, np.ndarray]],
+                ego_marks: np.ndarray, ego_speed: float) -> None:
+        cfg = self.cfg
+        net = self.net
+        n = self.n
+        occ = self._occ
+        np.copyto(occ, self._occ_static)
+        self._mark(occ)
+        ego_id = n
+        if len(ego_marks):
+            occ[ego_marks] = ego_id
+        for occupant, gids in pedestrian_marks:
+            occ[gids] = occupant
+        base = self.pos.astype(np.int64)
+        frac = self.pos - base
+        ahead_idx = np.minimum(base[:, None] + self._lookahead[None, :], self.row_len[:, None] - 1)
+        ahead_gid = self.row[self._arange[:, None], ahead_idx]
+        owner = occ[ahead_gid]
+        blocked = (owner >= 0) & (owner != self._arange[:, None])
+        has_leader = blocked.any(axis=1)
+        first = np.argmax(blocked, axis=1)
+        half = self.length / 2
+        gap = np.where(has_leader, (first + 1 - frac) - half - 0.5, np.inf)
+        leader = np.where(has_leader, owner[self._arange, first], -1)
+        leader_speed = np.zeros(n)
+        is_vehicle = (leader >= 0) & (leader < n)
+        leader_speed[is_vehicle] = self.speed[leader[is_vehicle]]
+        leader_speed[leader == ego_id] = ego_speed
+        # Row end (dead end): stop before it.
+        end_gap = (self.row_len - 1 - self.pos) - half
+        gap = np.minimum(gap, np.where(self.dead_end, end_gap + cfg.min_gap, np.inf))
+
+        # ---------------- junctions
+        line_gap = self._junction_gaps(base, frac, half)
+        # A virtual line: stop ~0.5 m before it (the IDM min gap is for vehicles).
+        gap_line = line_gap + cfg.min_gap - 0.5
+        use_line = gap_line < gap
+        gap = np.where(use_line, gap_line, gap)
+        leader_speed = np.where(use_line, 0.0, leader_speed)
+
+        # ---------------- IDM
+        # Slow down ahead of slower lanes (turning connectors) rather than inside them.
+        speed_limit = np.minimum(net.lane_speed[net.wp_lane[ahead_gid[:, 0]]],
+                                 net.lane_speed[net.wp_lane[ahead_gid[:, 12]]])
+        v0 = np.maximum(speed_limit * self.speed_factor, 1.0)
+        v = self.speed
+        free = 1.0 - (v / v0) ** cfg.delta
+        dv = v - leader_speed
+        s_star = cfg.min_gap + np.maximum(0.0, v * cfg.time_headway + v * dv / (2.0 * math.sqrt(cfg.max_accel
+                                                                                                 * cfg.comfort_decel)))
+        safe_gap = np.maximum(gap, 0.05)
+        interaction = np.where(np.isfinite(gap), (s_star / safe_gap) ** 2, 0.0)
+        accel = cfg.max_accel * (free - interaction)
+        accel = np.clip(accel, -cfg.max_decel, cfg.max_accel)
+        # Never creep into an obstacle that is already at the bumper.
+        creeping = (gap < 0.3) & (v < 0.5)
+        accel[creeping] = np.minimum(accel[creeping], -v[creeping] / self.dt)
+        self.accel = accel
+
+        # ---------------- bookkeeping: rows, respawns, lane changes
+        interval = cfg.decision_interval * self.dt
+        self.stopped_time = np.where(self.speed < 0.1, self.stopped_time + interval, 0.0)
+        need_extend = np.nonzero(self.pos > ROW_CAPACITY - 260)[0]
+        for i in need_extend:
+            self._extend_row(int(i), rng)
+        at_end = (self.pos >= self.row_len - 1 - half - 0.5 - cfg.min_gap) & self.dead_end & (self.speed < 0.5)
+        stuck = self.stopped_time > cfg.stuck_respawn_time
+        for i in np.nonzero(at_end | stuck)[0]:
+            self._respawn(int(i), rng)
+        self._lane_changes(rng, occ, has_leader, gap, leader_speed)
+
+    def _junction_gaps(self, base: np.ndarray, frac: np.ndarray, half: np.ndarray) -> np.ndarray:
+        """Gap to the next connector entry when entering is not (yet) allowed, else inf."""
+        cfg = self.cfg
+        net = self.net
+        n = self.n
+        out = np.full(n, np.inf)
+        # Release connectors the vehicles have left; find the next connector on each row.
+        for i in np.nonzero(self._n_held())[0]:
+            rear = self.pos[i] - half[i]
+            keep = []
+            for c in self.held[i]:
+                start = self._conn_start(i, c)
+                if start is None or rear > start + net.lane_wp_count[c] + 0.5:
+                    self._held_count[c] -= 1
+                else:
+                    keep.append(c)
+            self.held[i] = keep
+        passed = (self.next_conn_idx >= 0) & (self.pos - half > self.next_conn_idx + 0.5)
+        for i in np.nonzero(passed | (self.next_conn_idx < 0))[0]:
+            self._update_next_connector(int(i))
+            self.stop_done[i] = False
+            self.request_time[i] = np.inf
+        conn = self.next_conn
+        has = conn >= 0
+        dist = np.where(has, (self.next_conn_idx - base - frac) - half, np.inf)  # front to stop line
+        approach = has & (dist < np.maximum(12.0, self.speed ** 2 / (2 * cfg.comfort_decel) + 8.0)) & ~self.granted
+        if not approach.any():
+            return out
+        idx = np.nonzero(approach)[0]
+        sig = self._signal[conn[idx]]
+        stop_needed_dist = self.speed[idx] ** 2 / (2 * cfg.comfort_decel)
+        can_stop = dist[idx] >= stop_needed_dist - 0.5
+        green = (sig == Signal.NONE) | (sig == Signal.GREEN) | (sig == Signal.GREEN_MINOR) | (sig == Signal.OFF)
+        allowed = green | ((sig == Signal.YELLOW) & ~can_stop)
+        # Stop signs: full stop within 3 m of the line first.
+        is_stop = self._conn_stop[conn[idx]]
+        stopped_here = is_stop & (self.speed[idx] < 0.1) & (dist[idx] < 3.0)
+        self.stop_done[idx[stopped_here]] = True
+        allowed &= ~is_stop | self.stop_done[idx]
+        # Commit only when close: the grant is taken near the line, so it is used right away.
+        close = dist[idx] < np.maximum(3.0, stop_needed_dist + 4.0)
+        requesting = idx[allowed & close]
+        for i in requesting:
+            if not np.isfinite(self.request_time[i]):
+                self.request_time[i] = self.time + i * 1e-6
+        order = requesting[np.argsort(self.request_time[requesting], kind="stable")]
+        for i in order:
+            c = int(conn[i])
+            if self._can_enter(int(i), c):
+                self.held[i].append(c)
+                self.granted[i] = True
+                self._held_count[c] += 1
+        blocked = idx[~self.granted[idx]]
+        out[blocked] = dist[blocked]
+        return out
+
+    def _n_held(self) -> np.ndarray:
+        return np.fromiter((len(h) for h in self.held), dtype=np.int64, count=self.n)
+
+    def _conn_start(self, i: int, c: int) -> int | None:
+        for ln, start in self.row_lanes[i]:
+            if ln == c:
+                return start
+        return None
+
+    def _can_enter(self, i: int, c: int) -> bool:
+        net = self.net
+        conflicts = net.conflicts.get(c)
+        if conflicts is not None and len(conflicts):
+            if self._held_count[conflicts].any():
+                return False
+            if self.ego_claim >= 0 and net.conflict_matrix[c, self.ego_claim]:
+                return False
+        # Exit room: the first metres of the exit lane must be free of standing traffic.
+        exit_lane = self._conn_exit[c]
+        if exit_lane >= 0:
+            start = net.lane_wp_start[exit_lane]
+            need = int(min(self.length[i] + 4.0, net.lane_wp_count[exit_lane]))
+            owners = self._occ[start: start + need]
+            owners = owners[(owners >= 0) & (owners != i)]
+            if len(owners):
+                vehicles = owners[owners < self.n]
+                if len(vehicles) != len(owners) or np.any(self.speed[vehicles] < 2.0):
+                    return False
+        # Movements through the connector itself already held by a queue are followed, not blocked.
+        return True
+
+    def _respawn(self, i: int, rng: np.random.Generator) -> None:
+        ex, ey = self.ego_state[0], self.ego_state[1]
+        far = self.cfg.respawn_min_ego_distance
+        if math.hypot(self.x[i] - ex, self.y[i] - ey) < far:
+            return  # never vanish in front of the ego; try again later
+        others = np.stack([self.x, self.y], axis=1)
+        avoid = np.vstack([[ex, ey], np.delete(others, i, axis=0)])
+        min_d = np.concatenate([[far], np.full(self.n - 1, self.cfg.spawn_min_gap)])
+        cand = self._spawn_candidate(rng, avoid, min_d)
+        if cand is None:
+            return
+        old = (float(self.x[i]), float(self.y[i]))
+        self._place(i, cand[0], cand[1], rng)
+        self._compute_poses()
+        self.respawns += 1
+        self.respawn_log.append((i, old[0], old[1], float(self.x[i]), float(self.y[i])))
+
+    def _lane_changes(self, rng: np.random.Generator, occ: np.ndarray, has_leader: np.ndarray, gap: np.ndarray,
+                      leader_speed: np.ndarray) -> None:
+        """MOBIL-like: change to a free neighbour lane when stuck behind a slower leader."""
+        cfg = self.cfg
+        net = self.net
+        t_prev = self.time - cfg.decision_interval * self.dt
+        phase_now = np.floor((self.time + self.lane_change_phase) / cfg.lane_change_interval)
+        phase_prev = np.floor((t_prev + self.lane_change_phase) / cfg.lane_change_interval)
+        due = (phase_now != phase_prev) & has_leader & (gap < 30.0) & (leader_speed < self.speed_factor * 8.0) & (
+            self.lat_rate == 0) & (self._n_held() == 0)
+        if not due.any():
+            return
+        lanes = self.current_lane()
+        for i in np.nonzero(due)[0]:
+            lane = net.lanes[int(lanes[i])]
+            if lane.kind != LaneKind.DRIVING:
+                continue
+            gid = self.row[i, int(self.pos[i])]
+            s = float(net.wp_s[gid])
+            if lane.length - s < 35.0 or s < 5.0:
+                continue
+            options = [o for o in (lane.left, lane.right) if o is not None]
+            if not options:
+                continue
+            target = options[int(rng.integers(len(options)))] if len(options) > 1 else options[0]
+            tl = net.lanes[target]
+            ratio = tl.length / max(lane.length, 1e-6)
+            ts = s * ratio
+            spacing = tl.length / tl.wp_count
+            k = int(ts / spacing)
+            lo, hi = max(0, k - 14), min(tl.wp_count, k + 22)
+            seg = occ[tl.wp_start + lo: tl.wp_start + hi]
+            if np.any((seg >= 0) & (seg != i)):
+                continue
+            # Do it: rebuild the row on the target lane, keep the physical position via lateral offset.
+            pos_old = net.project_to_lane(target, float(self.x[i]), float(self.y[i]))
+            self.shadow_gid[i] = gid
+            self.shadow_end[i] = lane.wp_start + lane.wp_count
+            self.shadow_pos0[i] = self.pos[i]
+            back = min(k, ROW_BACK)
+            cont = self._random_continuation(target, rng, min_length=ROW_CAPACITY * 0.7)
+            pos_new = back + (ts - k * spacing) / spacing
+            self.shadow_pos0[i] = pos_new
+            self.pos[i] = pos_new
+            self._assign_row(i, cont, first_offset=k - back)
+            self.lat[i] = pos_old.d
+            self.lat_rate[i] = -math.copysign(3.5 / cfg.lane_change_duration, pos_old.d)
+            self.stop_done[i] = False
+            self.request_time[i] = np.inf
+
+    # ------------------------------------------------------------------ signals
+    def bind_signals(self, signal_state: np.ndarray) -> None:
+        self._signal = signal_state

@@ -1,0 +1,1 @@
+"""mta-rl evaluation package (built in later issues; see DESIGN.md)."""

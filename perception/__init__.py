@@ -1,0 +1,1 @@
+"""mta-rl perception package (built in later issues; see DESIGN.md)."""

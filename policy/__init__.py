@@ -1,0 +1,1 @@
+"""mta-rl policy package (built in later issues; see DESIGN.md)."""
