@@ -21,7 +21,9 @@ ANGLE_SCALE = math.pi / 4.0
 
 def braking_distance(speed: float | np.ndarray) -> float | np.ndarray:
     """Hazard-stop braking distance ``max(5, 1.5 v + 4)`` metres (DESIGN.md)."""
-    return np.maximum(5.0, 1.5 * np.asarray(speed) + 4.0) if isinstance(speed, np.ndarray) else max(5.0, 1.5 * speed + 4.0)
+    if isinstance(speed, np.ndarray):
+        return np.maximum(5.0, 1.5 * speed + 4.0)
+    return max(5.0, 1.5 * float(speed) + 4.0)
 
 
 @dataclass(frozen=True)

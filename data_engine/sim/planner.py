@@ -51,6 +51,14 @@ class Route:
     def index_at(self, s: float) -> int:
         return int(min(max(np.searchsorted(self.s, s, side="right") - 1, 0), len(self.s) - 1))
 
+    def point_at(self, s: float) -> tuple[float, float, float]:
+        """(x, y, heading) at arc length s, interpolated between waypoints."""
+        k = min(self.index_at(s), len(self.xy) - 2)
+        seg = self.xy[k + 1] - self.xy[k]
+        t = min(max((s - self.s[k]) / max(self.s[k + 1] - self.s[k], 1e-9), 0.0), 1.0)
+        x, y = self.xy[k] + seg * t
+        return float(x), float(y), float(np.arctan2(seg[1], seg[0]))
+
 
 def turn_option(network: RoadNetwork, connector: int) -> RoadOption:
     """LEFT / RIGHT / STRAIGHT from the heading change through a connector (35 deg threshold, as
@@ -168,7 +176,7 @@ class RoutePlanner:
 
     def _blend(self, lane_a: int, lane_b: int, s0: float, s1: float) -> np.ndarray:
         net = self.network
-        n = max(2, int(math.ceil(s1 - s0)) + 1)
+        n = max(2, math.ceil(s1 - s0) + 1)
         ss = np.linspace(s0, s1, n)
         out = []
         length_a, length_b = net.lanes[lane_a].length, net.lanes[lane_b].length

@@ -93,8 +93,8 @@ class _Raster:
     def __init__(self, bounds: tuple[float, float, float, float], margin: float = 40.0, cell: float = 1.0) -> None:
         self.x0, self.y0 = bounds[0] - margin, bounds[1] - margin
         self.cell = cell
-        self.w = int(math.ceil((bounds[2] - bounds[0] + 2 * margin) / cell)) + 1
-        self.h = int(math.ceil((bounds[3] - bounds[1] + 2 * margin) / cell)) + 1
+        self.w = math.ceil((bounds[2] - bounds[0] + 2 * margin) / cell) + 1
+        self.h = math.ceil((bounds[3] - bounds[1] + 2 * margin) / cell) + 1
         self.grid = np.zeros((self.w, self.h), dtype=bool)
 
     def _ij(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -103,7 +103,7 @@ class _Raster:
         return i, j
 
     def mark_disks(self, centres: np.ndarray, radius: np.ndarray) -> None:
-        r_max = int(math.ceil(float(np.max(radius)) / self.cell))
+        r_max = math.ceil(float(np.max(radius)) / self.cell)
         offs = np.arange(-r_max, r_max + 1) * self.cell
         ox, oy = np.meshgrid(offs, offs, indexing="ij")
         ox, oy = ox.ravel(), oy.ravel()

@@ -14,6 +14,7 @@ movement, like CARLA's junction lanes.
 from __future__ import annotations
 
 import heapq
+import itertools
 import math
 from collections import defaultdict
 from dataclasses import dataclass, field
@@ -137,6 +138,7 @@ class RoadNetwork:
         self.junctions = junctions
         self.traffic_lights = traffic_lights
         self.stop_signs: list[StopSign] = []
+        self.stop_sign_lanes: set[int] = set()
         self.lane_by_id = {lane.lane_id: lane.index for lane in lanes}
 
     # ------------------------------------------------------------------ build
@@ -198,6 +200,7 @@ class RoadNetwork:
         connectors with ``stop_sign=True`` (the procedural generator does).
         """
         signed: set[int] = set()
+        self.stop_signs = []
         for junction in sorted(self.junctions.values(), key=lambda j: j.junction_id):
             if junction.tl_id is not None or junction.num_approaches < 3:
                 continue
@@ -205,8 +208,8 @@ class RoadNetwork:
                 lane = self.lanes[lane_index]
                 conns = [self.lanes[c] for c in lane.successors if self.lanes[c].is_connector]
                 if conns and all(c.stop_sign for c in conns):
-                    end = lane.shape[-1]
-                    heading = math.atan2(*(lane.shape[-1] - lane.shape[-2])[::-1])
+                    end = self.wp_xy[lane.wp_start + lane.wp_count]
+                    heading = float(self.wp_heading[lane.wp_start + lane.wp_count - 1])
                     self.stop_signs.append(StopSign(junction.junction_id, lane_index,
                                                     (float(end[0]), float(end[1])), heading))
                     signed.add(lane_index)
@@ -217,36 +220,41 @@ class RoadNetwork:
         self.stop_sign_lanes = signed
 
     def _compute_conflicts(self) -> None:
-        """Connectors of one junction conflict when their paths cross or merge.
+        """Connectors conflict when their paths cross or merge (also across adjacent junctions).
 
         Paths that start on the same incoming lane only diverge (the follower logic handles
         them); parallel movements stay a lane width apart and do not conflict.
         """
-        n = len(self.lanes)
-        self.conflicts: dict[int, np.ndarray] = {}
+        conns = [lane.index for lane in self.lanes if lane.is_connector]
+        samples = {c: self.wp_xy[self.lanes[c].wp_start: self.lanes[c].wp_start + self.lanes[c].wp_count + 1]
+                   for c in conns}
+        if conns:
+            lo = np.array([samples[c].min(axis=0) for c in conns]) - 2.0
+            hi = np.array([samples[c].max(axis=0) for c in conns]) + 2.0
+            overlap = np.all((lo[:, None, :] <= hi[None, :, :]) & (lo[None, :, :] <= hi[:, None, :]), axis=2)
+            candidate_pairs = np.argwhere(np.triu(overlap, k=1))
+        else:
+            candidate_pairs = np.zeros((0, 2), dtype=np.int64)
         pairs: dict[int, set[int]] = defaultdict(set)
-        for junction in self.junctions.values():
-            conns = junction.connectors
-            samples = {c: self.wp_xy[self.lanes[c].wp_start: self.lanes[c].wp_start + self.lanes[c].wp_count + 1]
-                       for c in conns}
-            for i, a in enumerate(conns):
-                for b in conns[i + 1:]:
-                    la, lb = self.lanes[a], self.lanes[b]
-                    if la.from_lane == lb.from_lane:
-                        continue
-                    threshold = 0.5 * (la.width + lb.width) * 0.75
-                    pa, pb = samples[a], samples[b]
-                    d = np.sqrt(((pa[:, None, :] - pb[None, :, :]) ** 2).sum(axis=2))
-                    if d.min() < threshold:
-                        pairs[a].add(b)
-                        pairs[b].add(a)
-        self.conflict_matrix = np.zeros((n, n), dtype=bool) if n <= 4000 else None
-        for a, others in pairs.items():
-            self.conflicts[a] = np.array(sorted(others), dtype=np.int64)
-            if self.conflict_matrix is not None:
-                self.conflict_matrix[a, list(others)] = True
+        for ia, ib in candidate_pairs.tolist():
+            a, b = conns[ia], conns[ib]
+            la, lb = self.lanes[a], self.lanes[b]
+            if la.from_lane == lb.from_lane:
+                continue
+            threshold = 0.5 * (la.width + lb.width) * 0.75
+            pa, pb = samples[a], samples[b]
+            d2 = ((pa[:, None, :] - pb[None, :, :]) ** 2).sum(axis=2)
+            if d2.min() < threshold * threshold:
+                pairs[a].add(b)
+                pairs[b].add(a)
+        self.conflicts: dict[int, np.ndarray] = {a: np.array(sorted(o), dtype=np.int64) for a, o in pairs.items()}
 
     # ------------------------------------------------------------------ queries
+    def in_conflict(self, a: int, b: int) -> bool:
+        """Whether two connectors' paths cross or merge."""
+        others = self.conflicts.get(a)
+        return others is not None and bool(np.any(others == b))
+
     def nearby_waypoints(self, x: float, y: float, radius: float = HASH_CELL) -> np.ndarray:
         """Global waypoint ids within ``radius`` (<= HASH_CELL) of (x, y), unsorted."""
         cx, cy = math.floor(x / HASH_CELL), math.floor(y / HASH_CELL)
@@ -257,7 +265,7 @@ class RoadNetwork:
         d2 = ((self.wp_xy[gids] - (x, y)) ** 2).sum(axis=1)
         return gids[d2 <= radius * radius]
 
-    def project_to_lane(self, lane_index: int, x: float, y: float, hint_s: float | None = None) -> LanePosition:
+    def project_to_lane(self, lane_index: int, x: float, y: float) -> LanePosition:
         """Project a point onto one lane's centreline (exact segment projection)."""
         lane = self.lanes[lane_index]
         start, count = lane.wp_start, lane.wp_count
@@ -416,7 +424,7 @@ def link_neighbours(lanes: list[Lane]) -> None:
             by_edge[lane.edge_id].append(lane)
     for group in by_edge.values():
         group.sort(key=lambda lane: lane.lane_offset)
-        for right, left in zip(group, group[1:], strict=False):
+        for right, left in itertools.pairwise(group):
             if left.lane_offset == right.lane_offset + 1:
                 right.left = left.index
                 left.right = right.index

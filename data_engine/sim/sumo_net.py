@@ -145,5 +145,6 @@ def load_sumo_network(path: str | Path, name: str | None = None) -> RoadNetwork:
                                    f"beyond tlLogic {lane.tl_id} state length")
 
     link_neighbours(lanes)
-    network = RoadNetwork(name or path.stem.lower(), lanes, junctions, programs, source=str(path))
+    network = RoadNetwork(name or path.name.removesuffix(".net.xml").lower(), lanes, junctions, programs,
+                          source=str(path))
     return network.build()

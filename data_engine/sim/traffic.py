@@ -24,6 +24,7 @@ import numpy as np
 
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 
+_PASSABLE = (int(Signal.NONE), int(Signal.GREEN), int(Signal.GREEN_MINOR), int(Signal.OFF))
 ROW_CAPACITY = 768
 ROW_BACK = 12  # waypoints kept behind a vehicle when its row is rebuilt
 LOOKAHEAD = 48  # waypoints scanned for a leader (~48 m)
@@ -75,8 +76,11 @@ class Traffic:
         self.n = n
         self.row = np.zeros((n, ROW_CAPACITY), dtype=np.int64)
         self.row_len = np.zeros(n, dtype=np.int64)
-        self.row_lanes: list[list[tuple[int, int]]] = [[] for _ in range(n)]  # (lane, row start idx)
-        self.pos = np.zeros(n)
+        self.row_s = np.zeros((n, ROW_CAPACITY))  # metres along the row at each row waypoint
+        # Per vehicle: (lane, row index of the lane's first waypoint, row metres where the lane starts).
+        self.row_lanes: list[list[tuple[int, int, float]]] = [[] for _ in range(n)]
+        self.s = np.zeros(n)  # metres along the row (vehicle centre)
+        self.pos = np.zeros(n)  # fractional row index of the centre (derived from s)
         self.speed = np.zeros(n)
         self.accel = np.zeros(n)
         self.lat = np.zeros(n)
@@ -90,10 +94,9 @@ class Traffic:
         self.odometer = np.zeros(n)
         self.stopped_time = np.zeros(n)
         # Junction state: next connector on the row (row index of its first waypoint, lane id).
-        self.next_conn_idx = np.full(n, -1, dtype=np.int64)
+        self.next_conn_s = np.full(n, np.inf)  # row metres of the next connector's entry
         self.next_conn = np.full(n, -1, dtype=np.int64)
         self.held: list[list[int]] = [[] for _ in range(n)]  # connectors reserved by each vehicle
-        self.granted = np.zeros(n, dtype=bool)  # the next connector is reserved
         self.dead_end = np.zeros(n, dtype=bool)  # the row ends where the road ends
         self.request_time = np.full(n, np.inf)
         self.stop_done = np.zeros(n, dtype=bool)
@@ -104,6 +107,8 @@ class Traffic:
         self.y = np.zeros(n)
         self.yaw = np.zeros(n)
         self.respawns = 0
+        self.red_light_crossings = 0  # background fronts entering a connector on red (must stay 0)
+        self._front_lane = np.full(n, -1, dtype=np.int64)
         self.respawn_log: list[tuple[int, float, float, float, float]] = []  # (vehicle, from x,y, to x,y)
         self._held_count = np.zeros(len(network.lanes), dtype=np.int64)
         self._occ = np.full(len(network.wp_xy), -1, dtype=np.int64)
@@ -159,7 +164,7 @@ class Traffic:
             if idx + (count - lo) > ROW_CAPACITY - 1:
                 break
             parts.append(np.arange(start + lo, start + count))
-            entries.append((ln, idx - lo))
+            entries.append((ln, idx - lo, float(start + lo)))  # third item fixed below
             idx += count - lo
         last_lane = entries[-1][0]
         self.dead_end[i] = len(entries) == len(lanes) and not net.lanes[last_lane].successors
@@ -168,35 +173,73 @@ class Traffic:
         self.row[i, : len(ids)] = ids
         self.row[i, len(ids):] = end_gid
         self.row_len[i] = len(ids)
-        self.row_lanes[i] = entries
+        # Metres, exact even across zero-length SUMO joint lanes (index steps are not metres there).
+        cum = np.concatenate([[0.0], np.cumsum(net.wp_spacing[ids[:-1]])])
+        self.row_s[i, : len(ids)] = cum
+        self.row_s[i, len(ids):] = cum[-1] + 1e-3 * np.arange(1, ROW_CAPACITY - len(ids) + 1)
+        fixed = []
+        for k, (ln, start_idx, first_gid) in enumerate(entries):
+            if k == 0:
+                start_s = -float(net.wp_s[int(first_gid)])
+            else:
+                start_s = float(cum[start_idx])
+            fixed.append((ln, start_idx, start_s))
+        self.row_lanes[i] = fixed
         self._update_next_connector(i)
 
     def _update_next_connector(self, i: int) -> None:
-        """The first connector whose entry the vehicle's rear has not passed yet."""
-        rear = self.pos[i] - self.length[i] / 2
+        """The first connector on the row, not yet reserved, that the front has not left."""
+        front = self.s[i] + self.length[i] / 2
         self.next_conn[i] = -1
-        self.next_conn_idx[i] = -1
-        self.granted[i] = False
-        for ln, start in self.row_lanes[i]:
-            if start + 0.5 >= rear and self.net.lanes[ln].is_connector:
+        self.next_conn_s[i] = np.inf
+        self.stop_done[i] = False
+        self.request_time[i] = np.inf
+        held = self.held[i]
+        lengths = self.net.lane_length
+        for ln, _, start_s in self.row_lanes[i]:
+            if self.net.lanes[ln].is_connector and start_s + lengths[ln] > front - 1e-6 and ln not in held:
                 self.next_conn[i] = ln
-                self.next_conn_idx[i] = start
-                self.granted[i] = ln in self.held[i]
+                self.next_conn_s[i] = start_s
                 return
+
+    def _chain(self, i: int, c: int) -> list[int]:
+        """Connectors entered together with ``c``: those behind exit lanes too short to wait on."""
+        entries = self.row_lanes[i]
+        chain = [c]
+        k = next(j for j, entry in enumerate(entries) if entry[0] == c)
+        room = self.length[i] + 6.0
+        while k + 2 < len(entries):
+            lane_between = entries[k + 1][0]
+            nxt = entries[k + 2][0]
+            if not self.net.lanes[nxt].is_connector or self.net.lane_length[lane_between] >= room:
+                break
+            chain.append(nxt)
+            k += 2
+        return chain
 
     def _extend_row(self, i: int, rng: np.random.Generator) -> None:
         """Rebuild the row from ROW_BACK waypoints behind the vehicle and append a random continuation."""
         entries = self.row_lanes[i]
         r0 = max(int(self.pos[i]) - ROW_BACK, 0)
         keep_from = 0
-        for k, (_, start) in enumerate(entries):
+        for k, (_, start, _) in enumerate(entries):
             if start <= r0:
                 keep_from = k
-        kept = [ln for ln, _ in entries[keep_from:]]
+        kept = [entry[0] for entry in entries[keep_from:]]
         offset = r0 - entries[keep_from][1]
         tail = self._random_continuation(kept[-1], rng, min_length=ROW_CAPACITY * 0.7)
-        self.pos[i] -= r0
+        self.s[i] -= self.row_s[i, r0]
         self._assign_row(i, kept + tail[1:], first_offset=offset)
+        self._sync_pos(np.array([i]))
+
+    def _sync_pos(self, which: np.ndarray) -> None:
+        """Recompute the fractional row index of vehicles from their metres along the row."""
+        for i in which:
+            n = int(self.row_len[i])
+            k = int(np.searchsorted(self.row_s[i, :n], self.s[i], side="right")) - 1
+            k = min(max(k, 0), n - 2)
+            seg = max(self.row_s[i, k + 1] - self.row_s[i, k], 1e-9)
+            self.pos[i] = k + min(max((self.s[i] - self.row_s[i, k]) / seg, 0.0), 1.0)
 
     def current_lane(self) -> np.ndarray:
         gid = self.row[self._arange, np.minimum(self.pos.astype(np.int64), self.row_len - 1)]
@@ -225,8 +268,9 @@ class Traffic:
         k = int(s / spacing)
         back = min(k, ROW_BACK)
         lanes = self._random_continuation(lane, rng, min_length=ROW_CAPACITY * 0.7)
-        self.pos[i] = back + (s - k * spacing) / spacing
+        self.s[i] = s - float(net.wp_s[net.lanes[lane].wp_start + k - back])
         self._assign_row(i, lanes, first_offset=k - back)
+        self._sync_pos(np.array([i]))
         self.speed[i] = 0.0
         self.accel[i] = 0.0
         self.lat[i] = 0.0
@@ -236,13 +280,13 @@ class Traffic:
         self.request_time[i] = np.inf
         self.stop_done[i] = False
         self.shadow_gid[i] = -1
+        self._front_lane[i] = -1
         self._update_next_connector(i)
 
     def _release_all(self, i: int) -> None:
         for c in self.held[i]:
             self._held_count[c] -= 1
         self.held[i] = []
-        self.granted[i] = False
 
     def reset(self, rng: np.random.Generator, ego_xy: tuple[float, float]) -> None:
         n = self.n
@@ -251,6 +295,8 @@ class Traffic:
         self.time = 0.0
         self._step = 0
         self.respawns = 0
+        self.red_light_crossings = 0
+        self._front_lane.fill(-1)
         self.respawn_log = []
         self.odometer.fill(0.0)
         self.vtype = rng.choice(len(VEHICLE_TYPES), size=n, p=VEHICLE_TYPE_PROB)
@@ -307,9 +353,16 @@ class Traffic:
         ds = 0.5 * (self.speed + v_new) * dt
         self.speed = v_new
         self.odometer += ds
-        gid = self.row[self._arange, np.minimum(self.pos.astype(np.int64), self.row_len - 1)]
-        spacing = self.net.wp_spacing[gid]
-        self.pos = np.minimum(self.pos + ds / np.maximum(spacing, 1e-3), self.row_len - 1.0)
+        self.s = np.minimum(self.s + ds, self.row_s[self._arange, self.row_len - 1])
+        idx = np.minimum(self.pos.astype(np.int64), self.row_len - 2)
+        while True:  # usually 0-1 iterations: advance the waypoint index past the new position
+            move = (self.row_s[self._arange, idx + 1] <= self.s) & (idx < self.row_len - 2)
+            if not move.any():
+                break
+            idx += move
+        s0 = self.row_s[self._arange, idx]
+        seg = np.maximum(self.row_s[self._arange, idx + 1] - s0, 1e-9)
+        self.pos = idx + np.clip((self.s - s0) / seg, 0.0, 1.0)
         if self.lat_rate.any():
             new_lat = self.lat + self.lat_rate * dt
             done = np.sign(new_lat) != np.sign(self.lat)
@@ -322,8 +375,10 @@ class Traffic:
     def _mark(self, occ: np.ndarray) -> None:
         """Write vehicle ids onto the waypoints their bodies cover."""
         idx = self.pos.astype(np.int64)[:, None] + self._body[None, :]
-        within = np.abs(self._body[None, :] + 0.5 - (self.pos % 1.0)[:, None]) <= (self.length[:, None] / 2 + 0.6)
         idx = np.clip(idx, 0, self.row_len[:, None] - 1)
+        rs = self.row_s[self._arange[:, None], idx] - self.s[:, None]
+        half = self.length[:, None] / 2
+        within = (rs >= -half - 0.8) & (rs <= half + 0.6)
         gids = self.row[self._arange[:, None], idx]
         owners = np.broadcast_to(self._arange[:, None], gids.shape)
         occ[gids[within]] = owners[within]
@@ -349,7 +404,6 @@ class Traffic:
         for occupant, gids in pedestrian_marks:
             occ[gids] = occupant
         base = self.pos.astype(np.int64)
-        frac = self.pos - base
         ahead_idx = np.minimum(base[:, None] + self._lookahead[None, :], self.row_len[:, None] - 1)
         ahead_gid = self.row[self._arange[:, None], ahead_idx]
         owner = occ[ahead_gid]
@@ -357,20 +411,27 @@ class Traffic:
         has_leader = blocked.any(axis=1)
         first = np.argmax(blocked, axis=1)
         half = self.length / 2
-        gap = np.where(has_leader, (first + 1 - frac) - half - 0.5, np.inf)
+        ahead_s = self.row_s[self._arange[:, None], ahead_idx]
+        gap = np.where(has_leader, ahead_s[self._arange, first] - self.s - half - 0.3, np.inf)
         leader = np.where(has_leader, owner[self._arange, first], -1)
         leader_speed = np.zeros(n)
         is_vehicle = (leader >= 0) & (leader < n)
         leader_speed[is_vehicle] = self.speed[leader[is_vehicle]]
         leader_speed[leader == ego_id] = ego_speed
         # Row end (dead end): stop before it.
-        end_gap = (self.row_len - 1 - self.pos) - half
+        row_end_s = self.row_s[self._arange, self.row_len - 1]
+        end_gap = (row_end_s - self.s) - half
         gap = np.minimum(gap, np.where(self.dead_end, end_gap + cfg.min_gap, np.inf))
 
         # ---------------- junctions
-        line_gap = self._junction_gaps(base, frac, half)
-        # A virtual line: stop ~0.5 m before it (the IDM min gap is for vehicles).
-        gap_line = line_gap + cfg.min_gap - 0.5
+        front_idx = np.minimum(base + (ahead_s <= (self.s + half)[:, None]).sum(axis=1), self.row_len - 1)
+        front_lane = net.wp_lane[self.row[self._arange, front_idx]]
+        entered = (front_lane != self._front_lane) & (self._front_lane >= 0)
+        self.red_light_crossings += int(np.count_nonzero(entered & (self._signal[front_lane] == Signal.RED)))
+        self._front_lane = front_lane
+        line_gap = self._junction_gaps(half)
+        # A virtual line: stop ~1 m before it (the IDM min gap is for vehicles).
+        gap_line = line_gap + cfg.min_gap - 1.0
         use_line = gap_line < gap
         gap = np.where(use_line, gap_line, gap)
         leader_speed = np.where(use_line, 0.0, leader_speed)
@@ -400,13 +461,13 @@ class Traffic:
         need_extend = np.nonzero(self.pos > ROW_CAPACITY - 260)[0]
         for i in need_extend:
             self._extend_row(int(i), rng)
-        at_end = (self.pos >= self.row_len - 1 - half - 0.5 - cfg.min_gap) & self.dead_end & (self.speed < 0.5)
+        at_end = (end_gap < cfg.min_gap + 0.5) & self.dead_end & (self.speed < 0.5)
         stuck = self.stopped_time > cfg.stuck_respawn_time
         for i in np.nonzero(at_end | stuck)[0]:
             self._respawn(int(i), rng)
         self._lane_changes(rng, occ, has_leader, gap, leader_speed)
 
-    def _junction_gaps(self, base: np.ndarray, frac: np.ndarray, half: np.ndarray) -> np.ndarray:
+    def _junction_gaps(self, half: np.ndarray) -> np.ndarray:
         """Gap to the next connector entry when entering is not (yet) allowed, else inf."""
         cfg = self.cfg
         net = self.net
@@ -414,24 +475,19 @@ class Traffic:
         out = np.full(n, np.inf)
         # Release connectors the vehicles have left; find the next connector on each row.
         for i in np.nonzero(self._n_held())[0]:
-            rear = self.pos[i] - half[i]
+            rear = self.s[i] - half[i]
             keep = []
             for c in self.held[i]:
                 start = self._conn_start(i, c)
-                if start is None or rear > start + net.lane_wp_count[c] + 0.5:
+                if start is None or rear > start + net.lane_length[c] + 0.5:
                     self._held_count[c] -= 1
                 else:
                     keep.append(c)
             self.held[i] = keep
-        passed = (self.next_conn_idx >= 0) & (self.pos - half > self.next_conn_idx + 0.5)
-        for i in np.nonzero(passed | (self.next_conn_idx < 0))[0]:
-            self._update_next_connector(int(i))
-            self.stop_done[i] = False
-            self.request_time[i] = np.inf
         conn = self.next_conn
         has = conn >= 0
-        dist = np.where(has, (self.next_conn_idx - base - frac) - half, np.inf)  # front to stop line
-        approach = has & (dist < np.maximum(12.0, self.speed ** 2 / (2 * cfg.comfort_decel) + 8.0)) & ~self.granted
+        dist = np.where(has, self.next_conn_s - self.s - half, np.inf)  # front to stop line
+        approach = has & (dist < np.maximum(12.0, self.speed ** 2 / (2 * cfg.comfort_decel) + 8.0))
         if not approach.any():
             return out
         idx = np.nonzero(approach)[0]
@@ -452,34 +508,44 @@ class Traffic:
             if not np.isfinite(self.request_time[i]):
                 self.request_time[i] = self.time + i * 1e-6
         order = requesting[np.argsort(self.request_time[requesting], kind="stable")]
+        granted = np.zeros(n, dtype=bool)
         for i in order:
-            c = int(conn[i])
-            if self._can_enter(int(i), c):
-                self.held[i].append(c)
-                self.granted[i] = True
-                self._held_count[c] += 1
-        blocked = idx[~self.granted[idx]]
+            i = int(i)
+            chain = self._chain(i, int(conn[i]))
+            later_ok = all(self._signal[c] in _PASSABLE for c in chain[1:])
+            if later_ok and all(self._can_enter(i, c) for c in chain) and self._exit_room(i, chain[-1]):
+                for c in chain:
+                    self.held[i].append(c)
+                    self._held_count[c] += 1
+                granted[i] = True
+                self._update_next_connector(i)
+        # Red-light runners are never created: granted vehicles simply pass; others wait at the line.
+        blocked = idx[~granted[idx]]
         out[blocked] = dist[blocked]
+        # Count crossings of a red stop line (must stay zero).
         return out
 
     def _n_held(self) -> np.ndarray:
         return np.fromiter((len(h) for h in self.held), dtype=np.int64, count=self.n)
 
-    def _conn_start(self, i: int, c: int) -> int | None:
-        for ln, start in self.row_lanes[i]:
+    def _conn_start(self, i: int, c: int) -> float | None:
+        for ln, _, start_s in self.row_lanes[i]:
             if ln == c:
-                return start
+                return start_s
         return None
 
     def _can_enter(self, i: int, c: int) -> bool:
-        net = self.net
-        conflicts = net.conflicts.get(c)
+        conflicts = self.net.conflicts.get(c)
         if conflicts is not None and len(conflicts):
             if self._held_count[conflicts].any():
                 return False
-            if self.ego_claim >= 0 and net.conflict_matrix[c, self.ego_claim]:
+            if self.ego_claim >= 0 and np.any(conflicts == self.ego_claim):
                 return False
-        # Exit room: the first metres of the exit lane must be free of standing traffic.
+        return True
+
+    def _exit_room(self, i: int, c: int) -> bool:
+        """The first metres of the exit lane must be free of standing traffic (don't block the box)."""
+        net = self.net
         exit_lane = self._conn_exit[c]
         if exit_lane >= 0:
             start = net.lane_wp_start[exit_lane]
@@ -490,7 +556,6 @@ class Traffic:
                 vehicles = owners[owners < self.n]
                 if len(vehicles) != len(owners) or np.any(self.speed[vehicles] < 2.0):
                     return False
-        # Movements through the connector itself already held by a queue are followed, not blocked.
         return True
 
     def _respawn(self, i: int, rng: np.random.Generator) -> None:
@@ -548,13 +613,14 @@ class Traffic:
             pos_old = net.project_to_lane(target, float(self.x[i]), float(self.y[i]))
             self.shadow_gid[i] = gid
             self.shadow_end[i] = lane.wp_start + lane.wp_count
-            self.shadow_pos0[i] = self.pos[i]
             back = min(k, ROW_BACK)
             cont = self._random_continuation(target, rng, min_length=ROW_CAPACITY * 0.7)
             pos_new = back + (ts - k * spacing) / spacing
             self.shadow_pos0[i] = pos_new
             self.pos[i] = pos_new
+            self.s[i] = ts - float(net.wp_s[tl.wp_start + k - back])
             self._assign_row(i, cont, first_offset=k - back)
+            self._sync_pos(np.array([i]))
             self.lat[i] = pos_old.d
             self.lat_rate[i] = -math.copysign(3.5 / cfg.lane_change_duration, pos_old.d)
             self.stop_done[i] = False

@@ -8,6 +8,7 @@ and config give bit-identical trajectories.
 from __future__ import annotations
 
 import hashlib
+import itertools
 import logging
 import math
 from dataclasses import asdict, dataclass, field
@@ -241,6 +242,18 @@ class World:
         self._update_route_index()
         return StepResult(0, 0.0, (), self._route_index, self.route_progress, self.route.length, False, False, 0.0)
 
+    def place_ego(self, route_s: float, lateral: float = 0.0, heading_offset: float = 0.0, speed: float = 0.0) -> None:
+        """Put the ego at route arc length ``route_s`` (centre), offset left by ``lateral`` metres."""
+        route = self.route
+        x, y, heading = route.point_at(route_s)
+        x, y = x - math.sin(heading) * lateral, y + math.cos(heading) * lateral
+        self.ego.reset(x, y, heading + heading_offset, speed)
+        self._route_index = min(route.index_at(route_s), len(route.xy) - 2)
+        self._update_route_index()
+        self._prev_front = np.array(self.ego.front)
+        self._contacts = set()
+        self._affordance_cache = None
+
     def set_route(self, route: Route) -> None:
         """Replace the ego's route (expert replanning, fixed evaluation routes)."""
         self.route = route
@@ -376,11 +389,10 @@ class World:
         s_target = self.route_progress + self.ego.cfg.length / 2.0 + distance_ahead
         if s_target >= route.length:
             return False
-        k = route.index_at(s_target)
-        if self.network.lanes[int(route.lane[k])].is_connector:
+        if self.network.lanes[int(route.lane[route.index_at(s_target)])].is_connector:
             return False
-        x, y = route.xy[k]
-        crossing = plan_crossing(self.network, float(x), float(y), float(route.heading[k]), from_right)
+        x, y, heading = route.point_at(s_target)
+        crossing = plan_crossing(self.network, x, y, heading, from_right)
         if crossing is None:
             return False
         return self.pedestrians.spawn(crossing[0], crossing[1], crossing[2], speed, crossing[3], wait,
@@ -477,7 +489,7 @@ class World:
     def _movement_connector(self, lane: int) -> int | None:
         """The connector the ego takes out of ``lane``: the route's, else None."""
         route_lanes = self.route.lanes
-        for a, b in zip(route_lanes, route_lanes[1:], strict=False):
+        for a, b in itertools.pairwise(route_lanes):
             if a == lane and self.network.lanes[b].is_connector:
                 return b
         return None
@@ -494,7 +506,7 @@ class World:
     def _surface_events(self, events: list[Event]) -> None:
         ego = self.ego
         net = self.network
-        s, lateral, heading, _ = self._route_frame()
+        _s, lateral, heading, _ = self._route_frame()
         route_lane = net.lanes[int(self.route.lane[self._route_index])]
         on_route_lane = abs(lateral) <= route_lane.width / 2.0
         off_road = False

@@ -273,8 +273,8 @@ def test_left_turn_conflicts_with_opposing_straight(town: RoadNetwork) -> None:
                         and abs(abs(math.remainder(_heading(town, c.from_lane, True) - h_in, 2 * math.pi)) - math.pi)
                         < 1e-6]
             assert len(opposing) == 1
-            assert town.conflict_matrix[left.index, opposing[0].index]
-            assert town.conflict_matrix[opposing[0].index, left.index]
+            assert town.in_conflict(left.index, opposing[0].index)
+            assert town.in_conflict(opposing[0].index, left.index)
             checked += 1
         assert checked == 4
         # Opposing straights run a lane width apart: no conflict between them.
@@ -282,7 +282,7 @@ def test_left_turn_conflicts_with_opposing_straight(town: RoadNetwork) -> None:
         for a in straights:
             for b in straights:
                 if _axis(town, a.from_lane) == _axis(town, b.from_lane):
-                    assert not town.conflict_matrix[a.index, b.index]
+                    assert not town.in_conflict(a.index, b.index)
 
 
 @pytest.mark.parametrize("changes, field", [

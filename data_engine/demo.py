@@ -1,0 +1,55 @@
+"""``make demo``: the main job, growing with each issue (now: the world without sensors)."""
+
+from __future__ import annotations
+
+import json
+import logging
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from data_engine.sim.traffic import TrafficConfig
+from data_engine.sim.vehicle import EgoControl
+from data_engine.sim.world import World, WorldConfig
+
+logger = logging.getLogger(__name__)
+
+
+def run_world_demo(out: Path, town: str = "town03", vehicles: int = 60, seconds: float = 60.0, seed: int = 0) -> dict:
+    """Run background traffic for ``seconds`` of sim time; write a top-down PNG and a JSON summary."""
+    out.mkdir(parents=True, exist_ok=True)
+    config = replace(WorldConfig(town=town), traffic=TrafficConfig(num_vehicles=vehicles))
+    world = World.from_config(config)
+    world.reset(seed)
+    steps = round(seconds / config.dt)
+    control = EgoControl(0.0, -1.0)  # the ego waits at its start; the expert driver comes with the data engine
+    events: dict[str, int] = {}
+    for _ in tqdm(range(steps), desc=f"{town}: {vehicles} vehicles", unit="step", mininterval=1.0):
+        result = world.step(control)
+        for event in result.events:
+            events[str(event.kind)] = events.get(str(event.kind), 0) + 1
+    tr = world.traffic
+    png = world.render_topdown(out / "topdown.png")
+    summary = {
+        "town": world.network.summary(),
+        "config": config.to_dict(),
+        "seed": seed,
+        "sim_seconds": steps * config.dt,
+        "steps": steps,
+        "background": {
+            "vehicles": tr.n,
+            "mean_distance_m": round(float(tr.odometer.mean()), 1) if tr.n else 0.0,
+            "fraction_over_300m": round(float(np.mean(tr.odometer >= 300.0)), 3) if tr.n else 0.0,
+            "collisions": world.bg_collision_count,
+            "red_light_crossings": tr.red_light_crossings,
+            "respawns": tr.respawns,
+        },
+        "ego_events": events,
+        "affordances": world.affordances().as_dict(),
+        "topdown_png": str(png),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
+    return summary

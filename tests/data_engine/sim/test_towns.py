@@ -1,0 +1,87 @@
+import numpy as np
+import pytest
+
+from data_engine.cli import main
+from data_engine.sim.road_network import LaneKind
+from data_engine.sim.sumo_net import NetworkLoadError, load_sumo_network
+from data_engine.sim.towns import BUILTIN_TOWNS, builtin_town_path, load_town
+
+EXPECTED_LIGHTS = {"town01": 16, "town02": 14, "town03": 11}
+
+
+def _count_tl_junctions(path) -> int:
+    import xml.etree.ElementTree as ET
+
+    return sum(1 for j in ET.parse(path).getroot().iter("junction") if j.get("type") == "traffic_light")
+
+
+@pytest.mark.parametrize("name", sorted(BUILTIN_TOWNS))
+def test_builtin_town_loads_and_counts_match_net(name):
+    net = load_town(name)
+    summary = net.summary()
+    assert summary["traffic_lights"] == EXPECTED_LIGHTS[name] == _count_tl_junctions(builtin_town_path(name))
+    assert len(net.traffic_lights) == EXPECTED_LIGHTS[name]
+    assert summary["lane_km"] > 1.0
+    # Every connector's ends meet its lanes; every lit connector has a program with its link.
+    for lane in net.lanes:
+        if lane.is_connector:
+            end_in = net.wp_xy[net.lanes[lane.from_lane].wp_start + net.lanes[lane.from_lane].wp_count]
+            assert np.linalg.norm(net.wp_xy[lane.wp_start] - end_in) < 1.0
+            if lane.tl_id is not None:
+                assert lane.link_index < len(net.traffic_lights[lane.tl_id].phases[0][1])
+    # Waypoints are at most 1 m apart within every lane.
+    for lane in net.lanes:
+        pts = net.wp_xy[lane.wp_start: lane.wp_start + lane.wp_count + 1]
+        assert np.all(np.linalg.norm(np.diff(pts, axis=0), axis=1) <= 1.0 + 1e-6)
+
+
+def test_town03_stop_signs_follow_the_rule():
+    net = load_town("town03")
+    assert net.summary()["stop_signs"] > 0
+    for sign in net.stop_signs:
+        junction = net.junctions[sign.junction_id]
+        assert junction.tl_id is None and junction.num_approaches >= 3
+        conns = [net.lanes[c] for c in net.lanes[sign.lane].successors]
+        assert conns and all(c.stop_sign for c in conns)
+    # Minor links without a sign carry no stop flag.
+    signed = {s.lane for s in net.stop_signs}
+    assert all(lane.from_lane in signed for lane in net.lanes if lane.is_connector and lane.stop_sign)
+
+
+def test_parking_lanes_are_not_routable():
+    net = load_town("town03")
+    parking = [lane for lane in net.lanes if lane.kind == LaneKind.PARKING]
+    assert parking
+    assert all(not lane.routable for lane in parking)
+
+
+def test_lane_frame_projection_roundtrip():
+    net = load_town("town01")
+    lane = next(lane for lane in net.lanes if lane.kind == LaneKind.DRIVING and lane.length > 30)
+    x, y, heading = net.lane_point(lane.index, 12.0)
+    px, py = x - 0.8 * np.sin(heading), y + 0.8 * np.cos(heading)
+    pos = net.project_to_lane(lane.index, px, py)
+    assert pos.s == pytest.approx(12.0, abs=1e-6)
+    assert pos.d == pytest.approx(0.8, abs=1e-6)
+    loc = net.locate(px, py, yaw=heading)
+    assert loc is not None and loc.lane == lane.index
+
+
+def test_bad_net_files_give_clear_errors(tmp_path, capsys):
+    with pytest.raises(NetworkLoadError, match="not found"):
+        load_sumo_network(tmp_path / "missing.net.xml")
+    bad = tmp_path / "bad.net.xml"
+    bad.write_text("<net><edge id='a'>")
+    with pytest.raises(NetworkLoadError, match=r"bad\.net\.xml"):
+        load_sumo_network(bad)
+    assert main(["bench", "--town", str(bad), "--steps", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error:") and "bad.net.xml" in err[0]
+    assert main(["bench", "--town", "town99", "--steps", "1"]) == 2
+
+
+def test_towns_cli_lists_builtin_towns(capsys):
+    assert main(["towns"]) == 0
+    out = capsys.readouterr().out
+    for name in BUILTIN_TOWNS:
+        assert name in out

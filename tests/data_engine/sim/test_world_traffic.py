@@ -1,0 +1,77 @@
+import math
+
+import numpy as np
+import pytest
+
+from data_engine.sim.traffic import TrafficConfig
+from data_engine.sim.vehicle import EgoControl
+from data_engine.sim.world import World, WorldConfig
+
+HOLD = EgoControl(0.0, -1.0)
+
+
+def _trajectory_hash(seed: int, steps: int = 2000, vehicles: int = 60) -> str:
+    import hashlib
+
+    world = World.from_config(WorldConfig(town="town03", traffic=TrafficConfig(num_vehicles=vehicles)))
+    world.reset(seed)
+    h = hashlib.sha256()
+    for _ in range(steps):
+        world.step(HOLD)
+        h.update(world.state_hash().encode())
+    return h.hexdigest()
+
+
+def test_same_seed_same_trajectories_different_seed_differs():
+    a = _trajectory_hash(7)
+    assert a == _trajectory_hash(7)
+    assert a != _trajectory_hash(8)
+
+
+@pytest.mark.slow
+def test_no_gridlock_town03_60_vehicles_five_minutes():
+    world = World.from_config(WorldConfig(town="town03", traffic=TrafficConfig(num_vehicles=60)))
+    world.reset(0)
+    tr = world.traffic
+    prev = np.stack([tr.x, tr.y], axis=1)
+    jumps = 0
+    respawn_seen = 0
+    for _ in range(round(300 / world.dt)):
+        world.step(HOLD)
+        cur = np.stack([tr.x, tr.y], axis=1)
+        moved = np.linalg.norm(cur - prev, axis=1)
+        teleported = np.nonzero(moved > 2.0)[0]
+        new_respawns = tr.respawn_log[respawn_seen:]
+        respawn_seen = len(tr.respawn_log)
+        respawned = {r[0] for r in new_respawns}
+        jumps += sum(1 for i in teleported if int(i) not in respawned)
+        for _, fx, fy, to_x, to_y in new_respawns:
+            ex, ey = world.ego.x, world.ego.y
+            assert math.hypot(fx - ex, fy - ey) >= 60.0
+            assert math.hypot(to_x - ex, to_y - ey) >= 60.0
+        prev = cur
+    assert jumps == 0
+    assert world.bg_collision_count == 0
+    assert tr.red_light_crossings == 0
+    assert np.mean(tr.odometer >= 300.0) >= 0.9, np.sort(tr.odometer)[:10]
+
+
+def test_traffic_stops_for_a_pedestrian_on_its_lane():
+    from tests.data_engine.sim.helpers import quiet_world
+
+    world = quiet_world("procedural:5", vehicles=1)
+    world.reset(0)
+    tr = world.traffic
+    for _ in range(40):  # get it rolling
+        world.step(HOLD)
+    lane = int(tr.current_lane()[0])
+    gid = tr.row[0, int(tr.pos[0]) + 15]
+    x, y = world.network.wp_xy[gid]
+    del lane
+    ped = world.pedestrians.spawn(float(x), float(y), 0.0, 0.0, 1.0, wait=1e9)
+    assert ped is not None
+    for _ in range(200):
+        world.step(HOLD)
+    dist = math.hypot(tr.x[0] - x, tr.y[0] - y)
+    assert tr.speed[0] < 0.1
+    assert dist > tr.length[0] / 2 + 0.3
