@@ -67,28 +67,50 @@ def offset_polyline(points: np.ndarray, offset: float) -> np.ndarray:
 
 def box_corners(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, length: np.ndarray, width: np.ndarray) -> np.ndarray:
     """Corners of oriented boxes, shape (N, 4, 2), counter-clockwise from front-left."""
-    x, y, yaw, length, width = (np.atleast_1d(np.asarray(a, dtype=np.float64)) for a in (x, y, yaw, length, width))
+    x, y, yaw, length, width = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64).reshape(-1)
+                                                      for a in (x, y, yaw, length, width)))
     c, s = np.cos(yaw), np.sin(yaw)
-    hl, hw = length / 2.0, width / 2.0
-    local = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
-    lx = local[None, :, 0] * hl[:, None]
-    ly = local[None, :, 1] * hw[:, None]
-    cx = x[:, None] + lx * c[:, None] - ly * s[:, None]
-    cy = y[:, None] + lx * s[:, None] + ly * c[:, None]
-    return np.stack([cx, cy], axis=-1)
+    hl_c, hl_s = 0.5 * length * c, 0.5 * length * s
+    hw_c, hw_s = 0.5 * width * c, 0.5 * width * s
+    out = np.empty((len(x), 4, 2))
+    out[:, 0, 0] = x + hl_c - hw_s
+    out[:, 0, 1] = y + hl_s + hw_c
+    out[:, 1, 0] = x - hl_c - hw_s
+    out[:, 1, 1] = y - hl_s + hw_c
+    out[:, 2, 0] = x - hl_c + hw_s
+    out[:, 2, 1] = y - hl_s - hw_c
+    out[:, 3, 0] = x + hl_c + hw_s
+    out[:, 3, 1] = y + hl_s - hw_c
+    return out
 
 
 def boxes_overlap(corners_a: np.ndarray, corners_b: np.ndarray) -> np.ndarray:
-    """Separating-axis test for pairs of convex quads, shapes (P, 4, 2) each -> bool (P,)."""
-    overlap = np.ones(len(corners_a), dtype=bool)
-    for poly in (corners_a, corners_b):
-        edges = np.roll(poly, -1, axis=1) - poly
-        axes = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)  # (P, 4, 2)
-        proj_a = np.einsum("pkd,pjd->pkj", axes, corners_a)
-        proj_b = np.einsum("pkd,pjd->pkj", axes, corners_b)
-        separated = (proj_a.max(axis=2) < proj_b.min(axis=2)) | (proj_b.max(axis=2) < proj_a.min(axis=2))
-        overlap &= ~separated.any(axis=1)
-    return overlap
+    """Separating-axis test for pairs of rectangles, shapes (P, 4, 2) each -> bool (P,).
+
+    Rectangles have two edge directions each, so 4 candidate axes per pair suffice.
+    """
+    axes = np.concatenate([corners_a[:, 1:3] - corners_a[:, 0:2], corners_b[:, 1:3] - corners_b[:, 0:2]], axis=1)
+    proj_a = np.einsum("pkd,pjd->pkj", axes, corners_a)
+    proj_b = np.einsum("pkd,pjd->pkj", axes, corners_b)
+    separated = (proj_a.max(axis=2) < proj_b.min(axis=2)) | (proj_b.max(axis=2) < proj_a.min(axis=2))
+    return ~separated.any(axis=1)
+
+
+def oriented_boxes_overlap(xa: np.ndarray, ya: np.ndarray, yawa: np.ndarray, la: np.ndarray, wa: np.ndarray,
+                           xb: np.ndarray, yb: np.ndarray, yawb: np.ndarray, lb: np.ndarray,
+                           wb: np.ndarray) -> np.ndarray:
+    """Exact rectangle-rectangle overlap (separating axes of both boxes) without building corners."""
+    ca, sa, cb, sb = np.cos(yawa), np.sin(yawa), np.cos(yawb), np.sin(yawb)
+    tx, ty = xb - xa, yb - ya
+    hla, hwa, hlb, hwb = la / 2, wa / 2, lb / 2, wb / 2
+    # |cos| of the angle between each box's axes: uA.uB, uA.vB, vA.uB, vA.vB
+    c_uu = np.abs(ca * cb + sa * sb)
+    c_uv = np.abs(-ca * sb + sa * cb)
+    sep = np.abs(tx * ca + ty * sa) > hla + hlb * c_uu + hwb * c_uv  # axis uA
+    sep |= np.abs(-tx * sa + ty * ca) > hwa + hlb * c_uv + hwb * c_uu  # axis vA
+    sep |= np.abs(tx * cb + ty * sb) > hlb + hla * c_uu + hwa * c_uv  # axis uB
+    sep |= np.abs(-tx * sb + ty * cb) > hwb + hla * c_uv + hwa * c_uu  # axis vB
+    return ~sep
 
 
 def point_in_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:

@@ -25,6 +25,7 @@ import numpy as np
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 
 _PASSABLE = (int(Signal.NONE), int(Signal.GREEN), int(Signal.GREEN_MINOR), int(Signal.OFF))
+_SHADOW_SPAN = np.arange(-2, 3)
 ROW_CAPACITY = 768
 ROW_BACK = 12  # waypoints kept behind a vehicle when its row is rebuilt
 LOOKAHEAD = 48  # waypoints scanned for a leader (~48 m)
@@ -97,6 +98,9 @@ class Traffic:
         self.next_conn_s = np.full(n, np.inf)  # row metres of the next connector's entry
         self.next_conn = np.full(n, -1, dtype=np.int64)
         self.held: list[list[int]] = [[] for _ in range(n)]  # connectors reserved by each vehicle
+        self.held_end: list[list[float]] = [[] for _ in range(n)]  # row metres where each one ends
+        self.release_s = np.full(n, np.inf)  # earliest end among held connectors
+        self.chain: list[list[int]] = [[] for _ in range(n)]  # connectors to reserve with the next one
         self.dead_end = np.zeros(n, dtype=bool)  # the row ends where the road ends
         self.request_time = np.full(n, np.inf)
         self.stop_done = np.zeros(n, dtype=bool)
@@ -115,6 +119,7 @@ class Traffic:
         self._occ_static = np.full(len(network.wp_xy), -1, dtype=np.int64)
         self._lookahead = np.arange(1, LOOKAHEAD + 1)
         self._body = np.arange(-4, 5)
+        self._body_owner = np.repeat(np.arange(n)[:, None], len(self._body), axis=1)
         self._arange = np.arange(n)
         self._step = 0
         self.time = 0.0
@@ -196,10 +201,12 @@ class Traffic:
         self.request_time[i] = np.inf
         held = self.held[i]
         lengths = self.net.lane_length
+        self.chain[i] = []
         for ln, _, start_s in self.row_lanes[i]:
             if self.net.lanes[ln].is_connector and start_s + lengths[ln] > front - 1e-6 and ln not in held:
                 self.next_conn[i] = ln
                 self.next_conn_s[i] = start_s
+                self.chain[i] = self._chain(i, ln)
                 return
 
     def _chain(self, i: int, c: int) -> list[int]:
@@ -228,7 +235,10 @@ class Traffic:
         kept = [entry[0] for entry in entries[keep_from:]]
         offset = r0 - entries[keep_from][1]
         tail = self._random_continuation(kept[-1], rng, min_length=ROW_CAPACITY * 0.7)
-        self.s[i] -= self.row_s[i, r0]
+        shift = float(self.row_s[i, r0])
+        self.s[i] -= shift
+        self.held_end[i] = [end - shift for end in self.held_end[i]]
+        self.release_s[i] -= shift
         self._assign_row(i, kept + tail[1:], first_offset=offset)
         self._sync_pos(np.array([i]))
 
@@ -287,11 +297,15 @@ class Traffic:
         for c in self.held[i]:
             self._held_count[c] -= 1
         self.held[i] = []
+        self.held_end[i] = []
+        self.release_s[i] = np.inf
 
     def reset(self, rng: np.random.Generator, ego_xy: tuple[float, float]) -> None:
         n = self.n
         self._held_count.fill(0)
         self.held = [[] for _ in range(n)]
+        self.held_end = [[] for _ in range(n)]
+        self.release_s.fill(np.inf)
         self.time = 0.0
         self._step = 0
         self.respawns = 0
@@ -338,6 +352,10 @@ class Traffic:
         self.yaw = heading + slip
 
     # ------------------------------------------------------------------ stepping
+    @property
+    def decides_this_step(self) -> bool:
+        return self.n > 0 and self._step % self.cfg.decision_interval == 0
+
     def step(self, rng: np.random.Generator, pedestrian_marks: list[tuple[int, np.ndarray]],
              ego_marks: np.ndarray, ego_speed: float) -> None:
         """Advance one sim step; decisions (IDM, junctions, lane changes) every few steps."""
@@ -374,21 +392,20 @@ class Traffic:
 
     def _mark(self, occ: np.ndarray) -> None:
         """Write vehicle ids onto the waypoints their bodies cover."""
-        idx = self.pos.astype(np.int64)[:, None] + self._body[None, :]
-        idx = np.clip(idx, 0, self.row_len[:, None] - 1)
+        idx = np.maximum(self.pos.astype(np.int64)[:, None] + self._body[None, :], 0)
+        np.minimum(idx, self.row_len[:, None] - 1, out=idx)
         rs = self.row_s[self._arange[:, None], idx] - self.s[:, None]
         half = self.length[:, None] / 2
         within = (rs >= -half - 0.8) & (rs <= half + 0.6)
         gids = self.row[self._arange[:, None], idx]
-        owners = np.broadcast_to(self._arange[:, None], gids.shape)
-        occ[gids[within]] = owners[within]
+        occ[gids[within]] = self._body_owner[within]
         changing = np.nonzero(self.shadow_gid >= 0)[0]
         if len(changing):
             # The old lane stays blocked while the vehicle is still partly in it.
             moved = self.pos[changing].astype(np.int64) - self.shadow_pos0[changing].astype(np.int64)
-            base = self.shadow_gid[changing] + moved
-            for k in (-2, -1, 0, 1, 2):
-                occ[np.clip(base + k, 0, self.shadow_end[changing])] = changing
+            base = (self.shadow_gid[changing] + moved)[:, None] + _SHADOW_SPAN[None, :]
+            np.clip(base, 0, self.shadow_end[changing][:, None], out=base)
+            occ[base] = changing[:, None]
 
     def _decide(self, rng: np.random.Generator, pedestrian_marks: list[tuple[int, np.ndarray]],
                 ego_marks: np.ndarray, ego_speed: float) -> None:
@@ -473,17 +490,18 @@ class Traffic:
         net = self.net
         n = self.n
         out = np.full(n, np.inf)
-        # Release connectors the vehicles have left; find the next connector on each row.
-        for i in np.nonzero(self._n_held())[0]:
+        # Release connectors the vehicles' rears have left.
+        for i in np.nonzero(self.s - half > self.release_s)[0]:
             rear = self.s[i] - half[i]
-            keep = []
-            for c in self.held[i]:
-                start = self._conn_start(i, c)
-                if start is None or rear > start + net.lane_length[c] + 0.5:
+            keep, keep_end = [], []
+            for c, end in zip(self.held[i], self.held_end[i], strict=True):
+                if rear > end:
                     self._held_count[c] -= 1
                 else:
                     keep.append(c)
-            self.held[i] = keep
+                    keep_end.append(end)
+            self.held[i], self.held_end[i] = keep, keep_end
+            self.release_s[i] = min(keep_end, default=np.inf)
         conn = self.next_conn
         has = conn >= 0
         dist = np.where(has, self.next_conn_s - self.s - half, np.inf)  # front to stop line
@@ -511,12 +529,14 @@ class Traffic:
         granted = np.zeros(n, dtype=bool)
         for i in order:
             i = int(i)
-            chain = self._chain(i, int(conn[i]))
-            later_ok = all(self._signal[c] in _PASSABLE for c in chain[1:])
+            chain = self.chain[i]
+            later_ok = len(chain) == 1 or all(self._signal[c] in _PASSABLE for c in chain[1:])
             if later_ok and all(self._can_enter(i, c) for c in chain) and self._exit_room(i, chain[-1]):
                 for c in chain:
                     self.held[i].append(c)
+                    self.held_end[i].append(self._conn_start(i, c) + net.lane_length[c] + 0.5)
                     self._held_count[c] += 1
+                self.release_s[i] = min(self.held_end[i])
                 granted[i] = True
                 self._update_next_connector(i)
         # Red-light runners are never created: granted vehicles simply pass; others wait at the line.
@@ -524,9 +544,6 @@ class Traffic:
         out[blocked] = dist[blocked]
         # Count crossings of a red stop line (must stay zero).
         return out
-
-    def _n_held(self) -> np.ndarray:
-        return np.fromiter((len(h) for h in self.held), dtype=np.int64, count=self.n)
 
     def _conn_start(self, i: int, c: int) -> float | None:
         for ln, _, start_s in self.row_lanes[i]:
@@ -584,7 +601,7 @@ class Traffic:
         phase_now = np.floor((self.time + self.lane_change_phase) / cfg.lane_change_interval)
         phase_prev = np.floor((t_prev + self.lane_change_phase) / cfg.lane_change_interval)
         due = (phase_now != phase_prev) & has_leader & (gap < 30.0) & (leader_speed < self.speed_factor * 8.0) & (
-            self.lat_rate == 0) & (self._n_held() == 0)
+            self.lat_rate == 0) & ~np.isfinite(self.release_s)
         if not due.any():
             return
         lanes = self.current_lane()

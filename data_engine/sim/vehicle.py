@@ -5,8 +5,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from data_engine.sim.geometry import wrap_angle
 
 
@@ -19,7 +17,9 @@ class EgoControl:
     long: float = 0.0
 
     def clipped(self) -> EgoControl:
-        return EgoControl(float(np.clip(self.steer, -1.0, 1.0)), float(np.clip(self.long, -1.0, 1.0)))
+        if -1.0 <= self.steer <= 1.0 and -1.0 <= self.long <= 1.0:
+            return self
+        return EgoControl(min(max(float(self.steer), -1.0), 1.0), min(max(float(self.long), -1.0), 1.0))
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,7 @@ class EgoVehicle:
         control = control.clipped()
         target = control.steer * cfg.max_steer
         max_delta = cfg.max_steer_rate * dt
-        self.steer_angle += float(np.clip(target - self.steer_angle, -max_delta, max_delta))
+        self.steer_angle += min(max(target - self.steer_angle, -max_delta), max_delta)
         if control.long >= 0:
             accel = control.long * cfg.max_accel
         else:
@@ -81,7 +81,8 @@ class EgoVehicle:
         self.yaw_rate = mean_speed * math.sin(beta) / (cfg.wheelbase / 2.0)
         self.x += mean_speed * math.cos(self.yaw + beta) * dt
         self.y += mean_speed * math.sin(self.yaw + beta) * dt
-        self.yaw = float(wrap_angle(self.yaw + self.yaw_rate * dt))
+        yaw = self.yaw + self.yaw_rate * dt
+        self.yaw = yaw if -math.pi < yaw <= math.pi else float(wrap_angle(yaw))
         self.speed = new_speed
         self.prev_control = control
         return mean_speed * dt

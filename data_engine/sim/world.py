@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances, braking_distance
-from data_engine.sim.geometry import box_corners, boxes_overlap, point_in_polygon, wrap_angle
+from data_engine.sim.geometry import box_corners, oriented_boxes_overlap, point_in_polygon, wrap_angle
 from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS, Pedestrians, plan_crossing
 from data_engine.sim.planner import RoadOption, Route, RoutePlanner
 from data_engine.sim.props import PropKind, PropsConfig, StaticProps, generate_props
@@ -31,6 +31,7 @@ from data_engine.sim.vehicle import EgoControl, EgoVehicle, EgoVehicleConfig
 
 logger = logging.getLogger(__name__)
 
+_NO_MARKS = np.zeros(0, dtype=np.int64)
 VEHICLE_CORRIDOR = 1.5  # half-width of the path corridor for vehicles (m from the route centre)
 PEDESTRIAN_CORRIDOR = 1.8  # half-width for pedestrians (ego half-width + margin)
 
@@ -145,7 +146,10 @@ class World:
         self.extra_static = StaticProps()  # placed by scenarios / tests (parked cars in lanes, ...)
         self._build_stop_lines()
         self._prop_grid_dirty = True
+        self._static_near_key: tuple[float, float] | None = None
         self.route: Route | None = None
+        self._frame_cache: tuple[float, float, float, int] | None = None
+        self._pair_index: tuple[np.ndarray, np.ndarray] | None = None
         self.step_count = 0
         self.time = 0.0
 
@@ -189,11 +193,24 @@ class World:
             self._prop_grid_dirty = False
         return self._static
 
+    def _static_near_ego(self) -> np.ndarray:
+        """Static props within ~60 m of the ego, refreshed every 2 s of sim time or 40 m driven."""
+        ego = self.ego
+        key = self._static_near_key
+        if key is None or abs(key[0] - ego.x) + abs(key[1] - ego.y) > 40.0 or self._prop_grid_dirty:
+            static = self._all_static()
+            d2 = (static.x - ego.x) ** 2 + (static.y - ego.y) ** 2
+            self._static_near = np.nonzero(d2 < (60.0 + self._static_radius) ** 2)[0]
+            self._static_near_key = (ego.x, ego.y)
+        return self._static_near
+
     def add_parked_vehicle(self, x: float, y: float, yaw: float, length: float = 4.6, width: float = 1.85,
                            height: float = 1.5) -> int:
         """Place a parked car (static obstacle), also blocking background traffic."""
         k = self.extra_static.append(PropKind.PARKED_CAR, x, y, yaw, length, width, height, 3)
         self._prop_grid_dirty = True
+        self._static_near_key = None
+        self._all_static()
         self._refresh_static_marks()
         return k
 
@@ -227,7 +244,9 @@ class World:
         self.traffic.ego_state = (x, y, yaw, 0.0)
         self.traffic.reset(self.rng_traffic, (x, y))
         self._refresh_static_marks()
+        self._static_near_key = None
         self._route_index = 0
+        self._frame_cache = None
         self._odometer = 0.0
         self._last_stop_odometer = -1e9
         self._last_stop_route_s = -1e9
@@ -235,6 +254,7 @@ class World:
         self._bg_contacts: set[tuple[int, int]] = set()
         self.bg_collision_count = 0
         self._prev_front = np.array(self.ego.front)
+        self._line_near_key: tuple[float, float] | None = None
         self._off_road = False
         self._off_lane = False
         self._destination_done = False
@@ -249,8 +269,10 @@ class World:
         x, y = x - math.sin(heading) * lateral, y + math.cos(heading) * lateral
         self.ego.reset(x, y, heading + heading_offset, speed)
         self._route_index = min(route.index_at(route_s), len(route.xy) - 2)
+        self._frame_cache = None
         self._update_route_index()
         self._prev_front = np.array(self.ego.front)
+        self._line_near_key = None
         self._contacts = set()
         self._affordance_cache = None
 
@@ -258,6 +280,7 @@ class World:
         """Replace the ego's route (expert replanning, fixed evaluation routes)."""
         self.route = route
         self._route_index = 0
+        self._frame_cache = None
         self._update_route_index(window=len(route.xy))
         self._affordance_cache = None
 
@@ -272,18 +295,25 @@ class World:
         self.signals.step(self.time)
         self._maybe_spawn_pedestrians()
         self.pedestrians.step(self.dt)
-        ego_marks, claim = self._ego_marks()
-        self.traffic.ego_claim = claim
-        self.traffic.ego_state = (ego.x, ego.y, ego.yaw, ego.speed)
-        ped_marks = self.pedestrians.occupancy_marks(self.traffic.n + 1)
-        self.traffic.step(self.rng_traffic, ped_marks, ego_marks, ego.speed)
+        self._frame_cache = None
         self._update_route_index()
+        deciding = self.traffic.decides_this_step
+        if deciding:  # occupancy marks are only read on traffic decision steps
+            ego_marks, claim = self._ego_marks()
+            self.traffic.ego_claim = claim
+            ped_marks = self.pedestrians.occupancy_marks(self.traffic.n + 1)
+        else:
+            ego_marks, ped_marks = _NO_MARKS, []
+        self.traffic.ego_state = (ego.x, ego.y, ego.yaw, ego.speed)
+        self.traffic.step(self.rng_traffic, ped_marks, ego_marks, ego.speed)
         if ego.speed < 0.1:
             self._last_stop_odometer = self._odometer
             self._last_stop_route_s = self.route_progress + ego.cfg.length / 2.0
         events: list[Event] = []
         self._collision_events(events, prev_speed)
-        self._background_collisions()
+        if deciding:
+            # Background contacts are a diagnostic (must stay 0); they last several steps, 10 Hz sees them.
+            self._background_collisions()
         self._stop_line_events(events)
         self._surface_events(events)
         if not self._destination_done and self.route_progress >= self.route.length - 3.0 and math.hypot(
@@ -301,8 +331,12 @@ class World:
         net = self.network
         c, s = math.cos(ego.yaw), math.sin(ego.yaw)
         half = ego.cfg.length / 2.0
-        parts = [net.nearby_waypoints(ego.x + c * k, ego.y + s * k, 1.8) for k in (-half, 0.0, half)]
-        marks = np.concatenate(parts)
+        # One hash lookup around the centre, then keep waypoints within 1.8 m of the body's axis.
+        gids = net.nearby_waypoints(ego.x, ego.y, min(half + 1.8, 4.0))
+        rel = net.wp_xy[gids] - (ego.x, ego.y)
+        along = np.clip(rel[:, 0] * c + rel[:, 1] * s, -half, half)
+        off = rel - along[:, None] * (c, s)
+        marks = gids[(off * off).sum(axis=1) <= 1.8 * 1.8]
         # Only lanes roughly aligned with the ego, or crossing it inside junctions.
         claim = -1
         route = self.route
@@ -324,9 +358,16 @@ class World:
         hi = min(self._route_index + window, len(route.xy))
         d2 = ((route.xy[lo:hi] - (self.ego.x, self.ego.y)) ** 2).sum(axis=1)
         self._route_index = lo + int(np.argmin(d2))
+        self._frame_cache = None
 
-    def _route_frame(self) -> tuple[float, float, float, float]:
+    def _route_frame(self) -> tuple[float, float, float, int]:
         """(route s, lateral offset + left, route heading, segment index) of the ego centre."""
+        if self._frame_cache is not None:
+            return self._frame_cache
+        self._frame_cache = self._compute_route_frame()
+        return self._frame_cache
+
+    def _compute_route_frame(self) -> tuple[float, float, float, int]:
         route = self.route
         i = self._route_index
         x, y = self.ego.x, self.ego.y
@@ -402,17 +443,15 @@ class World:
     def _collision_events(self, events: list[Event], prev_speed: float) -> None:
         ego = self.ego
         cfg = ego.cfg
-        ego_box = box_corners(ego.x, ego.y, ego.yaw, cfg.length, cfg.width)
         ego_r = math.hypot(cfg.length, cfg.width) / 2.0
         contacts: set[tuple[str, int]] = set()
         ego_vel = np.array([math.cos(ego.yaw), math.sin(ego.yaw)]) * ego.speed
         tr = self.traffic
         if tr.n:
-            r = np.hypot(tr.length, tr.width) / 2.0
-            near = np.nonzero(np.hypot(tr.x - ego.x, tr.y - ego.y) < r + ego_r)[0]
+            near = np.nonzero((tr.x - ego.x) ** 2 + (tr.y - ego.y) ** 2 < (4.0 + ego_r) ** 2)[0]
             if len(near):
-                boxes = box_corners(tr.x[near], tr.y[near], tr.yaw[near], tr.length[near], tr.width[near])
-                hit = boxes_overlap(np.repeat(ego_box, len(near), axis=0), boxes)
+                hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, tr.x[near], tr.y[near],
+                                             tr.yaw[near], tr.length[near], tr.width[near])
                 for i in near[hit]:
                     contacts.add(("vehicle", int(i)))
                     if ("vehicle", int(i)) not in self._contacts:
@@ -431,11 +470,11 @@ class World:
                                         f"pedestrian:{ped.ped_id}"))
         static = self._all_static()
         if len(static):
-            near = np.nonzero(np.hypot(static.x - ego.x, static.y - ego.y) < self._static_radius + ego_r)[0]
+            near = self._static_near_ego()
+            near = near[np.hypot(static.x[near] - ego.x, static.y[near] - ego.y) < self._static_radius[near] + ego_r]
             if len(near):
-                boxes = box_corners(static.x[near], static.y[near], static.yaw[near], static.length[near],
-                                    static.width[near])
-                hit = boxes_overlap(np.repeat(ego_box, len(near), axis=0), boxes)
+                hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, static.x[near],
+                                             static.y[near], static.yaw[near], static.length[near], static.width[near])
                 for k in near[hit]:
                     kind = PropKind(int(static.kind[k]))
                     key = ("static", int(k))
@@ -452,30 +491,40 @@ class World:
         tr = self.traffic
         if tr.n < 2:
             return
+        if self._pair_index is None or len(self._pair_index[0]) != tr.n * (tr.n - 1) // 2:
+            self._pair_index = np.triu_indices(tr.n, k=1)
+        ia, ib = self._pair_index
         r = np.hypot(tr.length, tr.width) / 2.0
-        d = np.hypot(tr.x[:, None] - tr.x[None, :], tr.y[:, None] - tr.y[None, :])
-        close = np.triu(d < (r[:, None] + r[None, :]), k=1)
-        pairs = np.argwhere(close)
+        reach = r[ia] + r[ib]
+        close = np.nonzero((tr.x[ia] - tr.x[ib]) ** 2 + (tr.y[ia] - tr.y[ib]) ** 2 < reach * reach)[0]
         current: set[tuple[int, int]] = set()
-        if len(pairs):
-            a, b = pairs[:, 0], pairs[:, 1]
-            hit = boxes_overlap(box_corners(tr.x[a], tr.y[a], tr.yaw[a], tr.length[a], tr.width[a]),
-                                box_corners(tr.x[b], tr.y[b], tr.yaw[b], tr.length[b], tr.width[b]))
-            current = {(int(i), int(j)) for i, j in pairs[hit]}
+        if len(close):
+            a, b = ia[close], ib[close]
+            hit = oriented_boxes_overlap(tr.x[a], tr.y[a], tr.yaw[a], tr.length[a], tr.width[a],
+                                         tr.x[b], tr.y[b], tr.yaw[b], tr.length[b], tr.width[b])
+            current = {(int(i), int(j)) for i, j in zip(a[hit], b[hit], strict=True)}
         self.bg_collision_count += len(current - self._bg_contacts)
         self._bg_contacts = current
 
     def _stop_line_events(self, events: list[Event]) -> None:
-        front = np.array(self.ego.front)
+        front = self.ego.front
         prev = self._prev_front
         self._prev_front = front
         if len(self._line_xy) == 0:
             return
-        along_now = ((front - self._line_xy) * self._line_dir).sum(axis=1)
-        along_prev = ((prev - self._line_xy) * self._line_dir).sum(axis=1)
-        lateral = np.abs(-(front[0] - self._line_xy[:, 0]) * self._line_dir[:, 1]
-                         + (front[1] - self._line_xy[:, 1]) * self._line_dir[:, 0])
-        crossed = np.nonzero((along_prev < 0) & (along_now >= 0) & (lateral <= self._line_half + 0.5))[0]
+        key = self._line_near_key
+        if key is None or abs(key[0] - front[0]) + abs(key[1] - front[1]) > 20.0:
+            d2 = ((self._line_xy - front) ** 2).sum(axis=1)
+            self._line_near = np.nonzero(d2 < 50.0 ** 2)[0].tolist()
+            self._line_near_key = (float(front[0]), float(front[1]))
+        crossed = []
+        for k in self._line_near:  # a handful of lines: plain floats beat numpy here
+            lx, ly = self._line_xy[k]
+            dx, dy = self._line_dir[k]
+            now = (front[0] - lx) * dx + (front[1] - ly) * dy
+            before = (prev[0] - lx) * dx + (prev[1] - ly) * dy
+            if before < 0 <= now and abs(-(front[0] - lx) * dy + (front[1] - ly) * dx) <= self._line_half[k] + 0.5:
+                crossed.append(k)
         for k in crossed:
             lane = int(self._line_lane[k])
             if self._line_light[k] and self._movement_signal(lane) == Signal.RED:
