@@ -123,6 +123,10 @@ class Traffic:
         self._arange = np.arange(n)
         self._step = 0
         self.time = 0.0
+        self._any_lateral = False
+        self._res_version = 0  # bumps on every grant / release, so denied requests are retried only then
+        self._denied_version = np.full(n, -1, dtype=np.int64)
+        self._seen_ego_claim = -1
         self._spawn_lanes = np.array([ln.index for ln in network.lanes
                                       if ln.kind == LaneKind.DRIVING and ln.length >= 15.0 and ln.successors])
         self._conn_exit = np.array([ln.to_lane if ln.to_lane is not None else -1 for ln in network.lanes])
@@ -285,6 +289,7 @@ class Traffic:
         self.accel[i] = 0.0
         self.lat[i] = 0.0
         self.lat_rate[i] = 0.0
+        self._any_lateral = bool(self.lat_rate.any())
         self.stopped_time[i] = 0.0
         self._release_all(i)
         self.request_time[i] = np.inf
@@ -299,10 +304,15 @@ class Traffic:
         self.held[i] = []
         self.held_end[i] = []
         self.release_s[i] = np.inf
+        self._res_version += 1
 
     def reset(self, rng: np.random.Generator, ego_xy: tuple[float, float]) -> None:
         n = self.n
         self._held_count.fill(0)
+        self._res_version = 0
+        self._denied_version.fill(-1)
+        self._seen_ego_claim = -1
+        self._any_lateral = False
         self.held = [[] for _ in range(n)]
         self.held_end = [[] for _ in range(n)]
         self.release_s.fill(np.inf)
@@ -330,7 +340,7 @@ class Traffic:
             x, y, _ = self.net.lane_point(lane, s)
             placed.append(np.array([x, y]))
             min_d.append(self.cfg.spawn_min_gap)
-        self.lane_change_phase = rng.uniform(0, self.cfg.lane_change_interval, size=n)
+        self.next_lane_change = rng.uniform(0, self.cfg.lane_change_interval, size=n)
         self._compute_poses()
 
     # ------------------------------------------------------------------ poses
@@ -345,11 +355,15 @@ class Traffic:
         p1 = net.wp_xy[g1]
         p = p0 + (p1 - p0) * frac[:, None]
         heading = net.wp_heading[g0]
-        c, s = np.cos(heading), np.sin(heading)
-        self.x = p[:, 0] - s * self.lat
-        self.y = p[:, 1] + c * self.lat
-        slip = np.arctan2(self.lat_rate, np.maximum(self.speed, 1.0))
-        self.yaw = heading + slip
+        if self._any_lateral:
+            c, s = np.cos(heading), np.sin(heading)
+            self.x = p[:, 0] - s * self.lat
+            self.y = p[:, 1] + c * self.lat
+            self.yaw = heading + np.arctan2(self.lat_rate, np.maximum(self.speed, 1.0))
+        else:
+            self.x = p[:, 0]
+            self.y = p[:, 1]
+            self.yaw = heading
 
     # ------------------------------------------------------------------ stepping
     @property
@@ -371,7 +385,9 @@ class Traffic:
         ds = 0.5 * (self.speed + v_new) * dt
         self.speed = v_new
         self.odometer += ds
-        self.s = np.minimum(self.s + ds, self.row_s[self._arange, self.row_len - 1])
+        row_end = self.row_s[self._arange, self.row_len - 1]
+        self.s = np.minimum(self.s + ds, row_end)
+        self.speed[self.s >= row_end] = 0.0  # only dead ends (rows are extended well before their end)
         idx = np.minimum(self.pos.astype(np.int64), self.row_len - 2)
         while True:  # usually 0-1 iterations: advance the waypoint index past the new position
             move = (self.row_s[self._arange, idx + 1] <= self.s) & (idx < self.row_len - 2)
@@ -381,13 +397,14 @@ class Traffic:
         s0 = self.row_s[self._arange, idx]
         seg = np.maximum(self.row_s[self._arange, idx + 1] - s0, 1e-9)
         self.pos = idx + np.clip((self.s - s0) / seg, 0.0, 1.0)
-        if self.lat_rate.any():
+        if self._any_lateral:
             new_lat = self.lat + self.lat_rate * dt
             done = np.sign(new_lat) != np.sign(self.lat)
             new_lat[done] = 0.0
             self.lat_rate[done] = 0.0
             self.shadow_gid[done] = -1
             self.lat = new_lat
+            self._any_lateral = bool(self.lat_rate.any())
         self._compute_poses()
 
     def _mark(self, occ: np.ndarray) -> None:
@@ -413,6 +430,9 @@ class Traffic:
         net = self.net
         n = self.n
         occ = self._occ
+        if self.ego_claim != self._seen_ego_claim:
+            self._seen_ego_claim = self.ego_claim
+            self._res_version += 1
         np.copyto(occ, self._occ_static)
         self._mark(occ)
         ego_id = n
@@ -475,7 +495,7 @@ class Traffic:
         # ---------------- bookkeeping: rows, respawns, lane changes
         interval = cfg.decision_interval * self.dt
         self.stopped_time = np.where(self.speed < 0.1, self.stopped_time + interval, 0.0)
-        need_extend = np.nonzero(self.pos > ROW_CAPACITY - 260)[0]
+        need_extend = np.nonzero((self.row_len - self.pos < 260) & ~self.dead_end)[0]
         for i in need_extend:
             self._extend_row(int(i), rng)
         at_end = (end_gap < cfg.min_gap + 0.5) & self.dead_end & (self.speed < 0.5)
@@ -502,6 +522,7 @@ class Traffic:
                     keep_end.append(end)
             self.held[i], self.held_end[i] = keep, keep_end
             self.release_s[i] = min(keep_end, default=np.inf)
+            self._res_version += 1
         conn = self.next_conn
         has = conn >= 0
         dist = np.where(has, self.next_conn_s - self.s - half, np.inf)  # front to stop line
@@ -525,6 +546,11 @@ class Traffic:
         for i in requesting:
             if not np.isfinite(self.request_time[i]):
                 self.request_time[i] = self.time + i * 1e-6
+        # A denied request is retried when some reservation changed, and at least every 3rd tick
+        # (exit-lane room changes with moving traffic, not with reservations).
+        every_third = self._step % (3 * cfg.decision_interval) == 0
+        retry = (self._denied_version[requesting] != self._res_version) | every_third
+        requesting = requesting[retry]
         order = requesting[np.argsort(self.request_time[requesting], kind="stable")]
         granted = np.zeros(n, dtype=bool)
         for i in order:
@@ -537,9 +563,11 @@ class Traffic:
                     self.held_end[i].append(self._conn_start(i, c) + net.lane_length[c] + 0.5)
                     self._held_count[c] += 1
                 self.release_s[i] = min(self.held_end[i])
+                self._res_version += 1
                 granted[i] = True
                 self._update_next_connector(i)
         # Red-light runners are never created: granted vehicles simply pass; others wait at the line.
+        self._denied_version[order[~granted[order]]] = self._res_version
         blocked = idx[~granted[idx]]
         out[blocked] = dist[blocked]
         # Count crossings of a red stop line (must stay zero).
@@ -597,10 +625,11 @@ class Traffic:
         """MOBIL-like: change to a free neighbour lane when stuck behind a slower leader."""
         cfg = self.cfg
         net = self.net
-        t_prev = self.time - cfg.decision_interval * self.dt
-        phase_now = np.floor((self.time + self.lane_change_phase) / cfg.lane_change_interval)
-        phase_prev = np.floor((t_prev + self.lane_change_phase) / cfg.lane_change_interval)
-        due = (phase_now != phase_prev) & has_leader & (gap < 30.0) & (leader_speed < self.speed_factor * 8.0) & (
+        due = self.time >= self.next_lane_change
+        if not due.any():
+            return
+        self.next_lane_change[due] += cfg.lane_change_interval
+        due &= has_leader & (gap < 30.0) & (leader_speed < self.speed_factor * 8.0) & (
             self.lat_rate == 0) & ~np.isfinite(self.release_s)
         if not due.any():
             return
@@ -640,6 +669,7 @@ class Traffic:
             self._sync_pos(np.array([i]))
             self.lat[i] = pos_old.d
             self.lat_rate[i] = -math.copysign(3.5 / cfg.lane_change_duration, pos_old.d)
+            self._any_lateral = True
             self.stop_done[i] = False
             self.request_time[i] = np.inf
 

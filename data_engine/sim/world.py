@@ -372,20 +372,23 @@ class World:
         i = self._route_index
         x, y = self.ego.x, self.ego.y
         best = None
-        for k in (i - 1, i):
-            if k < 0 or k + 1 >= len(route.xy):
+        n = len(route.xy)
+        for k in (i - 1, i):  # two segments around the nearest waypoint; plain floats beat numpy here
+            if k < 0 or k + 1 >= n:
                 continue
-            a, b = route.xy[k], route.xy[k + 1]
-            ab = b - a
-            t = float(np.clip(((x - a[0]) * ab[0] + (y - a[1]) * ab[1]) / max(ab @ ab, 1e-12), 0.0, 1.0))
-            px, py = a[0] + ab[0] * t, a[1] + ab[1] * t
+            ax, ay = route.xy[k].tolist()
+            bx, by = route.xy[k + 1].tolist()
+            abx, aby = bx - ax, by - ay
+            ab2 = max(abx * abx + aby * aby, 1e-12)
+            t = min(max(((x - ax) * abx + (y - ay) * aby) / ab2, 0.0), 1.0)
+            px, py = ax + abx * t, ay + aby * t
             dist = math.hypot(x - px, y - py)
             if best is None or dist < best[0]:
-                heading = math.atan2(ab[1], ab[0])
+                heading = math.atan2(aby, abx)
                 lateral = -math.sin(heading) * (x - px) + math.cos(heading) * (y - py)
-                best = (dist, route.s[k] + t * math.sqrt(ab @ ab), lateral, heading, k)
+                best = (dist, float(route.s[k]) + t * math.sqrt(ab2), lateral, heading, k)
         if best is None:
-            return float(route.s[-1]), 0.0, float(route.heading[-1]), len(route.xy) - 1
+            return float(route.s[-1]), 0.0, float(route.heading[-1]), n - 1
         return best[1], best[2], best[3], best[4]
 
     @property
