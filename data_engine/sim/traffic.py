@@ -112,6 +112,7 @@ class Traffic:
         self.yaw = np.zeros(n)
         self.respawns = 0
         self.red_light_crossings = 0  # background fronts entering a connector on red (must stay 0)
+        self.lane_changes = 0
         self._front_lane = np.full(n, -1, dtype=np.int64)
         self.respawn_log: list[tuple[int, float, float, float, float]] = []  # (vehicle, from x,y, to x,y)
         self._held_count = np.zeros(len(network.lanes), dtype=np.int64)
@@ -320,6 +321,7 @@ class Traffic:
         self._step = 0
         self.respawns = 0
         self.red_light_crossings = 0
+        self.lane_changes = 0
         self._front_lane.fill(-1)
         self.respawn_log = []
         self.odometer.fill(0.0)
@@ -670,6 +672,7 @@ class Traffic:
             self.lat[i] = pos_old.d
             self.lat_rate[i] = -math.copysign(3.5 / cfg.lane_change_duration, pos_old.d)
             self._any_lateral = True
+            self.lane_changes += 1
             self.stop_done[i] = False
             self.request_time[i] = np.inf
 
