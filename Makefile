@@ -22,8 +22,21 @@ $(PY):
 	$(PYTHON312) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 
+# pybullet's sdist only enables its numpy fast path (camera images as arrays, ~10x cheaper than
+# Python lists) when numpy is importable while it builds, which pip's isolated builds prevent.
+# So build the wheel once without isolation into a machine-wide wheelhouse and install from it.
+WHEELHOUSE ?= $(HOME)/.cache/mta-rl/wheels
+PYBULLET_VERSION := 3.2.7
+
 $(STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install -q -e ".[dev]"
+	$(PY) -m pip install -q "numpy>=2.0,<2.3" "setuptools>=69" wheel
+	@mkdir -p $(WHEELHOUSE)
+	@ls $(WHEELHOUSE)/pybullet-$(PYBULLET_VERSION)-*.whl >/dev/null 2>&1 || { \
+		echo "building pybullet $(PYBULLET_VERSION) with numpy support (about 4 minutes, once per machine)"; \
+		$(PY) -m pip wheel -q --no-build-isolation --no-deps --no-cache-dir "pybullet==$(PYBULLET_VERSION)" -w $(WHEELHOUSE); }
+	$(PY) -m pip install -q --find-links $(WHEELHOUSE) "pybullet==$(PYBULLET_VERSION)"
+	$(PY) -m pip install -q --find-links $(WHEELHOUSE) -e ".[dev]"
+	$(PY) -c "import pybullet, sys; sys.exit(0 if pybullet.isNumpyEnabled() else 'pybullet was built without numpy')"
 	touch $(STAMP)
 
 install: system-deps $(STAMP)

@@ -183,7 +183,7 @@ class World:
 
     def _all_static(self) -> StaticProps:
         if self._prop_grid_dirty:
-            merged = StaticProps()
+            merged = StaticProps(signal_heads=dict(self.props.signal_heads))  # generated props come first
             for source in (self.props, self.extra_static):
                 merged.extend(list(zip(source.kind, source.x, source.y, source.yaw, source.length, source.width,
                                        source.height, source.color, strict=True)))
