@@ -5,6 +5,8 @@ plane, ~300 building boxes on a street grid and ~60 vehicle boxes around the sen
 
 * Ours: the whole ``Lidar.scan`` call (static + per-scan dynamic scene, nearer hit, quantisation,
   points), the dynamic vehicles nudged every scan as in a real run. Median over ``--scans``.
+* open3d cast only: ``RaycastingScene.cast_rays`` on one scene holding all the same geometry
+  (ground, buildings and vehicles), the raw ray rate that ``Lidar.scan`` builds on.
 * pybullet: ``rayTestBatch`` over the SAME rays (``Lidar.rays_world``, each to ``max_range``) against
   the same boxes as ``GEOM_BOX`` bodies in a DIRECT client and the ground as a ``GEOM_PLANE``. Only the
   ``rayTestBatch`` calls are timed (moving the vehicle bodies is not), which favours pybullet. A batch
@@ -163,6 +165,17 @@ def measure(channels: int, azimuth_steps: int, args: argparse.Namespace) -> dict
         scan = lidar.scan(ego, frame)
         ours_s.append(time.perf_counter() - t0)
 
+    raw = o3d.t.geometry.RaycastingScene(nthreads=args.threads)
+    for vertices, triangles in ((ground.vertices, ground.triangles), buildings.triangles(), frame.triangles()):
+        raw.add_triangles(o3d.core.Tensor(vertices.astype(np.float32)), o3d.core.Tensor(triangles.astype(np.uint32)))
+    ray_tensor = o3d.core.Tensor(np.concatenate(lidar.rays_world(ego), axis=1))
+    raw.cast_rays(ray_tensor, nthreads=args.threads)  # the first cast builds the BVH
+    raw_s = []
+    for _ in range(scans):
+        t0 = time.perf_counter()
+        raw.cast_rays(ray_tensor, nthreads=args.threads)
+        raw_s.append(time.perf_counter() - t0)
+
     bullet = PybulletScene(buildings, frame)
     origins, directions = lidar.rays_world(ego)
     ends = origins + directions * np.float32(config.max_range)
@@ -181,12 +194,14 @@ def measure(channels: int, azimuth_steps: int, args: argparse.Namespace) -> dict
     ours = scan.range_image.astype(np.float64)
     agree = ((ours > 0) == (theirs > 0)) & (np.abs(ours - theirs) < 0.01)
     ours_ms, bullet_ms = 1e3 * statistics.median(ours_s), 1e3 * statistics.median(bullet_s)
+    raw_ms = 1e3 * statistics.median(raw_s)
     rays = lidar.rays_per_scan
     return {
         "channels": channels, "azimuth_steps": azimuth_steps, "rays_per_scan": rays, "threads": args.threads,
         "static_boxes": len(buildings), "dynamic_boxes": len(frame), "static_build_ms": round(1e3 * build_s, 2),
         "scans_ours": scans, "scans_pybullet": len(bullet_s),
         "ours_ms_per_scan": round(ours_ms, 3), "ours_rays_per_s": round(rays / ours_ms * 1e3),
+        "open3d_cast_only_ms_per_scan": round(raw_ms, 3), "open3d_cast_only_rays_per_s": round(rays / raw_ms * 1e3),
         "pybullet_ms_per_scan": round(bullet_ms, 3), "pybullet_rays_per_s": round(rays / bullet_ms * 1e3),
         "ratio": round(bullet_ms / ours_ms, 2), "returns": int((scan.range_image > 0).sum()),
         "agreement": round(float(agree.mean()), 5),
@@ -209,14 +224,14 @@ def main(argv: list[str] | None = None) -> int:
         results.append(measure(channels, steps, args))
         print(f"{size}: done", flush=True)
 
-    header = (f"{'scan':<10} {'rays':>7} {'ours ms':>9} {'ours rays/s':>12} {'pybullet ms':>12} "
-              f"{'pybullet rays/s':>16} {'ratio':>7} {'agreement':>10}")
+    header = (f"{'scan':<10} {'rays':>7} {'ours ms':>8} {'ours rays/s':>12} {'cast-only rays/s':>17} "
+              f"{'pybullet ms':>12} {'pybullet rays/s':>16} {'ratio':>7} {'agreement':>10}")
     print(f"\nthreads={args.threads}, {results[0]['static_boxes']} buildings + ground, "
-          f"{results[0]['dynamic_boxes']} vehicles\n{header}")
+          f"{results[0]['dynamic_boxes']} vehicles; ratio = pybullet ms / ours ms\n{header}")
     for r in results:
-        print(f"{r['channels']}x{r['azimuth_steps']:<7} {r['rays_per_scan']:>7} {r['ours_ms_per_scan']:>9.2f} "
-              f"{r['ours_rays_per_s']:>12,} {r['pybullet_ms_per_scan']:>12.2f} {r['pybullet_rays_per_s']:>16,} "
-              f"{r['ratio']:>6.1f}x {100 * r['agreement']:>9.2f}%")
+        print(f"{r['channels']}x{r['azimuth_steps']:<7} {r['rays_per_scan']:>7} {r['ours_ms_per_scan']:>8.2f} "
+              f"{r['ours_rays_per_s']:>12,} {r['open3d_cast_only_rays_per_s']:>17,} {r['pybullet_ms_per_scan']:>12.2f} "
+              f"{r['pybullet_rays_per_s']:>16,} {r['ratio']:>6.1f}x {100 * r['agreement']:>9.2f}%")
 
     result = {
         "date": datetime.now().isoformat(),

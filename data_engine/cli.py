@@ -27,20 +27,30 @@ def _cmd_towns(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from data_engine.bench import measure_world_speed
+    from data_engine.bench import measure_sensor_speed, measure_world_speed
     from data_engine.sim.towns import load_town
 
-    if args.sensors != "none":
-        print("error: --sensors cameras/lidar/all need the sensors package (not built yet); use --sensors none",
-              file=sys.stderr)
-        return 2
     load_town(args.town)  # fail early with a clear message
-    result = measure_world_speed(args.town, args.vehicles, args.steps, seed=args.seed)
-    if args.json:
-        print(json.dumps(result))
+    if args.sensors == "none":
+        result = measure_world_speed(args.town, args.vehicles, args.steps, seed=args.seed)
+        text = (f"{result['town']}: {result['vehicles']} vehicles, {result['steps_per_s']:.0f} sim steps/s "
+                f"({result['realtime_factor']:.0f}x real time)")
     else:
-        print(f"{result['town']}: {result['vehicles']} vehicles, {result['steps_per_s']:.0f} sim steps/s "
-              f"({result['realtime_factor']:.0f}x real time)")
+        result = measure_sensor_speed(args.town, args.vehicles, args.steps, args.sensors, seed=args.seed)
+        text = (f"{result['town']}: {result['vehicles']} vehicles, sensors={args.sensors}: "
+                f"{result['frames_per_s']:.1f} frames/s, {result['rays_per_s'] / 1e6:.2f} M LiDAR rays/s")
+    print(json.dumps(result) if args.json else text)
+    return 0
+
+
+def _cmd_snapshot(args: argparse.Namespace) -> int:
+    from data_engine.sensors.snapshot import write_snapshot
+    from data_engine.sim.towns import load_town
+
+    load_town(args.town)
+    summary = write_snapshot(Path(args.out), town=args.town, seed=args.seed, vehicles=args.vehicles,
+                             warmup_steps=args.warmup_steps)
+    print(f"snapshot: {summary['png']} ({summary['lidar_points']} LiDAR points)")
     return 0
 
 
@@ -72,6 +82,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.set_defaults(func=_cmd_bench)
+    p = sub.add_parser("snapshot", help="one PNG: composite, raw cameras, LiDAR BEV, map with affordances")
+    p.add_argument("--town", default="town03")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--vehicles", type=int, default=40)
+    p.add_argument("--warmup-steps", type=int, default=100, help="sim steps before the picture")
+    p.add_argument("--out", default="frame.png")
+    p.set_defaults(func=_cmd_snapshot)
     p = sub.add_parser("demo", help="run traffic and write a top-down PNG + JSON summary")
     p.add_argument("--out", default="out/demo")
     p.add_argument("--town", default="town03")

@@ -1,10 +1,17 @@
 """A spinning LiDAR ray-cast against the scene geometry with open3d's Embree ``RaycastingScene``.
 
-Why open3d and not pybullet for the rays: measured on this project's machine, open3d's Embree-backed
-``RaycastingScene.cast_rays`` does ~7.6 M rays/s single-threaded, against ~0.5 M rays/s for
-``pybullet.rayTestBatch`` over the same rays and geometry (``benchmarks/lidar_speed.py``). A 32 x 1024
-scan is then a few milliseconds instead of ~65 ms. The pybullet scene is still what the cameras render
-(another module); the LiDAR only shares the geometry containers of ``data_engine.sensors.shapes``.
+Why open3d and not pybullet for the rays: open3d's Embree-backed ``RaycastingScene.cast_rays`` was
+measured at ~7.6 M rays/s single-threaded, against ~0.5 M rays/s for ``pybullet.rayTestBatch`` over
+the same rays and geometry; ``benchmarks/lidar_speed.py`` repeats the comparison (a whole 32 x 1024
+``Lidar.scan`` with 60 moving vehicles takes ~9 ms there, ``rayTestBatch`` ~80-130 ms on the same rays).
+The pybullet scene is still what the cameras render (another module); the LiDAR only shares the
+geometry containers of ``data_engine.sensors.shapes``.
+
+open3d API details this module relies on: vertices must be float32 and triangle indices *uint32*
+(int32 raises); rays are float32 ``[ox, oy, oz, dx, dy, dz]`` and ``t_hit`` is in units of the
+direction's length (unit directions here, so metres); a miss is ``t_hit = inf`` with geometry and
+primitive ids ``INVALID_ID`` (2**32 - 1); geometry ids are handed out 0, 1, 2, ... per scene and
+primitive ids index the triangles of that geometry; the BVH is built lazily on the first cast.
 
 Frames and conventions
 ----------------------
@@ -28,7 +35,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import open3d as o3d
+import open3d as o3d  # Embree rays, ~15x pybullet.rayTestBatch (see the module docstring)
 
 from data_engine.sensors.shapes import BoxSet, TriangleMesh
 
@@ -268,32 +275,46 @@ class Lidar:
         return BoxSet(centers[keep], np.asarray(boxes.half_extents)[keep], np.asarray(boxes.yaw)[keep],
                       np.asarray(boxes.labels)[keep], [boxes.materials[k] for k in keep] if boxes.materials else [])
 
-    def _dynamic_columns(self, ego_pose: tuple[float, float, float], boxes: BoxSet) -> np.ndarray | None:
-        """Range-image columns whose rays can reach any of ``boxes`` (sorted indices), or None for all columns.
+    def _dynamic_ray_mask(self, ego_pose: tuple[float, float, float], boxes: BoxSet) -> np.ndarray:
+        """``(channels, azimuth_steps)`` bool: the rays that can reach any of ``boxes`` (a conservative superset).
 
-        A box's footprint is convex, so unless it surrounds the sensor in xy its azimuth extent is
-        spanned by its 4 corners; casting only those columns into the dynamic scene saves most of its
-        rays (cars are narrow seen from the sensor). One column of margin on each side.
+        open3d's per-ray cost barely depends on the scene size, so a 60-box scene would cost about as much
+        as the static town if every ray went into it. Each box instead claims a window of the range image:
+        the azimuths spanned by its 4 footprint corners (a convex footprint that does not surround the
+        sensor in xy lies inside that wedge; one that does claims every column), with a column of margin,
+        times the elevations from its bottom to its top over its nearest and farthest horizontal distance.
+        Cars seen from a roof-mounted sensor then claim a few rows of a few columns each.
         """
+        cfg = self.config
         sensor = self.sensor_position(ego_pose)
-        offsets = np.asarray(boxes.centers, dtype=np.float64)[:, :2] - sensor[None, :2]
+        centers = np.asarray(boxes.centers, dtype=np.float64)
         half = np.asarray(boxes.half_extents, dtype=np.float64)
-        if np.any(np.linalg.norm(offsets, axis=1) <= np.linalg.norm(half[:, :2], axis=1)):
-            return None  # the sensor is over (or at the corner of) a footprint: it may see it at any azimuth
+        offsets = centers[:, :2] - sensor[None, :2]
+        dist = np.linalg.norm(offsets, axis=1)
+        half_diag = np.linalg.norm(half[:, :2], axis=1)
+        surrounds = dist <= half_diag  # the sensor is over (or at the corner of) the footprint
+
         c, s = np.cos(boxes.yaw)[:, None], np.sin(boxes.yaw)[:, None]
         signs = np.array([[1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], [-1.0, -1.0]])
         lx, ly = signs[None, :, 0] * half[:, None, 0], signs[None, :, 1] * half[:, None, 1]
         cx = offsets[:, None, 0] + c * lx - s * ly
         cy = offsets[:, None, 1] + s * lx + c * ly
-        centre_az = np.arctan2(offsets[:, 1], offsets[:, 0])
-        spread = np.angle(np.exp(1j * (np.arctan2(cy, cx) - centre_az[:, None])))  # wrapped corner offsets
-        step = 2.0 * np.pi / self.config.azimuth_steps
-        start = np.floor((centre_az + spread.min(axis=1) - ego_pose[2]) / step).astype(np.int64) - 1
-        stop = np.ceil((centre_az + spread.max(axis=1) - ego_pose[2]) / step).astype(np.int64) + 1
-        covered = np.zeros(self.config.azimuth_steps, dtype=bool)
-        for a, b in zip(start, stop, strict=True):
-            covered[np.arange(a, b + 1) % self.config.azimuth_steps] = True
-        return np.flatnonzero(covered)
+        centre_az = np.arctan2(offsets[:, 1], offsets[:, 0]) - ego_pose[2]  # ego-frame azimuth of the centre
+        spread = np.angle(np.exp(1j * (np.arctan2(cy, cx) - np.arctan2(offsets[:, 1], offsets[:, 0])[:, None])))
+        step = 2.0 * np.pi / cfg.azimuth_steps
+        start = np.floor((centre_az + spread.min(axis=1)) / step).astype(np.int64) - 1
+        width = np.ceil((centre_az + spread.max(axis=1)) / step).astype(np.int64) + 1 - start
+        columns = (np.arange(cfg.azimuth_steps)[None, :] - start[:, None]) % cfg.azimuth_steps <= width[:, None]
+        columns[surrounds] = True
+
+        near = np.maximum(dist - half_diag, 0.0)
+        far = dist + half_diag
+        top = centers[:, 2] + half[:, 2] - sensor[2]
+        bottom = centers[:, 2] - half[:, 2] - sensor[2]
+        el_max = np.arctan2(top, np.where(top > 0, near, far)) + 1e-6
+        el_min = np.arctan2(bottom, np.where(bottom > 0, far, near)) - 1e-6
+        rows = (self.elevations[None, :] >= el_min[:, None]) & (self.elevations[None, :] <= el_max[:, None])
+        return (rows.T.astype(np.float32) @ columns.astype(np.float32)) > 0
 
     def scan(self, ego_pose: tuple[float, float, float], dynamic_boxes: BoxSet,
              rng: np.random.Generator | None = None) -> LidarScan:
@@ -312,15 +333,11 @@ class Lidar:
         if len(nearby):
             dynamic = _LabelledScene(cfg.threads)
             dynamic.add_boxes(nearby)
-            columns = self._dynamic_columns(ego_pose, nearby)
-            if columns is None:
-                columns = np.arange(cfg.azimuth_steps)
-            subset = np.ascontiguousarray(rays[:, columns]).reshape(-1, 6)
-            t_dyn, labels_dyn = dynamic.cast(o3d.core.Tensor.from_numpy(subset), cfg.threads)
-            t_dyn, labels_dyn = t_dyn.reshape(cfg.channels, -1), labels_dyn.reshape(cfg.channels, -1)
-            nearer = t_dyn < t_hit[:, columns]  # the nearer of the two scenes' first hits
-            t_hit[:, columns] = np.where(nearer, t_dyn, t_hit[:, columns])
-            labels[:, columns] = np.where(nearer, labels_dyn, labels[:, columns])
+            reach = np.flatnonzero(self._dynamic_ray_mask(ego_pose, nearby))
+            t_dyn, labels_dyn = dynamic.cast(o3d.core.Tensor.from_numpy(rays.reshape(-1, 6)[reach]), cfg.threads)
+            nearer = t_dyn < t_hit.flat[reach]  # the nearer of the two scenes' first hits
+            t_hit.flat[reach[nearer]] = t_dyn[nearer]
+            labels.flat[reach[nearer]] = labels_dyn[nearer]
 
         ranges = t_hit.astype(np.float64)  # directions are unit, so t_hit is metres
         if cfg.noise_std > 0.0:

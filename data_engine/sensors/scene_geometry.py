@@ -44,8 +44,10 @@ BUILDING_COLOURS = [(0.62, 0.45, 0.35), (0.70, 0.66, 0.58), (0.50, 0.52, 0.56), 
 VEHICLE_COLOURS = [(0.75, 0.10, 0.10), (0.10, 0.25, 0.65), (0.90, 0.90, 0.90), (0.10, 0.10, 0.10),
                    (0.55, 0.55, 0.58), (0.85, 0.65, 0.10), (0.15, 0.45, 0.20), (0.45, 0.20, 0.45),
                    (0.95, 0.45, 0.10), (0.30, 0.60, 0.75), (0.60, 0.40, 0.25), (0.80, 0.80, 0.30)]
-LAMP_ON: dict[str, tuple[float, float, float, float]] = {"red": (1.0, 0.08, 0.05, 1.0), "yellow": (1.0, 0.80, 0.05, 1.0), "green": (0.10, 1.0, 0.25, 1.0)}
-LAMP_OFF: dict[str, tuple[float, float, float, float]] = {"red": (0.25, 0.05, 0.05, 1.0), "yellow": (0.25, 0.20, 0.05, 1.0), "green": (0.05, 0.22, 0.08, 1.0)}
+LAMP_ON: dict[str, tuple[float, float, float, float]] = {
+    "red": (1.0, 0.08, 0.05, 1.0), "yellow": (1.0, 0.80, 0.05, 1.0), "green": (0.10, 1.0, 0.25, 1.0)}
+LAMP_OFF: dict[str, tuple[float, float, float, float]] = {
+    "red": (0.25, 0.05, 0.05, 1.0), "yellow": (0.25, 0.20, 0.05, 1.0), "green": (0.05, 0.22, 0.08, 1.0)}
 for _name, _rgba in LAMP_OFF.items():
     MATERIALS[f"lamp_{_name}"] = _rgba
 for _k, _c in enumerate(BUILDING_COLOURS):
