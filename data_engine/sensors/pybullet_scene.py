@@ -123,22 +123,30 @@ class PybulletScene:
         self._body_radius.append(radius)
 
     # ------------------------------------------------------------------ per-frame sync
-    def set_actors(self, boxes: BoxSet) -> None:
-        """Place actor boxes; bodies are reused when a box keeps its size and material."""
+    def set_actors(self, boxes: BoxSet, ego_xy: tuple[float, float] | None = None) -> None:
+        """Place actor boxes; bodies are reused when a box keeps its size and material.
+
+        Actors beyond the cull distance of ``ego_xy`` are parked below the ground instead.
+        """
         cid = self.client
+        far = np.zeros(len(boxes), dtype=bool)
+        if ego_xy is not None and len(boxes):
+            d = boxes.centers[:, :2] - ego_xy
+            far = (d[:, 0] ** 2 + d[:, 1] ** 2) > (self.camera.cull_distance + 5.0) ** 2
         for k in range(len(boxes)):
             key = (tuple(np.round(boxes.half_extents[k], 4)), boxes.materials[k])
             if k >= len(self._actor_bodies):
-                body = self._add_box(boxes.centers[k], boxes.half_extents[k], boxes.yaw[k],
-                                     MATERIALS[boxes.materials[k]])
-                self._actor_bodies.append(body)
+                self._actor_bodies.append(self._add_box(boxes.centers[k], boxes.half_extents[k], boxes.yaw[k],
+                                                        MATERIALS[boxes.materials[k]]))
                 self._actor_key.append(key)
-                continue
-            if self._actor_key[k] != key:
+            elif self._actor_key[k] != key:
                 p.removeBody(self._actor_bodies[k], physicsClientId=cid)
                 self._actor_bodies[k] = self._add_box(boxes.centers[k], boxes.half_extents[k], boxes.yaw[k],
                                                       MATERIALS[boxes.materials[k]])
                 self._actor_key[k] = key
+            if far[k]:
+                p.resetBasePositionAndOrientation(self._actor_bodies[k], [0.0, 0.0, HIDDEN_Z], _quat(0.0),
+                                                  physicsClientId=cid)
                 continue
             p.resetBasePositionAndOrientation(self._actor_bodies[k], boxes.centers[k].tolist(),
                                               _quat(float(boxes.yaw[k])), physicsClientId=cid)
@@ -211,11 +219,14 @@ def _post_process(rgb: np.ndarray, depth: np.ndarray, sky: np.ndarray, weather: 
                   rng: np.random.Generator | None) -> np.ndarray:
     img = rgb.astype(np.float32)
     background = depth >= 0.9999
-    if background.any():
-        img[background] = np.broadcast_to(sky[:, None, :], img.shape)[background]
+    img = np.where(background[:, :, None], sky[:, None, :], img)
     img *= np.asarray(weather.tint, dtype=np.float32)
     if weather.noise_std > 0:
         if rng is None:
             raise ValueError("camera noise is configured (noise_std > 0) but no rng was given")
-        img += rng.normal(0.0, weather.noise_std, size=img.shape).astype(np.float32)
-    return np.clip(img + 0.5, 0, 255).astype(np.uint8)
+        noise = rng.standard_normal(size=img.shape, dtype=np.float32)
+        noise *= np.float32(weather.noise_std)
+        img += noise
+    img += np.float32(0.5)
+    np.clip(img, 0, 255, out=img)
+    return img.astype(np.uint8)

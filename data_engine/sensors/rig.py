@@ -80,7 +80,7 @@ class SensorRig:
         ego = world.ego
         images: dict[str, np.ndarray] = {}
         if self.scene is not None:
-            self.scene.set_actors(actors)
+            self.scene.set_actors(actors, (ego.x, ego.y))
             self.scene.set_lamps(lamp_states(self.static.lamp_info, snap.light_states))
             rendered = self.scene.render(ego.x, ego.y, ego.yaw, self.weather, self.rng)
             images = dict(zip(self.config.camera.names, rendered, strict=True))
