@@ -26,6 +26,7 @@ import numpy as np
 import pybullet
 
 from data_engine.bench import measure_sensor_speed
+from data_engine.sensors.cameras import CameraConfig
 from data_engine.sensors.rig import SensorConfig, SensorRig
 from data_engine.sensors.scene_geometry import dynamic_boxes
 from data_engine.sensors.shapes import BoxSet
@@ -91,10 +92,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default=str(Path(__file__).resolve().parent / "results" / "sensor_speed.json"))
     args = parser.parse_args(argv)
     modes = {}
-    for sensors in ("cameras", "lidar", "all"):
-        modes[sensors] = measure_sensor_speed(args.town, args.vehicles, args.frames, sensors)
-        print(f"{sensors:>8}: {modes[sensors]['frames_per_s']:7.2f} frames/s "
-              f"({modes[sensors]['sensor_ms_per_frame']:.1f} ms sensors per frame)", flush=True)
+    # Reference for the cameras: the same TinyRenderer calls with every body drawn (no culling).
+    no_culling = SensorConfig(camera=CameraConfig(cull_distance=1e9, frustum_culling=False))
+    runs = [("cameras", "cameras", None), ("cameras_no_culling", "cameras", no_culling), ("lidar", "lidar", None),
+            ("all", "all", None)]
+    for name, sensors, sensor_config in runs:
+        modes[name] = measure_sensor_speed(args.town, args.vehicles, args.frames, sensors,
+                                           sensor_config=sensor_config)
+        print(f"{name:>18}: {modes[name]['frames_per_s']:7.2f} frames/s "
+              f"({modes[name]['sensor_ms_per_frame']:.1f} ms sensors per frame)", flush=True)
     config = replace(WorldConfig(town=args.town), traffic=TrafficConfig(num_vehicles=args.vehicles))
     world = World.from_config(config)
     world.reset(0)

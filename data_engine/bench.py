@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import World, WorldConfig
+
+if TYPE_CHECKING:
+    from data_engine.sensors.rig import SensorConfig
 
 
 def measure_world_speed(town: str, vehicles: int, steps: int, seed: int = 0, dt: float = 0.05) -> dict:
@@ -27,7 +31,8 @@ def measure_world_speed(town: str, vehicles: int, steps: int, seed: int = 0, dt:
             "realtime_factor": round(steps * dt / elapsed, 1), "sensors": "none"}
 
 
-def measure_sensor_speed(town: str, vehicles: int, steps: int, sensors: str, seed: int = 0) -> dict:
+def measure_sensor_speed(town: str, vehicles: int, steps: int, sensors: str, seed: int = 0,
+                         sensor_config: SensorConfig | None = None) -> dict:
     """Recorded-frame speed: one world step + one sensor read per frame (``sensors``: cameras/lidar/all)."""
     from data_engine.sensors.rig import SensorConfig, SensorRig
 
@@ -39,7 +44,8 @@ def measure_sensor_speed(town: str, vehicles: int, steps: int, sensors: str, see
     control = EgoControl(0.0, -1.0)
     for _ in range(20):
         world.step(control)
-    rig = SensorRig(world, SensorConfig(cameras=sensors in ("cameras", "all"), lidar=sensors in ("lidar", "all")))
+    rig = SensorRig(world, replace(sensor_config or SensorConfig(), cameras=sensors in ("cameras", "all"),
+                                   lidar=sensors in ("lidar", "all")))
     rig.reset(seed)
     rig.read()  # warm-up: first visibility pass
     sensor_time = 0.0

@@ -27,6 +27,7 @@ class CameraConfig:
     far: float = 150.0
     composite_width: int = 704
     cull_distance: float = 75.0  # static tiles / props farther than this are hidden before rendering
+    frustum_culling: bool = True  # also hide static bodies outside each camera's horizontal field of view
 
     def __post_init__(self) -> None:
         if len(self.names) != len(self.yaws_deg) or not self.names:

@@ -195,7 +195,7 @@ class PybulletScene:
         # Diagonal half field of view bounds what a camera can see horizontally (pitch is zero).
         half_fov = math.atan(math.tan(math.radians(cfg.hfov_deg) / 2.0) * math.hypot(1.0, cfg.height / cfg.width))
         for eye, yaw in camera_poses(cfg, ego_x, ego_y, ego_yaw):
-            self.cull(float(eye[0]), float(eye[1]), yaw, half_fov)
+            self.cull(float(eye[0]), float(eye[1]), yaw, half_fov if cfg.frustum_culling else math.pi)
             target = eye + np.array([math.cos(yaw), math.sin(yaw), 0.0])
             view = p.computeViewMatrix(eye.tolist(), target.tolist(), [0.0, 0.0, 1.0])
             _, _, rgba, depth, _ = p.getCameraImage(
