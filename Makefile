@@ -50,6 +50,7 @@ test: install
 
 demo: install
 	MPLBACKEND=Agg $(VENV)/bin/mtarl-data demo --out out/demo
+	MPLBACKEND=Agg $(VENV)/bin/mtarl-data snapshot --town town03 --seed 0 --out out/demo/frame.png
 
 clean:
 	rm -rf $(VENV) out
