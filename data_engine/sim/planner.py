@@ -93,6 +93,8 @@ class RoutePlanner:
         segments: list[np.ndarray] = []
         lane_tags: list[np.ndarray] = []
         commands_per_lane: list[RoadOption] = []
+        first_point = [0] * len(lanes)  # index into the concatenated points where each lane begins
+        n_points = 0
         # Lane changes: drive on the first lane up to the change point then blend to the neighbour.
         i = 0
         s_from = start_s
@@ -102,6 +104,7 @@ class RoutePlanner:
             nxt = lanes[i + 1] if i + 1 < len(lanes) else None
             is_change = nxt is not None and nxt in (lane.left, lane.right)
             s_to = lane.length if (goal_s is None or i < len(lanes) - 1) else min(goal_s, lane.length)
+            first_point[i] = n_points
             if is_change:
                 # Change across the middle part of the lane, from s_from onwards.
                 change_start = min(max(s_from, 0.0) + 2.0, max(lane.length - self.lane_change_length - 1.0, s_from))
@@ -110,9 +113,11 @@ class RoutePlanner:
                 if len(part):
                     segments.append(part)
                     lane_tags.append(np.full(len(part), lane_index))
+                    n_points += len(part)
                 blend = self._blend(lane_index, nxt, change_start, change_end)
                 segments.append(blend)
                 lane_tags.append(np.full(len(blend), nxt))
+                n_points += len(blend)
                 commands_per_lane.append(RoadOption.CHANGELANELEFT if nxt == lane.left else RoadOption.CHANGELANERIGHT)
                 s_from = change_end
                 i += 1
@@ -120,11 +125,16 @@ class RoutePlanner:
             part = self._lane_slice(lane_index, s_from, s_to)
             segments.append(part)
             lane_tags.append(np.full(len(part), lane_index))
+            n_points += len(part)
             commands_per_lane.append(turn_option(net, lane_index) if lane.is_connector else RoadOption.LANEFOLLOW)
             s_from = 0.0
             i += 1
         pts = np.concatenate(segments)
         tags = np.concatenate(lane_tags)
+        # Exact lane entry distances from the raw polyline (resampling keeps arc length), so even
+        # zero-length SUMO joint lanes that get no waypoint of their own have their entry.
+        raw_cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+        entry = raw_cum[np.minimum(first_point, len(pts) - 1)]
         keep = np.ones(len(pts), dtype=bool)
         keep[1:] = np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-3
         pts, tags = pts[keep], tags[keep]
@@ -139,7 +149,6 @@ class RoutePlanner:
         d = np.diff(xy, axis=0)
         heading = np.arctan2(d[:, 1], d[:, 0])
         heading = np.concatenate([heading, heading[-1:]])
-        entry = np.array([s[np.argmax(lane_at == ln)] if np.any(lane_at == ln) else s[-1] for ln in lanes])
         command = self._commands(lanes, lane_at, commands_per_lane)
         return Route(lanes=list(lanes), xy=xy, heading=heading, s=s, lane=lane_at.astype(np.int64),
                      command=command, lane_entry_s=entry)
@@ -186,6 +195,23 @@ class RoutePlanner:
             pb = np.array(net.lane_point(lane_b, sv * length_b / max(length_a, 1e-6))[:2])
             out.append((1 - w) * pa + w * pb)
         return np.array(out)
+
+    def random_route_from(self, start_lane: int, rng: np.random.Generator, min_length: float = 200.0,
+                          start_s: float = 0.0, max_tries: int = 50) -> Route:
+        """A route from ``start_lane`` (from arc length ``start_s``) to a random lane at least ``min_length`` away."""
+        net = self.network
+        driving = [lane.index for lane in net.lanes if lane.kind == 0 and lane.length > 8.0]
+        for _ in range(max_tries):
+            goal = int(rng.choice(driving))
+            if goal == start_lane:
+                continue
+            path = net.shortest_lane_path(start_lane, goal)
+            if path is None:
+                continue
+            route = self.build_route(path, start_s=start_s)
+            if route.length >= min_length:
+                return route
+        raise RouteError(f"{net.name}: no route of at least {min_length} m from lane {net.lanes[start_lane].lane_id}")
 
     def random_route(self, rng: np.random.Generator, min_length: float = 200.0, max_tries: int = 50) -> Route:
         """A route between two random lanes at least ``min_length`` metres apart along the route."""

@@ -148,6 +148,7 @@ class World:
         self._prop_grid_dirty = True
         self._static_near_key: tuple[float, float] | None = None
         self.route: Route | None = None
+        self.lead_vehicle_speed = 0.0
         self._frame_cache: tuple[float, float, float, int] | None = None
         self._pair_index: tuple[np.ndarray, np.ndarray] | None = None
         self.step_count = 0
@@ -281,6 +282,7 @@ class World:
         self.route = route
         self._route_index = 0
         self._frame_cache = None
+        self._last_stop_route_s = -1e9  # route coordinates changed
         self._update_route_index(window=len(route.xy))
         self._affordance_cache = None
 
@@ -530,6 +532,11 @@ class World:
                 crossed.append(k)
         for k in crossed:
             lane = int(self._line_lane[k])
+            # Only a crossing *from* that lane counts (not drifting past the end of a parallel lane).
+            came_from = self.network.locate(float(prev[0]), float(prev[1]), yaw=self.ego.yaw,
+                                            kinds=(LaneKind.DRIVING,))
+            if came_from is None or came_from.lane != lane:
+                continue
             if self._line_light[k] and self._movement_signal(lane) == Signal.RED:
                 conn = self._movement_connector(lane)
                 tl = self.network.lanes[conn].tl_id if conn is not None else ""
@@ -644,6 +651,7 @@ class World:
         lengths = np.concatenate([tr.length, static.length[cars]])
         widths = np.concatenate([tr.width, static.width[cars]])
         vehicle_distance = D
+        self.lead_vehicle_speed = 0.0
         if len(xs):
             near = np.nonzero(np.hypot(xs - ego.x, ys - ego.y) < D + half + 8.0)[0]
             if len(near):
@@ -653,9 +661,12 @@ class World:
                 pts = np.concatenate([corners, mids], axis=1).reshape(-1, 2)
                 s_pts = along_route(pts, VEHICLE_CORRIDOR).reshape(len(near), -1)
                 gap = s_pts.min(axis=1) - s_front
-                gap = gap[(gap > -half) & np.isfinite(gap)]
-                if len(gap):
-                    vehicle_distance = float(min(max(gap.min(), 0.0), D))
+                ok = (gap > -half) & np.isfinite(gap)
+                if ok.any():
+                    k = int(np.argmin(np.where(ok, gap, np.inf)))
+                    vehicle_distance = float(min(max(gap[k], 0.0), D))
+                    lead = int(near[k])
+                    self.lead_vehicle_speed = float(tr.speed[lead]) if lead < tr.n else 0.0
         pedestrian_distance = D
         peds = self.pedestrians.positions()
         if len(peds):
@@ -698,6 +709,57 @@ class World:
             hazard_stop=hazard_stop, command=int(route.command[idx]) if len(route.command) else int(
                 RoadOption.LANEFOLLOW),
             speed_limit=float(lane_now.speed_limit), in_junction=bool(lane_now.is_connector), target_point=target)
+
+    # ------------------------------------------------------------------ privileged queries (expert driver)
+    def _next_connector(self, max_distance: float) -> tuple[int, float] | None:
+        """(connector lane, distance from the ego front to its entry) of the next junction movement."""
+        route = self.route
+        s_front = self.route_progress + self.ego.cfg.length / 2.0
+        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
+            if entry < s_front - 0.3:
+                continue
+            if entry - s_front > max_distance:
+                return None
+            if self.network.lanes[lane_index].is_connector:
+                return lane_index, float(entry - s_front)
+        return None
+
+    def next_connector_distance(self, max_distance: float = LOOKAHEAD_DISTANCE) -> float | None:
+        nxt = self._next_connector(max_distance)
+        return None if nxt is None else nxt[1]
+
+    def pedestrian_near_path(self, corridor: float, max_distance: float = LOOKAHEAD_DISTANCE) -> float:
+        """Along-route distance to the nearest pedestrian within ``corridor`` m of the route (inf if none)."""
+        peds = self.pedestrians.positions()
+        if len(peds) == 0:
+            return math.inf
+        route = self.route
+        s_front = self.route_progress + self.ego.cfg.length / 2.0
+        lo = self._route_index
+        hi = route.index_at(s_front + max_distance) + 2
+        pts = route.xy[lo:hi]
+        d = np.sqrt(((peds[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2))
+        k = d.argmin(axis=1)
+        near = d[np.arange(len(peds)), k] <= corridor
+        if not near.any():
+            return math.inf
+        return float(max((route.s[lo + k[near]] - s_front).min(), 0.0))
+
+    def next_light_is_yellow(self) -> bool:
+        nxt = self._next_connector(LOOKAHEAD_DISTANCE)
+        return nxt is not None and self.signals.state[nxt[0]] == Signal.YELLOW
+
+    def next_connector(self, max_distance: float = LOOKAHEAD_DISTANCE) -> int | None:
+        nxt = self._next_connector(max_distance)
+        return None if nxt is None else nxt[0]
+
+    def junction_conflict_ahead(self, max_distance: float) -> bool:
+        """A background vehicle holds a movement that crosses or merges with the ego's next one."""
+        nxt = self._next_connector(max_distance)
+        if nxt is None:
+            return False
+        conflicts = self.network.conflicts.get(nxt[0])
+        return conflicts is not None and bool(self.traffic._held_count[conflicts].any())
 
     # ------------------------------------------------------------------ views
     def snapshot(self) -> Snapshot:

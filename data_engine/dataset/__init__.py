@@ -1,0 +1,1 @@
+"""LeRobot v3.0 datasets: schema, recorder, generation, validation, mcap export."""

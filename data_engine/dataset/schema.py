@@ -1,0 +1,73 @@
+"""The LeRobot v3.0 dataset contract of the data engine (DESIGN.md "Datasets").
+
+One place defines the feature dict, the per-frame vectors, the shard layout and the sidecar,
+so the recorder, ``validate``, ``info``, mcap export and perception's reader agree.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+from data_engine.affordances import AFFORDANCE_NAMES
+from data_engine.sensors.cameras import CameraConfig
+from data_engine.sensors.lidar import LidarConfig
+
+CODEBASE_VERSION = "v3.0"
+ROBOT_TYPE = "mtarl_ego"
+REPO_PREFIX = "mtarl"
+SIDECAR = "meta/mtarl.json"
+MANIFEST = "manifest.json"
+CARD = "README.md"
+PARTIAL_SUFFIX = ".partial"  # a shard that did not finish: never valid, removed by --resume
+SHARD_RE = re.compile(r"^shard-(?P<worker>\d{3})-(?P<index>\d{4})$")
+
+STATE_NAMES = ("speed", "yaw_rate", "acceleration", "previous_steer", "previous_long")
+POSE_NAMES = ("x", "y", "z", "yaw")
+ROUTE_NAMES = ("target_x", "target_y", "command")
+ACTION_NAMES = ("steer", "long")
+CAMERA_KEYS = tuple(f"observation.images.{name}" for name in CameraConfig().names)
+LIDAR_KEY = "observation.lidar.range"
+
+
+def shard_name(worker: int, index: int) -> str:
+    return f"shard-{worker:03d}-{index:04d}"
+
+
+def repo_id_for(shard: str) -> str:
+    return f"{REPO_PREFIX}/{shard}"
+
+
+def build_features(camera: CameraConfig, lidar: LidarConfig) -> dict[str, dict[str, Any]]:
+    """LeRobot feature dict (dtype / shape / names) for one shard."""
+    cam = {"dtype": "video", "shape": [camera.height, camera.width, 3], "names": ["height", "width", "channels"]}
+    features: dict[str, dict[str, Any]] = {f"observation.images.{name}": dict(cam) for name in camera.names}
+    features[LIDAR_KEY] = {"dtype": "float32", "shape": [lidar.channels, lidar.azimuth_steps],
+                           "names": ["channel", "azimuth"]}
+    features["observation.state"] = {"dtype": "float32", "shape": [len(STATE_NAMES)], "names": list(STATE_NAMES)}
+    features["observation.pose"] = {"dtype": "float32", "shape": [len(POSE_NAMES)], "names": list(POSE_NAMES)}
+    features["observation.route"] = {"dtype": "float32", "shape": [len(ROUTE_NAMES)], "names": list(ROUTE_NAMES)}
+    features["observation.affordances"] = {"dtype": "float32", "shape": [len(AFFORDANCE_NAMES)],
+                                           "names": list(AFFORDANCE_NAMES)}
+    features["action"] = {"dtype": "float32", "shape": [len(ACTION_NAMES)], "names": list(ACTION_NAMES)}
+    return features
+
+
+def read_json(path: Path) -> dict:
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError as exc:
+        raise FileNotFoundError(f"{path}: missing") from exc
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc})") from exc
+
+
+def list_shards(root: Path) -> list[Path]:
+    """Finished shard roots under a generation output directory, sorted by name."""
+    return sorted(p for p in root.iterdir() if p.is_dir() and SHARD_RE.match(p.name))
+
+
+def is_dataset_root(path: Path) -> bool:
+    return (path / "meta" / "info.json").is_file()

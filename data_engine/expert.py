@@ -1,0 +1,198 @@
+"""Privileged rule-based expert driver (the CARLA autopilot's role in data collection).
+
+It reads ground truth from the world (affordances, lead-vehicle speed, junction
+reservations), follows its route with pure pursuit, keeps speed limits and slows for
+curves, car-follows with IDM, stops for red/yellow lights, makes full stops at stop
+signs, yields to pedestrians and to background vehicles holding a conflicting junction
+movement, and replans a new route at the destination.
+
+Noise injection (short, temporally correlated steering/throttle perturbations with natural
+recovery, as in CIL/TransFuser data collection) makes lateral offsets and heading errors
+non-trivial. The *clean* expert action is what gets recorded; the perturbed one is executed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from data_engine.affordances import LOOKAHEAD_DISTANCE
+from data_engine.sim.planner import RouteError
+from data_engine.sim.vehicle import EgoControl
+from data_engine.sim.world import World
+
+
+@dataclass(frozen=True)
+class ExpertConfig:
+    speed_factor: float = 0.9  # fraction of the lane speed limit
+    max_speed: float = 12.0  # m/s
+    lateral_accel: float = 2.0  # m/s^2 allowed in curves
+    max_accel: float = 2.0
+    comfort_decel: float = 3.5
+    time_headway: float = 1.4
+    min_gap: float = 3.0
+    stop_margin: float = 1.0  # stop this far before a stop line
+    stop_sign_wait: float = 1.0  # s standing still at a stop sign before going
+    lookahead_time: float = 0.6  # pure-pursuit look-ahead = max(4, 2 + t * v)
+    noise_rate: float = 0.08  # perturbations started per second (never within noise_junction_margin of a junction)
+    noise_duration: tuple[float, float] = (0.3, 0.9)
+    noise_steer: tuple[float, float] = (0.06, 0.2)  # at <= 5 m/s; scaled by 5 / v above (same lateral effect)
+    noise_long: float = 0.3
+    noise_junction_margin: float = 20.0
+    pedestrian_caution: float = 4.5  # m from the route centre: walkers this close ahead are yielded to
+    replan_min_length: float = 250.0
+
+    def __post_init__(self) -> None:
+        if not 0 < self.speed_factor <= 1.2:
+            raise ValueError(f"ExpertConfig.speed_factor must be in (0, 1.2], got {self.speed_factor}")
+        if self.noise_rate < 0:
+            raise ValueError(f"ExpertConfig.noise_rate must be >= 0, got {self.noise_rate}")
+        lo, hi = self.noise_duration
+        if not 0 < lo <= hi:
+            raise ValueError(f"ExpertConfig.noise_duration must be (low, high) with 0 < low <= high, got {lo, hi}")
+
+
+class ExpertDriver:
+    def __init__(self, world: World, config: ExpertConfig | None = None) -> None:
+        self.world = world
+        self.config = config or ExpertConfig()
+        self.reset(np.random.default_rng(0))
+
+    def reset(self, rng: np.random.Generator) -> None:
+        self.rng = rng
+        self._noise_left = 0.0
+        self._noise = (0.0, 0.0)
+        self._stopped_for = 0.0
+        self._yellow: tuple[int, bool] | None = None  # (connector, go) latched at the first yellow seen
+        self.replans = 0
+        self.noise_events = 0
+
+    # ------------------------------------------------------------------ control
+    def act(self, dt: float) -> tuple[EgoControl, EgoControl]:
+        """(clean expert control, executed control with noise) for the next ``dt`` seconds."""
+        self._maybe_replan()
+        clean = EgoControl(self._steer(), self._longitudinal(dt))
+        executed = self._perturb(clean, dt)
+        return clean, executed
+
+    def _steer(self) -> float:
+        world, cfg = self.world, self.config
+        ego = world.ego
+        route = world.route
+        s_centre = world.route_progress
+        lookahead = max(4.0, 2.0 + cfg.lookahead_time * ego.speed)
+        # Pure pursuit from the rear axle toward the route point ``lookahead`` ahead.
+        rear = ego.cfg.wheelbase / 2.0
+        tx, ty, _ = route.point_at(min(s_centre + lookahead, route.length))
+        rx, ry = ego.x - rear * math.cos(ego.yaw), ego.y - rear * math.sin(ego.yaw)
+        dx, dy = tx - rx, ty - ry
+        c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        dist2 = max(lx * lx + ly * ly, 1e-6)
+        curvature = 2.0 * ly / dist2
+        angle = math.atan(ego.cfg.wheelbase * curvature)
+        return max(-1.0, min(1.0, angle / ego.cfg.max_steer))
+
+    def _curve_speed(self) -> float:
+        world, cfg = self.world, self.config
+        route = world.route
+        s0 = world.route_progress
+        speeds = [cfg.max_speed]
+        for ahead in (5.0, 10.0, 15.0, 20.0):
+            a = route.index_at(s0 + ahead)
+            b = route.index_at(s0 + ahead + 6.0)
+            if b <= a:
+                continue
+            dh = abs(math.remainder(float(route.heading[b] - route.heading[a]), 2 * math.pi))
+            ds = float(route.s[b] - route.s[a])
+            curvature = dh / max(ds, 1e-3)
+            if curvature > 1e-3:
+                # Allow braking down to the curve speed over the distance to it.
+                v_curve = math.sqrt(cfg.lateral_accel / curvature)
+                speeds.append(math.sqrt(v_curve ** 2 + 2 * cfg.comfort_decel * max(ahead - 5.0, 0.0)))
+        return min(speeds)
+
+    def _longitudinal(self, dt: float) -> float:
+        world, cfg = self.world, self.config
+        ego = world.ego
+        aff = world.affordances()
+        v = ego.speed
+        v0 = max(1.0, min(aff.speed_limit * cfg.speed_factor, self._curve_speed()))
+        D = LOOKAHEAD_DISTANCE
+        obstacles: list[tuple[float, float]] = []  # (gap from the front bumper, obstacle speed)
+        if aff.vehicle_distance < D:
+            obstacles.append((aff.vehicle_distance, world.lead_vehicle_speed))
+        if aff.pedestrian_distance < D:
+            obstacles.append((aff.pedestrian_distance, 0.0))
+        wide = world.pedestrian_near_path(cfg.pedestrian_caution)
+        if wide < D:  # walkers at the curb or stepping in: slow down and let them cross
+            obstacles.append((wide, 0.0))
+        stop_line = aff.traffic_light_distance - cfg.stop_margin
+        if aff.red_light and aff.traffic_light_distance < D:
+            connector = world.next_connector()
+            if world.next_light_is_yellow():
+                if self._yellow is None or self._yellow[0] != connector:
+                    # Dilemma zone: decide once, at the first yellow, and stick to it.
+                    go = v * v / (2.0 * cfg.comfort_decel) > aff.traffic_light_distance + 0.5
+                    self._yellow = (connector, go)
+            committed = self._yellow is not None and self._yellow == (connector, True)
+            if not committed:
+                obstacles.append((max(stop_line, 0.0), 0.0))
+        if aff.stop_sign and aff.stop_sign_distance < D:
+            obstacles.append((max(aff.stop_sign_distance - cfg.stop_margin, 0.0), 0.0))
+            self._stopped_for = 0.0
+        elif aff.stop_sign_distance < 10.0 and self._stopped_for < cfg.stop_sign_wait and v < 0.1:
+            # The stop is complete: wait a moment at the line before going.
+            obstacles.append((0.0, 0.0))
+            self._stopped_for += dt
+        if world.junction_conflict_ahead(12.0):
+            dist = world.next_connector_distance()
+            if dist is not None and dist > 0.5:
+                obstacles.append((max(dist - cfg.stop_margin, 0.0), 0.0))
+        accel = cfg.max_accel * (1.0 - (v / v0) ** 4)
+        for gap, speed in obstacles:
+            s_star = cfg.min_gap + max(0.0, v * cfg.time_headway + v * (v - speed) / (
+                2.0 * math.sqrt(cfg.max_accel * cfg.comfort_decel)))
+            accel = min(accel, cfg.max_accel * (1.0 - (v / v0) ** 4 - (s_star / max(gap, 0.1)) ** 2))
+            if gap < 0.5 and v < 0.5:
+                accel = min(accel, -3.0)
+        if accel >= 0:
+            return min(1.0, (accel + ego.cfg.drag * v) / ego.cfg.max_accel)
+        return max(-1.0, accel / ego.cfg.max_brake)
+
+    def _perturb(self, clean: EgoControl, dt: float) -> EgoControl:
+        cfg = self.config
+        if self._noise_left <= 0.0 and cfg.noise_rate > 0 and self.rng.random() < cfg.noise_rate * dt:
+            junction = self.world.next_connector_distance(cfg.noise_junction_margin)
+            if junction is None and not self.world.affordances().in_junction:
+                self._noise_left = float(self.rng.uniform(*cfg.noise_duration))
+                sign = 1.0 if self.rng.random() < 0.5 else -1.0
+                scale = min(1.0, 5.0 / max(self.world.ego.speed, 1.0))
+                self._noise = (sign * scale * float(self.rng.uniform(*cfg.noise_steer)),
+                               float(self.rng.uniform(-cfg.noise_long, cfg.noise_long)))
+                self.noise_events += 1
+        if self._noise_left <= 0.0:
+            return clean
+        self._noise_left -= dt
+        return EgoControl(clean.steer + self._noise[0], clean.long + self._noise[1]).clipped()
+
+    @property
+    def perturbing(self) -> bool:
+        return self._noise_left > 0.0
+
+    def _maybe_replan(self) -> None:
+        world = self.world
+        route = world.route
+        if route.length - world.route_progress > 15.0:
+            return
+        lane = int(route.lanes[-1])
+        pos = world.network.project_to_lane(lane, world.ego.x, world.ego.y)
+        try:
+            new_route = world.planner.random_route_from(lane, self.rng, self.config.replan_min_length,
+                                                        start_s=max(pos.s - 2.0, 0.0))
+        except RouteError:
+            return
+        world.set_route(new_route)
+        self.replans += 1
