@@ -67,6 +67,86 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _generate_config(args: argparse.Namespace):
+    from dataclasses import replace
+
+    from data_engine.dataset.generate import GenerateConfig, tiny_config
+
+    fields = dict(towns=tuple(args.town), episodes=args.episodes, frames_per_episode=args.frames_per_episode,
+                  vehicles=tuple(args.vehicles), pedestrian_rate=args.pedestrian_rate, weather=args.weather,
+                  record_every=args.record_every, workers=args.workers, episodes_per_shard=args.episodes_per_shard,
+                  seed=args.seed, mcap=args.mcap, resume=args.resume, shard_index=args.shard_index,
+                  num_shards=args.num_shards)
+    if args.tiny:
+        return tiny_config(args.out, **fields)
+    return replace(GenerateConfig(out=args.out), **fields)
+
+
+def _cmd_generate(args: argparse.Namespace) -> int:
+    from data_engine.dataset.generate import generate
+
+    try:
+        config = _generate_config(args)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        manifest = generate(config)
+    except (FileExistsError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"{args.out}: {len(manifest['shards'])} shards, {manifest['episodes']} episodes, {manifest['frames']} frames "
+          f"in {manifest['seconds']:.0f} s")
+    if manifest["shards"]:
+        print(f"dataset card: {Path(args.out) / manifest['shards'][0]['name'] / 'README.md'}")
+    return 0
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from data_engine.dataset.validate import validate
+
+    problems = validate(Path(args.path), max_problems=args.max_problems)
+    if problems:
+        print(f"{args.path}: INVALID ({len(problems)} problem(s) shown)")
+        for problem in problems:
+            print(f"  - {problem}")
+        return 1
+    print(f"{args.path}: valid")
+    return 0
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from data_engine.dataset.validate import dataset_info, format_info
+
+    info = dataset_info(Path(args.path))
+    print(json.dumps(info, indent=2, default=str) if args.json else format_info(info))
+    return 0
+
+
+def _cmd_merge(args: argparse.Namespace) -> int:
+    from data_engine.dataset.merge import merge_shards
+
+    try:
+        out = merge_shards([Path(p) for p in args.sources], Path(args.out))
+    except (FileNotFoundError, FileExistsError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"merged dataset: {out}")
+    return 0
+
+
+def _cmd_export_mcap(args: argparse.Namespace) -> int:
+    from data_engine.dataset.mcap_log import export_episode_to_mcap
+
+    try:
+        out = export_episode_to_mcap(Path(args.dataset), args.episode, Path(args.out))
+    except (FileNotFoundError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"mcap: {out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mtarl-data", description="mta-rl data engine")
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
@@ -89,6 +169,41 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--warmup-steps", type=int, default=100, help="sim steps before the picture")
     p.add_argument("--out", default="frame.png")
     p.set_defaults(func=_cmd_snapshot)
+    p = sub.add_parser("generate", help="expert driving -> sharded LeRobot v3.0 datasets")
+    p.add_argument("--town", nargs="+", default=["town03"], help="towns: built-in, procedural[:seed] or a path")
+    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--frames-per-episode", type=int, default=100, help="recorded frames per episode")
+    p.add_argument("--vehicles", type=int, nargs="+", default=[20, 40, 60], help="background vehicle densities")
+    p.add_argument("--pedestrian-rate", type=float, default=2.0, help="crossings ahead of the ego per minute")
+    p.add_argument("--weather", choices=["random", "fixed"], default="random")
+    p.add_argument("--record-every", type=int, default=5, help="record every k-th 10 Hz control step")
+    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--episodes-per-shard", type=int, default=10)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", required=True)
+    p.add_argument("--mcap", action="store_true", help="also write one .mcap per episode (Foxglove)")
+    p.add_argument("--resume", action="store_true", help="continue an interrupted generation in --out")
+    p.add_argument("--shard-index", type=int, default=0, help="this machine's slice (cluster runs)")
+    p.add_argument("--num-shards", type=int, default=1, help="number of slices of the generation")
+    p.add_argument("--tiny", action="store_true", help="tiny sensors (64x32 cameras, 8x128 LiDAR) for smoke tests")
+    p.set_defaults(func=_cmd_generate)
+    p = sub.add_parser("validate", help="check a generation or shard: schema, values, files, frame counts")
+    p.add_argument("path")
+    p.add_argument("--max-problems", type=int, default=20)
+    p.set_defaults(func=_cmd_validate)
+    p = sub.add_parser("info", help="frames, episodes, towns, class balance, size on disk")
+    p.add_argument("path")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_cmd_info)
+    p = sub.add_parser("merge", help="combine shards into one dataset (lerobot aggregate_datasets)")
+    p.add_argument("sources", nargs="+", help="generation directories or shard roots")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=_cmd_merge)
+    p = sub.add_parser("export-mcap", help="convert one episode of a dataset to an .mcap log (Foxglove)")
+    p.add_argument("dataset", help="a shard / dataset root")
+    p.add_argument("--episode", type=int, default=0)
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=_cmd_export_mcap)
     p = sub.add_parser("demo", help="run traffic and write a top-down PNG + JSON summary")
     p.add_argument("--out", default="out/demo")
     p.add_argument("--town", default="town03")

@@ -1,0 +1,464 @@
+"""``mtarl-data generate``: expert driving -> sharded LeRobot v3.0 datasets (+ optional mcap logs).
+
+Layout of a generation (``--out DIR``)::
+
+    DIR/manifest.json                 shards, seeds, towns, densities, config, code version
+    DIR/shard-<worker>-<index>/       one LeRobot root per worker and shard (finalised)
+    DIR/shard-<worker>-<index>.partial/   a shard that was interrupted (never valid; --resume removes it)
+    DIR/mcap/episode-<global>.mcap    with --mcap
+
+Every shard is written under a ``.partial`` name and renamed only after ``finalize()`` and
+its sidecar/card succeed, so a crash or Ctrl-C leaves finished shards valid and the
+unfinished one clearly marked. Shards are planned up front from the seed (episode ->
+worker -> shard), so ``--resume`` only redoes missing shards and never duplicates episodes,
+and ``--shard-index i --num-shards n`` runs slice i of the same plan on another machine.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import json
+import logging
+import multiprocessing as mp
+import os
+import shutil
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+import data_engine
+from data_engine.affordances import AFFORDANCE_NAMES, spec_as_dict
+from data_engine.dataset.schema import (
+    MANIFEST,
+    PARTIAL_SUFFIX,
+    ROBOT_TYPE,
+    SIDECAR,
+    build_features,
+    list_shards,
+    repo_id_for,
+    shard_name,
+)
+from data_engine.expert import ExpertConfig, ExpertDriver
+from data_engine.sensors.cameras import CameraConfig
+from data_engine.sensors.lidar import LidarConfig
+from data_engine.sensors.rig import SensorConfig, SensorRig
+from data_engine.sensors.weather import WeatherConfig
+from data_engine.sim.towns import load_town, town_label
+from data_engine.sim.traffic import TrafficConfig
+from data_engine.sim.world import World, WorldConfig
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class GenerateConfig:
+    out: str
+    towns: tuple[str, ...] = ("town03",)
+    episodes: int = 20
+    frames_per_episode: int = 100  # recorded frames
+    vehicles: tuple[int, ...] = (20, 40, 60)
+    pedestrian_rate: float = 2.0  # crossings ahead of the ego per minute
+    weather: str = "random"  # random | fixed
+    record_every: int = 5  # control steps per recorded frame (10 Hz control -> 2 Hz, as TransFuser)
+    workers: int = 1
+    episodes_per_shard: int = 10
+    seed: int = 0
+    mcap: bool = False
+    resume: bool = False
+    shard_index: int = 0
+    num_shards: int = 1
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    lidar: LidarConfig = field(default_factory=LidarConfig)
+    expert: ExpertConfig = field(default_factory=ExpertConfig)
+    vcodec: str = "h264"  # PyAV encoder for the camera videos (libsvtav1 is smaller but slower)
+    crf: int = 23
+    warmup_seconds: float = 2.0  # driving before the first recorded frame of an episode
+
+    def __post_init__(self) -> None:
+        if self.episodes < 1:
+            raise ValueError(f"--episodes must be >= 1, got {self.episodes}")
+        if self.frames_per_episode < 1:
+            raise ValueError(f"--frames-per-episode must be >= 1, got {self.frames_per_episode}")
+        if not self.towns:
+            raise ValueError("--town needs at least one town")
+        if not self.vehicles or any(v < 0 for v in self.vehicles):
+            raise ValueError(f"--vehicles must be non-negative integers, got {self.vehicles}")
+        if self.record_every < 1:
+            raise ValueError(f"--record-every must be >= 1, got {self.record_every}")
+        control_hz = WorldConfig().control_hz
+        if abs(control_hz / self.record_every - round(control_hz / self.record_every)) > 1e-9:
+            raise ValueError(f"--record-every {self.record_every} must divide the {control_hz:g} Hz control rate "
+                             "(LeRobot needs an integer fps)")
+        if self.workers < 1:
+            raise ValueError(f"--workers must be >= 1, got {self.workers}")
+        if self.episodes_per_shard < 1:
+            raise ValueError(f"--episodes-per-shard must be >= 1, got {self.episodes_per_shard}")
+        if self.weather not in ("random", "fixed"):
+            raise ValueError(f"--weather must be 'random' or 'fixed', got {self.weather!r}")
+        if self.pedestrian_rate < 0:
+            raise ValueError(f"--pedestrian-rate must be >= 0, got {self.pedestrian_rate}")
+        if not 0 <= self.shard_index < self.num_shards:
+            raise ValueError(f"--shard-index must be in [0, --num-shards), got {self.shard_index} of "
+                             f"{self.num_shards}")
+
+    @property
+    def fps(self) -> int:
+        return round(WorldConfig().control_hz / self.record_every)
+
+    def plan_dict(self) -> dict[str, Any]:
+        """The parts of the config that define which episodes go where (checked on --resume)."""
+        keys = ("towns", "episodes", "frames_per_episode", "vehicles", "pedestrian_rate", "weather", "record_every",
+                "workers", "episodes_per_shard", "seed", "num_shards")
+        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(self).items() if k in keys} | {
+            "camera": asdict(self.camera), "lidar": asdict(self.lidar)}
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    episode: int  # global episode id of the generation
+    town: str
+    vehicles: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class ShardSpec:
+    name: str
+    worker: int
+    index: int
+    episodes: tuple[EpisodeSpec, ...]
+
+
+def plan_shards(config: GenerateConfig) -> list[ShardSpec]:
+    """Deterministic plan: episode -> (slice, worker) round robin -> shards of episodes_per_shard."""
+    seeds = np.random.SeedSequence(config.seed).generate_state(config.episodes, dtype=np.uint32)
+    episodes = [EpisodeSpec(e, config.towns[e % len(config.towns)], config.vehicles[(e // len(config.towns))
+                                                                                 % len(config.vehicles)],
+                            int(seeds[e])) for e in range(config.episodes)]
+    mine = [ep for ep in episodes if ep.episode % config.num_shards == config.shard_index]
+    shards = []
+    for w in range(config.workers):
+        worker_id = config.shard_index * config.workers + w
+        eps = mine[w:: config.workers]
+        for k in range(0, len(eps), config.episodes_per_shard):
+            index = k // config.episodes_per_shard
+            shards.append(ShardSpec(shard_name(worker_id, index), worker_id, index,
+                                    tuple(eps[k: k + config.episodes_per_shard])))
+    return shards
+
+
+# ---------------------------------------------------------------------- per-frame vectors
+def frame_vectors(world: World, clean_action: tuple[float, float]) -> dict[str, np.ndarray]:
+    ego = world.ego
+    aff = world.affordances()
+    prev = ego.prev_control
+    return {
+        "observation.state": np.array([ego.speed, ego.yaw_rate, ego.accel, prev.steer, prev.long], np.float32),
+        "observation.pose": np.array([ego.x, ego.y, 0.0, ego.yaw], np.float32),
+        "observation.route": np.array([aff.target_point[0], aff.target_point[1], aff.command], np.float32),
+        "observation.affordances": aff.as_array(),
+        "action": np.array(clean_action, np.float32),
+    }
+
+
+class EpisodeRunner:
+    """One worker's world / sensors / expert per (town, density), reused across episodes."""
+
+    def __init__(self, config: GenerateConfig) -> None:
+        self.config = config
+        self._cache: dict[tuple[str, int], tuple[World, SensorRig, ExpertDriver]] = {}
+
+    def get(self, town: str, vehicles: int) -> tuple[World, SensorRig, ExpertDriver]:
+        key = (town, vehicles)
+        if key not in self._cache:
+            cfg = self.config
+            world_cfg = WorldConfig(town=town, traffic=TrafficConfig(num_vehicles=vehicles),
+                                    pedestrian_crossings_per_minute=cfg.pedestrian_rate)
+            world = World(world_cfg, load_town(town))
+            weather = WeatherConfig(randomize=cfg.weather == "random")
+            rig = SensorRig(world, SensorConfig(camera=cfg.camera, lidar_config=cfg.lidar, weather=weather))
+            self._cache[key] = (world, rig, ExpertDriver(world, cfg.expert))
+        return self._cache[key]
+
+    def close(self) -> None:
+        for _, rig, _ in self._cache.values():
+            rig.close()
+        self._cache.clear()
+
+    def run(self, spec: EpisodeSpec, on_frame, progress=None) -> dict:
+        """Drive one episode; ``on_frame(frame_dict, sensor_frame, world)`` is called per recorded frame."""
+        cfg = self.config
+        world, rig, expert = self.get(spec.town, spec.vehicles)
+        seeds = np.random.SeedSequence(spec.seed).spawn(3)
+        world.reset(int(seeds[0].generate_state(1)[0]))
+        rig.reset(int(seeds[1].generate_state(1)[0]))
+        expert.reset(np.random.default_rng(seeds[2]))
+        control_dt = 1.0 / world.config.control_hz
+        events: dict[str, int] = {}
+
+        def control_step() -> tuple[float, float]:
+            clean, executed = expert.act(control_dt)
+            for _ in range(world.config.control_interval):
+                result = world.step(executed)
+                for event in result.events:
+                    events[str(event.kind)] = events.get(str(event.kind), 0) + 1
+            return clean.steer, clean.long
+
+        for _ in range(round(cfg.warmup_seconds * world.config.control_hz)):
+            control_step()
+        distance0 = world._odometer
+        for _ in range(cfg.frames_per_episode):
+            sensors = rig.read()  # observation at time t ...
+            clean, executed = expert.act(control_dt)  # ... the expert's action at t
+            frame = frame_vectors(world, (clean.steer, clean.long))
+            for name, image in sensors.images.items():
+                frame[f"observation.images.{name}"] = image
+            frame["observation.lidar.range"] = sensors.lidar.range_image
+            on_frame(frame, sensors, world)
+            for _ in range(world.config.control_interval):
+                result = world.step(executed)
+                for event in result.events:
+                    events[str(event.kind)] = events.get(str(event.kind), 0) + 1
+            for _ in range(cfg.record_every - 1):
+                control_step()
+            if progress is not None:
+                progress.update(1)
+        return {"episode": spec.episode, "town": spec.town, "vehicles": spec.vehicles, "seed": spec.seed,
+                "frames": cfg.frames_per_episode, "events": events, "weather": rig.weather.as_dict(),
+                "distance_m": round(world._odometer - distance0, 2), "replans": expert.replans,
+                "noise_events": expert.noise_events}
+
+
+# ---------------------------------------------------------------------- shards
+def _task_text(spec: EpisodeSpec) -> str:
+    return f"drive {town_label(spec.town)} with {spec.vehicles} vehicles (episode {spec.episode})"
+
+
+def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, position: int = 0) -> dict:
+    """Record one shard under ``<name>.partial`` and rename it when complete."""
+    import av
+    from lerobot.configs import RGBEncoderConfig
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    from data_engine.dataset.card import write_card
+
+    av.logging.set_level(av.logging.ERROR)  # libx264 prints per-file statistics at INFO
+    out = Path(config.out)
+    final = out / shard.name
+    partial = out / (shard.name + PARTIAL_SUFFIX)
+    if partial.exists():
+        shutil.rmtree(partial)
+    features = build_features(config.camera, config.lidar)
+    dataset = LeRobotDataset.create(repo_id_for(shard.name), fps=config.fps, features=features, root=partial,
+                                    robot_type=ROBOT_TYPE, use_videos=True, video_backend="pyav",
+                                    rgb_encoder=RGBEncoderConfig(vcodec=config.vcodec, crf=config.crf, g=2),
+                                    image_writer_threads=2)
+    episodes_meta = []
+    affordances: list[np.ndarray] = []
+    total = len(shard.episodes) * config.frames_per_episode
+    bar = tqdm(total=total, desc=shard.name, unit="frame", position=position, leave=False, mininterval=1.0)
+    ok = False
+    try:
+        for k, spec in enumerate(shard.episodes):
+            mcap_writer = None
+            if config.mcap:
+                from data_engine.dataset.mcap_log import EpisodeMcapWriter
+
+                mcap_writer = EpisodeMcapWriter(out / "mcap" / f"episode-{spec.episode:06d}.mcap", spec, config.fps)
+            task = _task_text(spec)
+
+            def on_frame(frame: dict, sensors, world, task=task, mcap_writer=mcap_writer) -> None:
+                frame["task"] = task
+                affordances.append(frame["observation.affordances"])
+                dataset.add_frame(frame)
+                if mcap_writer is not None:
+                    mcap_writer.write(frame, sensors, world)
+
+            try:
+                meta = runner.run(spec, on_frame, bar)
+            finally:
+                if mcap_writer is not None:
+                    mcap_writer.close()
+            dataset.save_episode()
+            meta["episode_index"] = k
+            episodes_meta.append(meta)
+        ok = True
+    finally:
+        bar.close()
+        dataset.finalize()  # always: parquet footers are only written here
+    if not ok:
+        return {}
+    staging = partial / "images"  # LeRobot's PNG staging area, empty once the videos are encoded
+    if staging.is_dir() and not any(p.is_file() for p in staging.rglob("*")):
+        shutil.rmtree(staging)
+    world, rig, _ = runner.get(shard.episodes[0].town, shard.episodes[0].vehicles)
+    sidecar = {
+        "code_version": data_engine.__version__,
+        "generator": "mtarl-data generate",
+        "shard": shard.name, "worker": shard.worker, "index": shard.index,
+        "episodes": episodes_meta,
+        "towns": sorted({e["town"] for e in episodes_meta}),
+        "densities": sorted({e["vehicles"] for e in episodes_meta}),
+        "fps": config.fps, "record_every": config.record_every,
+        "world": world.config.to_dict(),
+        "map": {name: load_town(name).summary() for name in sorted({e["town"] for e in episodes_meta})},
+        "sensors": rig.metadata(),
+        "affordance_spec": spec_as_dict(),
+        "generate_config": config.to_dict(),
+        "class_balance": class_balance(np.array(affordances)),
+    }
+    (partial / SIDECAR).write_text(json.dumps(sidecar, indent=2, default=_json_default))
+    write_card(partial, sidecar, np.array(affordances))
+    os.replace(partial, final)
+    return {"name": shard.name, "worker": shard.worker, "index": shard.index,
+            "episodes": [e["episode"] for e in episodes_meta], "seeds": [e["seed"] for e in episodes_meta],
+            "towns": sidecar["towns"], "densities": sidecar["densities"], "frames": len(affordances)}
+
+
+def _json_default(obj: Any) -> Any:
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def class_balance(affordances: np.ndarray) -> dict[str, dict[str, float | int]]:
+    """Positives / negatives / positive fraction for the three categorical affordances."""
+    out = {}
+    if affordances.size == 0:
+        return out
+    for name in ("red_light", "stop_sign", "hazard_stop"):
+        col = affordances[:, AFFORDANCE_NAMES.index(name)] > 0.5
+        out[name] = {"positive": int(col.sum()), "negative": int((~col).sum()),
+                     "positive_fraction": round(float(col.mean()), 4)}
+    return out
+
+
+# ---------------------------------------------------------------------- orchestration
+def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, queue) -> None:
+    logging.basicConfig(level=logging.WARNING)
+    runner = EpisodeRunner(config)
+    try:
+        for shard in shards:
+            queue.put(("done", write_shard(config, shard, runner, position)))
+    except BaseException as exc:  # report, then let the process die
+        queue.put(("error", f"{type(exc).__name__}: {exc}"))
+        raise
+    finally:
+        runner.close()
+
+
+def _shard_complete(path: Path) -> bool:
+    return (path / SIDECAR).is_file() and (path / "meta" / "info.json").is_file()
+
+
+def generate(config: GenerateConfig) -> dict:
+    """Run (this slice of) a generation; returns the manifest."""
+    out = Path(config.out)
+    for town in config.towns:
+        load_town(town)  # clear error for a bad --town before any process starts
+    if out.exists() and not config.resume and any(out.iterdir()):
+        raise FileExistsError(f"{out}: output directory is not empty (use --resume to continue a generation)")
+    out.mkdir(parents=True, exist_ok=True)
+    plan = plan_shards(config)
+    manifest_path = out / MANIFEST
+    if config.resume and manifest_path.exists():
+        previous = json.loads(manifest_path.read_text())
+        if previous.get("plan") != config.plan_dict():
+            raise ValueError(f"{manifest_path}: --resume with a different plan (towns, episodes, seed, workers, "
+                             "sizes ...) than the one this directory was generated with")
+    for stale in out.glob(f"shard-*{PARTIAL_SUFFIX}"):
+        if any(stale.name == s.name + PARTIAL_SUFFIX for s in plan):
+            shutil.rmtree(stale)  # interrupted earlier: redo it from scratch
+    todo = [s for s in plan if not _shard_complete(out / s.name)]
+    for s in todo:
+        if (out / s.name).exists():
+            shutil.rmtree(out / s.name)
+    logger.info("%d shards planned, %d to write", len(plan), len(todo))
+    started = time.perf_counter()
+    by_worker: dict[int, list[ShardSpec]] = {}
+    for s in todo:
+        by_worker.setdefault(s.worker, []).append(s)
+    errors = []
+    if config.workers == 1 or len(by_worker) <= 1:
+        runner = EpisodeRunner(config)
+        try:
+            for s in todo:
+                write_shard(config, s, runner)
+        finally:
+            runner.close()
+    else:
+        ctx = mp.get_context("spawn")  # one pybullet client per process; no forked state
+        queue = ctx.Queue()
+        procs = [ctx.Process(target=_worker_main, args=(config, shards, pos, queue), daemon=False)
+                 for pos, shards in enumerate(by_worker.values())]
+        for proc in procs:
+            proc.start()
+        remaining = len(todo)
+        while remaining and any(p.is_alive() for p in procs):
+            try:
+                kind, payload = queue.get(timeout=1.0)
+            except Exception:  # queue.Empty
+                continue
+            if kind == "error":
+                errors.append(payload)
+            remaining -= 1
+        for proc in procs:
+            proc.join()
+        errors += [f"worker exited with code {p.exitcode}" for p in procs if p.exitcode not in (0, None)]
+    manifest = update_manifest(out, config)
+    manifest["seconds"] = round(time.perf_counter() - started, 2)
+    if errors:
+        raise RuntimeError(f"{out}: generation failed in a worker: {errors[0]}")
+    return manifest
+
+
+def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
+    """Rewrite manifest.json from the finished shards on disk (safe with concurrent slices: file lock)."""
+    lock_path = out / ".manifest.lock"
+    with open(lock_path, "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        manifest_path = out / MANIFEST
+        previous = json.loads(manifest_path.read_text()) if manifest_path.exists() else {}
+        shards = []
+        for path in list_shards(out):
+            if not _shard_complete(path):
+                continue
+            side = json.loads((path / SIDECAR).read_text())
+            shards.append({"name": path.name, "worker": side["worker"], "index": side["index"],
+                           "episodes": [e["episode"] for e in side["episodes"]],
+                           "seeds": [e["seed"] for e in side["episodes"]], "towns": side["towns"],
+                           "densities": side["densities"],
+                           "frames": sum(e["frames"] for e in side["episodes"])})
+        manifest = {
+            "format": "mtarl-generation/1",
+            "code_version": data_engine.__version__,
+            "plan": config.plan_dict() if config is not None else previous.get("plan"),
+            "config": config.to_dict() if config is not None else previous.get("config"),
+            "shards": shards,
+            "towns": sorted({t for s in shards for t in s["towns"]}),
+            "densities": sorted({d for s in shards for d in s["densities"]}),
+            "episodes": sum(len(s["episodes"]) for s in shards),
+            "frames": sum(s["frames"] for s in shards),
+        }
+        tmp = manifest_path.with_suffix(".json.tmp")
+        tmp.write_text(json.dumps(manifest, indent=2, default=_json_default))
+        os.replace(tmp, manifest_path)
+        fcntl.flock(lock, fcntl.LOCK_UN)
+    return manifest
+
+
+def tiny_config(out: str, **overrides: Any) -> GenerateConfig:
+    """Small sensors for tests and smoke runs (same code path, tiny sizes)."""
+    base = GenerateConfig(out=out, camera=CameraConfig(width=64, height=32, composite_width=140),
+                          lidar=LidarConfig(channels=8, azimuth_steps=128), warmup_seconds=0.5)
+    return replace(base, **overrides)
+

@@ -1,0 +1,108 @@
+"""``mtarl-data merge``: combine the shards of a generation with lerobot's ``aggregate_datasets``."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import shutil
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from data_engine.dataset.card import write_card
+from data_engine.dataset.generate import _json_default, class_balance
+from data_engine.dataset.schema import LIDAR_KEY, PARTIAL_SUFFIX, SIDECAR, is_dataset_root, list_shards, repo_id_for
+
+
+def merge_shards(sources: list[Path], out: Path, repo_id: str | None = None) -> Path:
+    """Merge shard roots (or generation directories holding shards) into one LeRobot dataset at ``out``."""
+    from lerobot.datasets.aggregate import aggregate_datasets
+
+    roots: list[Path] = []
+    for src in sources:
+        if is_dataset_root(src):
+            roots.append(src)
+        elif src.is_dir():
+            found = [p for p in list_shards(src) if (p / SIDECAR).is_file()]
+            if not found:
+                raise FileNotFoundError(f"{src}: no finished shards (shard-*/meta/mtarl.json) to merge")
+            roots.extend(found)
+        else:
+            raise FileNotFoundError(f"{src}: not a dataset root or generation directory")
+    if out.exists():
+        raise FileExistsError(f"{out}: already exists; choose a new --out for the merged dataset")
+    partial = out.with_name(out.name + PARTIAL_SUFFIX)
+    if partial.exists():
+        shutil.rmtree(partial)
+    repo_id = repo_id or repo_id_for(out.name)
+    with _typed_array_parquet(roots[0]):
+        # concatenate_data=False: one data file per source file (the pandas concat path breaks on 2-D arrays).
+        aggregate_datasets([repo_id_for(r.name) for r in roots], repo_id, roots=roots, aggr_root=partial,
+                           concatenate_data=False)
+    sidecars = [json.loads((r / SIDECAR).read_text()) for r in roots if (r / SIDECAR).is_file()]
+    episodes = []
+    for side in sidecars:
+        for ep in side.get("episodes", []):
+            episodes.append(dict(ep, episode_index=len(episodes), source_shard=side.get("shard")))
+    affordances = _read_affordances(partial)
+    merged = dict(sidecars[0]) if sidecars else {}
+    merged.update({"shard": out.name, "merged_from": [r.name for r in roots], "episodes": episodes,
+                   "towns": sorted({t for s in sidecars for t in s.get("towns", [])}),
+                   "densities": sorted({d for s in sidecars for d in s.get("densities", [])}),
+                   "class_balance": class_balance(affordances)})
+    (partial / SIDECAR).write_text(json.dumps(merged, indent=2, default=_json_default))
+    write_card(partial, merged, affordances)
+    partial.rename(out)
+    return out
+
+
+@contextlib.contextmanager
+def _typed_array_parquet(root: Path) -> Iterator[None]:
+    """Work around lerobot 0.6.1's aggregate for 2-D array features (our LiDAR range image).
+
+    ``aggregate_data`` writes frames through ``pa.Table.from_pandas``, which cannot convert
+    pandas object cells holding 2-D numpy arrays ("Did not pass numpy.dtype object"). We
+    route those writes through ``datasets`` with the dataset's own HF features, which
+    produces the same Array2D column type lerobot wrote in the first place.
+    """
+    import datasets
+    import pyarrow.parquet as pq
+    from lerobot.datasets import aggregate
+    from lerobot.datasets.io_utils import write_table_one_row_group_per_episode
+
+    first = next(iter(sorted((root / "data").rglob("*.parquet"))))
+    hf_features = datasets.Features.from_arrow_schema(pq.read_schema(first))  # exactly what lerobot wrote
+    original = aggregate.to_parquet_one_row_group_per_episode
+
+    def typed(df, path: Path) -> None:
+        if LIDAR_KEY not in df.columns:
+            return original(df, path)
+        features = datasets.Features({c: hf_features[c] for c in df.columns if c in hf_features})
+        columns = {}
+        for c in df.columns:
+            cells = df[c].tolist()
+            if c == LIDAR_KEY:
+                cells = np.stack([np.stack(list(cell)).astype(np.float32) for cell in cells])
+            elif cells and isinstance(cells[0], np.ndarray):
+                cells = np.stack(cells)
+            columns[c] = cells
+        table = datasets.Dataset.from_dict(columns, features=features).data.table
+        write_table_one_row_group_per_episode(table, path)
+        return None
+
+    aggregate.to_parquet_one_row_group_per_episode = typed
+    try:
+        yield
+    finally:
+        aggregate.to_parquet_one_row_group_per_episode = original
+
+
+def _read_affordances(root: Path) -> np.ndarray:
+    import pyarrow.parquet as pq
+
+    parts = []
+    for path in sorted((root / "data").rglob("*.parquet")):
+        table = pq.read_table(path, columns=["observation.affordances"])
+        parts.append(np.asarray(table.column(0).to_pylist(), dtype=np.float32))
+    return np.concatenate(parts) if parts else np.zeros((0, 9), np.float32)

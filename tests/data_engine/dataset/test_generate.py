@@ -1,0 +1,152 @@
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import av
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from data_engine.affordances import AFFORDANCE_NAMES
+from data_engine.dataset.generate import EpisodeRunner, generate, plan_shards, tiny_config
+from data_engine.dataset.merge import merge_shards
+from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, PARTIAL_SUFFIX, SIDECAR
+
+TOWN = ("procedural:1",)
+
+
+def _columns(root: Path, name: str) -> np.ndarray:
+    tables = [pq.read_table(p, columns=[name]) for p in sorted((root / "data").rglob("*.parquet"))]
+    return np.concatenate([np.asarray(t.column(0).to_pylist(), dtype=np.float64) for t in tables])
+
+
+@pytest.fixture(scope="module")
+def generation(tmp_path_factory):
+    out = tmp_path_factory.mktemp("gen") / "run"
+    config = tiny_config(str(out), towns=TOWN, episodes=2, frames_per_episode=10, vehicles=(4,),
+                         episodes_per_shard=2, seed=5)
+    manifest = generate(config)
+    return config, out, manifest
+
+
+def test_round_trip_through_lerobot(generation):
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    config, out, manifest = generation
+    assert manifest["episodes"] == 2 and manifest["frames"] == 20 and len(manifest["shards"]) == 1
+    root = out / manifest["shards"][0]["name"]
+    ds = LeRobotDataset(f"mtarl/{root.name}", root=root, video_backend="pyav")
+    assert len(ds) == 20 and ds.meta.total_episodes == 2 and ds.fps == 2
+    item = ds[7]
+    for key in CAMERA_KEYS:
+        assert tuple(item[key].shape) == (3, config.camera.height, config.camera.width)
+    assert tuple(item[LIDAR_KEY].shape) == (config.lidar.channels, config.lidar.azimuth_steps)
+    assert ds.meta.features["observation.affordances"]["names"] == list(AFFORDANCE_NAMES)
+    assert str(item["observation.affordances"].dtype) == "torch.float32"
+    assert "procedural:1" in item["task"]
+    # Affordances and actions equal the world's when the episodes are re-driven (deterministic).
+    runner = EpisodeRunner(config)
+    affs, actions = [], []
+    for spec in plan_shards(config)[0].episodes:
+        runner.run(spec, lambda frame, sensors, world: (affs.append(frame["observation.affordances"]),
+                                                          actions.append(frame["action"])))
+    runner.close()
+    np.testing.assert_array_equal(np.array(affs, np.float32), _columns(root, "observation.affordances"))
+    np.testing.assert_array_equal(np.array(actions, np.float32), _columns(root, "action"))
+    # Videos decode with PyAV and hold one frame per recorded frame.
+    for key in CAMERA_KEYS:
+        files = sorted((root / "videos" / key).rglob("*.mp4"))
+        with av.open(str(files[0])) as container:
+            frames = sum(1 for _ in container.decode(video=0))
+        assert frames == 20
+    side = json.loads((root / SIDECAR).read_text())
+    assert [e["episode"] for e in side["episodes"]] == [0, 1]
+    assert len(side["sensors"]["lidar"]["elevations_rad"]) == config.lidar.channels
+    assert (root / "README.md").read_text().count("Class balance") == 1
+    assert (root / "meta" / "affordance_histograms.png").stat().st_size > 5000
+
+
+def test_same_seed_same_columns(generation, tmp_path):
+    _, out, manifest = generation
+    again = generate(tiny_config(str(tmp_path / "again"), towns=TOWN, episodes=2, frames_per_episode=10,
+                                 vehicles=(4,), episodes_per_shard=2, seed=5))
+    a, b = out / manifest["shards"][0]["name"], tmp_path / "again" / again["shards"][0]["name"]
+    for column in ("observation.affordances", "action", "observation.pose"):
+        np.testing.assert_array_equal(_columns(a, column), _columns(b, column))
+    other = generate(tiny_config(str(tmp_path / "other"), towns=TOWN, episodes=2, frames_per_episode=10,
+                                 vehicles=(4,), episodes_per_shard=2, seed=6))
+    c = tmp_path / "other" / other["shards"][0]["name"]
+    assert not np.array_equal(_columns(a, "observation.pose"), _columns(c, "observation.pose"))
+
+
+def test_merge_combines_shards(tmp_path):
+    out = tmp_path / "gen"
+    manifest = generate(tiny_config(str(out), towns=TOWN, episodes=2, frames_per_episode=4, vehicles=(3,),
+                                    episodes_per_shard=1))
+    assert len(manifest["shards"]) == 2
+    merged = merge_shards([out], tmp_path / "merged")
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    ds = LeRobotDataset("mtarl/merged", root=merged, video_backend="pyav")
+    assert len(ds) == 8 and ds.meta.total_episodes == 2
+    assert len(json.loads((merged / SIDECAR).read_text())["episodes"]) == 2
+    with pytest.raises(FileExistsError):
+        merge_shards([out], merged)
+
+
+def test_bad_config_and_existing_output(tmp_path):
+    with pytest.raises(ValueError, match="record-every"):
+        tiny_config(str(tmp_path), record_every=3)
+    with pytest.raises(ValueError, match="workers"):
+        tiny_config(str(tmp_path), workers=0)
+    (tmp_path / "busy").mkdir()
+    (tmp_path / "busy" / "file").write_text("x")
+    with pytest.raises(FileExistsError, match="resume"):
+        generate(tiny_config(str(tmp_path / "busy"), towns=TOWN, episodes=1, frames_per_episode=2))
+
+
+def test_plan_slices_partition_the_episodes():
+    config = tiny_config("/unused", episodes=11, workers=2, episodes_per_shard=2, num_shards=3)
+    seen = []
+    for i in range(3):
+        for shard in plan_shards(tiny_config("/unused", episodes=11, workers=2, episodes_per_shard=2, num_shards=3,
+                                             shard_index=i)):
+            seen += [e.episode for e in shard.episodes]
+    assert sorted(seen) == list(range(11))
+    del config
+
+
+@pytest.mark.slow
+def test_sigkill_mid_shard_then_resume(tmp_path):
+    out = tmp_path / "gen"
+    cmd = [sys.executable, "-m", "data_engine.cli", "generate", "--town", TOWN[0], "--episodes", "4",
+           "--frames-per-episode", "12", "--vehicles", "3", "--episodes-per-shard", "1", "--tiny", "--out", str(out)]
+    env = dict(os.environ, HF_HUB_OFFLINE="1")
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.time() + 240
+    # Kill while the second shard is being written (the first one finished).
+    while time.time() < deadline:
+        if (out / "shard-000-0000" / SIDECAR).exists() and (out / f"shard-000-0001{PARTIAL_SUFFIX}").exists():
+            break
+        time.sleep(0.05)
+    else:
+        proc.kill()
+        pytest.fail("generation did not reach the second shard in time")
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert (out / "shard-000-0000" / SIDECAR).exists()
+    assert not (out / "shard-000-0001").exists()  # the unfinished shard is only ever a .partial
+    resumed = subprocess.run([*cmd, "--resume"], env=env, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    manifest = json.loads((out / "manifest.json").read_text())
+    episodes = sorted(e for s in manifest["shards"] for e in s["episodes"])
+    assert episodes == [0, 1, 2, 3]
+    assert not list(out.glob(f"*{PARTIAL_SUFFIX}"))
+    from data_engine.dataset.validate import validate
+
+    assert validate(out) == []
