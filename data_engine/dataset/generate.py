@@ -193,7 +193,7 @@ class EpisodeRunner:
         self._cache.clear()
 
     def run(self, spec: EpisodeSpec, on_frame, progress=None) -> dict:
-        """Drive one episode; ``on_frame(frame_dict, sensor_frame, world)`` is called per recorded frame."""
+        """Drive one episode; ``on_frame(frame_dict, sensor_frame, world, events)`` is called per recorded frame."""
         cfg = self.config
         world, rig, expert = self.get(spec.town, spec.vehicles)
         seeds = np.random.SeedSequence(spec.seed).spawn(3)
@@ -202,17 +202,20 @@ class EpisodeRunner:
         expert.reset(np.random.default_rng(seeds[2]))
         control_dt = 1.0 / world.config.control_hz
         events: dict[str, int] = {}
+        pending: list[dict] = []  # events since the last recorded frame (for mcap logs)
 
-        def control_step() -> tuple[float, float]:
-            clean, executed = expert.act(control_dt)
+        def advance(control) -> None:
             for _ in range(world.config.control_interval):
-                result = world.step(executed)
-                for event in result.events:
+                for event in world.step(control).events:
                     events[str(event.kind)] = events.get(str(event.kind), 0) + 1
-            return clean.steer, clean.long
+                    pending.append(event.as_dict())
+
+        def control_step() -> None:
+            advance(expert.act(control_dt)[1])
 
         for _ in range(round(cfg.warmup_seconds * world.config.control_hz)):
             control_step()
+        pending.clear()
         distance0 = world._odometer
         for _ in range(cfg.frames_per_episode):
             sensors = rig.read()  # observation at time t ...
@@ -221,11 +224,9 @@ class EpisodeRunner:
             for name, image in sensors.images.items():
                 frame[f"observation.images.{name}"] = image
             frame["observation.lidar.range"] = sensors.lidar.range_image
-            on_frame(frame, sensors, world)
-            for _ in range(world.config.control_interval):
-                result = world.step(executed)
-                for event in result.events:
-                    events[str(event.kind)] = events.get(str(event.kind), 0) + 1
+            on_frame(frame, sensors, world, list(pending))
+            pending.clear()
+            advance(executed)
             for _ in range(cfg.record_every - 1):
                 control_step()
             if progress is not None:
@@ -249,7 +250,7 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
 
     from data_engine.dataset.card import write_card
 
-    av.logging.set_level(av.logging.ERROR)  # libx264 prints per-file statistics at INFO
+    av.logging.set_level(av.logging.PANIC)  # libx264 prints per-file statistics otherwise
     out = Path(config.out)
     final = out / shard.name
     partial = out / (shard.name + PARTIAL_SUFFIX)
@@ -269,17 +270,18 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
         for k, spec in enumerate(shard.episodes):
             mcap_writer = None
             if config.mcap:
-                from data_engine.dataset.mcap_log import EpisodeMcapWriter
+                from data_engine.dataset.mcap_log import EpisodeMcapWriter, SensorLayout
 
-                mcap_writer = EpisodeMcapWriter(out / "mcap" / f"episode-{spec.episode:06d}.mcap", spec, config.fps)
+                mcap_writer = EpisodeMcapWriter(out / "mcap" / f"episode-{spec.episode:06d}.mcap", spec, config.fps,
+                                                layout=SensorLayout.from_configs(config.camera, config.lidar))
             task = _task_text(spec)
 
-            def on_frame(frame: dict, sensors, world, task=task, mcap_writer=mcap_writer) -> None:
+            def on_frame(frame: dict, sensors, world, events, task=task, mcap_writer=mcap_writer) -> None:
                 frame["task"] = task
                 affordances.append(frame["observation.affordances"])
-                dataset.add_frame(frame)
                 if mcap_writer is not None:
-                    mcap_writer.write(frame, sensors, world)
+                    mcap_writer.write(frame, sensors, world, events=events)
+                dataset.add_frame(frame)
 
             try:
                 meta = runner.run(spec, on_frame, bar)

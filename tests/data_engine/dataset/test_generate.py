@@ -52,8 +52,8 @@ def test_round_trip_through_lerobot(generation):
     runner = EpisodeRunner(config)
     affs, actions = [], []
     for spec in plan_shards(config)[0].episodes:
-        runner.run(spec, lambda frame, sensors, world: (affs.append(frame["observation.affordances"]),
-                                                          actions.append(frame["action"])))
+        runner.run(spec, lambda frame, sensors, world, events: (affs.append(frame["observation.affordances"]),
+                                                                  actions.append(frame["action"])))
     runner.close()
     np.testing.assert_array_equal(np.array(affs, np.float32), _columns(root, "observation.affordances"))
     np.testing.assert_array_equal(np.array(actions, np.float32), _columns(root, "action"))
