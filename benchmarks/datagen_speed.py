@@ -49,7 +49,7 @@ def run(workers: int, episodes_per_worker: int, frames: int, vehicles: int, scra
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes-per-worker", type=int, default=2)
-    parser.add_argument("--frames", type=int, default=60, help="recorded frames per episode")
+    parser.add_argument("--frames", type=int, default=150, help="recorded frames per episode")
     parser.add_argument("--vehicles", type=int, default=40)
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--out", default=str(Path(__file__).resolve().parent / "results" / "datagen_speed.json"))

@@ -76,6 +76,7 @@ class GenerateConfig:
     expert: ExpertConfig = field(default_factory=ExpertConfig)
     vcodec: str = "h264"  # PyAV encoder for the camera videos (libsvtav1 is smaller but slower)
     crf: int = 23
+    preset: str | None = "veryfast"  # x264 speed preset (None = the encoder default)
     warmup_seconds: float = 2.0  # driving before the first recorded frame of an episode
 
     def __post_init__(self) -> None:
@@ -254,13 +255,19 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
     out = Path(config.out)
     final = out / shard.name
     partial = out / (shard.name + PARTIAL_SUFFIX)
+    if final.exists():
+        raise FileExistsError(f"{final}: shard already exists (generate() skips finished shards)")
     if partial.exists():
         shutil.rmtree(partial)
     features = build_features(config.camera, config.lidar)
     dataset = LeRobotDataset.create(repo_id_for(shard.name), fps=config.fps, features=features, root=partial,
                                     robot_type=ROBOT_TYPE, use_videos=True, video_backend="pyav",
-                                    rgb_encoder=RGBEncoderConfig(vcodec=config.vcodec, crf=config.crf, g=2),
-                                    image_writer_threads=2)
+                                    rgb_encoder=RGBEncoderConfig(vcodec=config.vcodec, crf=config.crf, g=2,
+                                                                 preset=config.preset),
+                                    image_writer_threads=1, encoder_threads=1,
+                                    # Frames go straight to one encoder thread per camera (no PNG round trip);
+                                    # a deep queue so a busy core never makes lerobot drop a frame.
+                                    streaming_encoding=True, encoder_queue_maxsize=512)
     episodes_meta = []
     affordances: list[np.ndarray] = []
     total = len(shard.episodes) * config.frames_per_episode
@@ -288,7 +295,8 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
             finally:
                 if mcap_writer is not None:
                     mcap_writer.close()
-            dataset.save_episode()
+            # With several workers the cores are taken: encode the cameras one after another.
+            dataset.save_episode(parallel_encoding=config.workers == 1)
             meta["episode_index"] = k
             episodes_meta.append(meta)
         ok = True
@@ -345,8 +353,16 @@ def class_balance(affordances: np.ndarray) -> dict[str, dict[str, float | int]]:
 
 
 # ---------------------------------------------------------------------- orchestration
+def _single_threaded_libraries() -> None:
+    """One worker per core: keep torch / OpenMP from spawning a thread per core in every worker."""
+    import torch
+
+    torch.set_num_threads(1)
+
+
 def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, queue) -> None:
     logging.basicConfig(level=logging.WARNING)
+    _single_threaded_libraries()
     runner = EpisodeRunner(config)
     try:
         for shard in shards:
@@ -400,6 +416,8 @@ def generate(config: GenerateConfig) -> dict:
     else:
         ctx = mp.get_context("spawn")  # one pybullet client per process; no forked state
         queue = ctx.Queue()
+        for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+            os.environ.setdefault(var, "1")  # inherited by the spawned workers
         procs = [ctx.Process(target=_worker_main, args=(config, shards, pos, queue), daemon=False)
                  for pos, shards in enumerate(by_worker.values())]
         for proc in procs:
