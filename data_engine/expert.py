@@ -43,6 +43,10 @@ class ExpertConfig:
     noise_junction_margin: float = 20.0
     pedestrian_caution: float = 4.5  # m from the route centre: walkers this close ahead are yielded to
     replan_min_length: float = 250.0
+    # Scenario mix: probability that a (re)planned route is forced through a stop-sign approach
+    # or a signalised approach, so the rare categorical affordances get enough positives.
+    via_stop_sign_probability: float = 0.5
+    via_traffic_light_probability: float = 0.2
 
     def __post_init__(self) -> None:
         if not 0 < self.speed_factor <= 1.2:
@@ -182,6 +186,28 @@ class ExpertDriver:
     def perturbing(self) -> bool:
         return self._noise_left > 0.0
 
+    def plan_route(self, start_lane: int | None = None, start_s: float = 0.0):
+        """A route following the scenario mix (through a stop sign / light with some probability)."""
+        world, cfg = self.world, self.config
+        net = world.network
+        stop_lanes = sorted(net.stop_sign_lanes)
+        light_lanes = sorted({ln.from_lane for ln in net.lanes if ln.is_connector and ln.tl_id is not None})
+        u = self.rng.random()
+        via = None
+        if stop_lanes and u < cfg.via_stop_sign_probability:
+            via = stop_lanes
+        elif light_lanes and u < cfg.via_stop_sign_probability + cfg.via_traffic_light_probability:
+            via = light_lanes
+        if via is not None:
+            try:
+                return world.planner.route_via(self.rng, via, cfg.replan_min_length, start_lane=start_lane,
+                                               start_s=start_s)
+            except RouteError:
+                pass
+        if start_lane is None:
+            return world.planner.random_route(self.rng, cfg.replan_min_length)
+        return world.planner.random_route_from(start_lane, self.rng, cfg.replan_min_length, start_s=start_s)
+
     def _maybe_replan(self) -> None:
         world = self.world
         route = world.route
@@ -190,8 +216,7 @@ class ExpertDriver:
         lane = int(route.lanes[-1])
         pos = world.network.project_to_lane(lane, world.ego.x, world.ego.y)
         try:
-            new_route = world.planner.random_route_from(lane, self.rng, self.config.replan_min_length,
-                                                        start_s=max(pos.s - 2.0, 0.0))
+            new_route = self.plan_route(start_lane=lane, start_s=max(pos.s - 2.0, 0.0))
         except RouteError:
             return
         world.set_route(new_route)

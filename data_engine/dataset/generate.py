@@ -198,9 +198,9 @@ class EpisodeRunner:
         cfg = self.config
         world, rig, expert = self.get(spec.town, spec.vehicles)
         seeds = np.random.SeedSequence(spec.seed).spawn(3)
-        world.reset(int(seeds[0].generate_state(1)[0]))
-        rig.reset(int(seeds[1].generate_state(1)[0]))
         expert.reset(np.random.default_rng(seeds[2]))
+        world.reset(int(seeds[0].generate_state(1)[0]), route=expert.plan_route())
+        rig.reset(int(seeds[1].generate_state(1)[0]))
         control_dt = 1.0 / world.config.control_hz
         events: dict[str, int] = {}
         pending: list[dict] = []  # events since the last recorded frame (for mcap logs)

@@ -213,6 +213,27 @@ class RoutePlanner:
                 return route
         raise RouteError(f"{net.name}: no route of at least {min_length} m from lane {net.lanes[start_lane].lane_id}")
 
+    def route_via(self, rng: np.random.Generator, via_lanes: list[int], min_length: float = 200.0,
+                  start_lane: int | None = None, start_s: float = 0.0, max_tries: int = 50) -> Route:
+        """A random route that passes through one of ``via_lanes`` (e.g. stop-sign approaches).
+
+        Used for the scenario mix of data collection, so rare situations get enough frames.
+        """
+        net = self.network
+        driving = [lane.index for lane in net.lanes if lane.kind == 0 and lane.length > 8.0]
+        for _ in range(max_tries):
+            start = start_lane if start_lane is not None else int(rng.choice(driving))
+            via = int(rng.choice(via_lanes))
+            goal = int(rng.choice(driving))
+            first = net.shortest_lane_path(start, via)
+            second = net.shortest_lane_path(via, goal)
+            if first is None or second is None or goal == via:
+                continue
+            route = self.build_route(first + second[1:], start_s=start_s if start_lane is not None else 0.0)
+            if route.length >= min_length:
+                return route
+        raise RouteError(f"{net.name}: no route through the requested lanes found in {max_tries} tries")
+
     def random_route(self, rng: np.random.Generator, min_length: float = 200.0, max_tries: int = 50) -> Route:
         """A route between two random lanes at least ``min_length`` metres apart along the route."""
         net = self.network
