@@ -49,8 +49,7 @@ test: install
 	HF_HUB_OFFLINE=1 HF_DATASETS_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/pytest -q
 
 demo: install
-	MPLBACKEND=Agg $(VENV)/bin/mtarl-data demo --out out/demo
-	MPLBACKEND=Agg $(VENV)/bin/mtarl-data snapshot --town town03 --seed 0 --out out/demo/frame.png
+	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-data demo --out out/demo
 
 clean:
 	rm -rf $(VENV) out

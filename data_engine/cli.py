@@ -55,16 +55,26 @@ def _cmd_snapshot(args: argparse.Namespace) -> int:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from data_engine.demo import run_world_demo
+    from data_engine.demo import run_full_demo, run_world_demo
 
-    summary = run_world_demo(Path(args.out), town=args.town, vehicles=args.vehicles, seconds=args.seconds,
-                             seed=args.seed)
+    if args.world_only:
+        summary = run_world_demo(Path(args.out), town=args.town, vehicles=args.vehicles, seconds=args.seconds,
+                                 seed=args.seed)
+    else:
+        result = run_full_demo(Path(args.out))
+        summary = result["world"]
     bg = summary["background"]
     print(f"top-down view: {summary['topdown_png']}")
-    print(f"summary: {Path(args.out) / 'summary.json'}")
     print(f"background: {bg['vehicles']} vehicles, mean {bg['mean_distance_m']} m, collisions {bg['collisions']}, "
           f"red-light crossings {bg['red_light_crossings']}, respawns {bg['respawns']}")
-    return 0
+    if args.world_only:
+        return 0
+    print(f"sensor snapshot: {result['snapshot']}")
+    print(f"dataset: {result['dataset']} ({result['frames']} frames), valid: {result['valid']}")
+    for problem in result["problems"]:
+        print(f"  - {problem}")
+    print(f"dataset card: {result['card']}")
+    return 0 if result["valid"] else 1
 
 
 def _generate_config(args: argparse.Namespace):
@@ -204,12 +214,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episode", type=int, default=0)
     p.add_argument("--out", required=True)
     p.set_defaults(func=_cmd_export_mcap)
-    p = sub.add_parser("demo", help="run traffic and write a top-down PNG + JSON summary")
+    p = sub.add_parser("demo", help="the main job: traffic run, sensor snapshot, small validated town03 dataset")
     p.add_argument("--out", default="out/demo")
     p.add_argument("--town", default="town03")
     p.add_argument("--vehicles", type=int, default=60)
     p.add_argument("--seconds", type=float, default=60.0)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--world-only", action="store_true", help="only the traffic run (PNG + JSON summary)")
     p.set_defaults(func=_cmd_demo)
     return parser
 

@@ -53,3 +53,25 @@ def run_world_demo(out: Path, town: str = "town03", vehicles: int = 60, seconds:
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
     (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
     return summary
+
+
+def run_full_demo(out: Path, episodes: int = 4, frames_per_episode: int = 40, workers: int = 2) -> dict:
+    """``make demo``: the world run, a sensor snapshot, then a small town03 dataset that is validated."""
+    from data_engine.dataset.generate import GenerateConfig, generate
+    from data_engine.dataset.validate import validate
+    from data_engine.sensors.snapshot import write_snapshot
+
+    world = run_world_demo(out / "world")
+    snapshot = write_snapshot(out / "frame.png", town="town03", seed=0)
+    dataset_dir = out / "dataset"
+    if dataset_dir.exists():
+        import shutil
+
+        shutil.rmtree(dataset_dir)  # the demo always regenerates its small dataset
+    manifest = generate(GenerateConfig(out=str(dataset_dir), towns=("town03",), episodes=episodes,
+                                       frames_per_episode=frames_per_episode, vehicles=(20, 40), workers=workers,
+                                       episodes_per_shard=max(1, episodes // workers), mcap=True))
+    problems = validate(dataset_dir)
+    card = dataset_dir / manifest["shards"][0]["name"] / "README.md"
+    return {"world": world, "snapshot": snapshot["png"], "dataset": str(dataset_dir), "frames": manifest["frames"],
+            "valid": not problems, "problems": problems, "card": str(card)}
