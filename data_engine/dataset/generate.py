@@ -114,8 +114,9 @@ class GenerateConfig:
         """The parts of the config that define which episodes go where (checked on --resume)."""
         keys = ("towns", "episodes", "frames_per_episode", "vehicles", "pedestrian_rate", "weather", "record_every",
                 "workers", "episodes_per_shard", "seed", "num_shards")
-        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(self).items() if k in keys} | {
-            "camera": asdict(self.camera), "lidar": asdict(self.lidar)}
+        plan = {k: v for k, v in asdict(self).items() if k in keys} | {"camera": asdict(self.camera),
+                                                                        "lidar": asdict(self.lidar)}
+        return json.loads(json.dumps(plan))  # the form it has in manifest.json (tuples -> lists)
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -383,16 +384,18 @@ def generate(config: GenerateConfig) -> dict:
     out = Path(config.out)
     for town in config.towns:
         load_town(town)  # clear error for a bad --town before any process starts
-    if out.exists() and not config.resume and any(out.iterdir()):
+    manifest_path = out / MANIFEST
+    previous = json.loads(manifest_path.read_text()) if manifest_path.exists() else None
+    busy = out.exists() and any(p.name != ".manifest.lock" for p in out.iterdir())
+    # Slices of one cluster generation share the directory: same plan, another --shard-index.
+    sibling_slice = config.num_shards > 1 and (previous is None or previous.get("plan") == config.plan_dict())
+    if previous is not None and previous.get("plan") not in (None, config.plan_dict()):
+        raise ValueError(f"{manifest_path}: this directory holds a generation with a different plan (towns, "
+                         "episodes, seed, workers, sizes ...); use a new --out")
+    if busy and not config.resume and not sibling_slice:
         raise FileExistsError(f"{out}: output directory is not empty (use --resume to continue a generation)")
     out.mkdir(parents=True, exist_ok=True)
     plan = plan_shards(config)
-    manifest_path = out / MANIFEST
-    if config.resume and manifest_path.exists():
-        previous = json.loads(manifest_path.read_text())
-        if previous.get("plan") != config.plan_dict():
-            raise ValueError(f"{manifest_path}: --resume with a different plan (towns, episodes, seed, workers, "
-                             "sizes ...) than the one this directory was generated with")
     for stale in out.glob(f"shard-*{PARTIAL_SUFFIX}"):
         if any(stale.name == s.name + PARTIAL_SUFFIX for s in plan):
             shutil.rmtree(stale)  # interrupted earlier: redo it from scratch

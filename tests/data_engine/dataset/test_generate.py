@@ -109,6 +109,21 @@ def test_bad_config_and_existing_output(tmp_path):
         generate(tiny_config(str(tmp_path / "busy"), towns=TOWN, episodes=1, frames_per_episode=2))
 
 
+def test_two_cluster_slices_share_one_directory(tmp_path):
+    from data_engine.dataset.validate import validate
+
+    out = tmp_path / "gen"
+    for index in (0, 1):
+        generate(tiny_config(str(out), towns=TOWN, episodes=3, frames_per_episode=3, vehicles=(2,),
+                             episodes_per_shard=2, num_shards=2, shard_index=index))
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert sorted(e for s in manifest["shards"] for e in s["episodes"]) == [0, 1, 2]
+    assert validate(out) == []
+    with pytest.raises(ValueError, match="different plan"):
+        generate(tiny_config(str(out), towns=TOWN, episodes=4, frames_per_episode=3, vehicles=(2,),
+                             episodes_per_shard=2, num_shards=2, shard_index=0))
+
+
 def test_plan_slices_partition_the_episodes():
     config = tiny_config("/unused", episodes=11, workers=2, episodes_per_shard=2, num_shards=3)
     seen = []
