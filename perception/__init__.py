@@ -1,1 +1,1 @@
-"""mta-rl perception package (built in later issues; see DESIGN.md)."""
+"""mta-rl perception: TransFuser-style multi-modal affordance network, training and benchmark reports."""

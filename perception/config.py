@@ -1,0 +1,104 @@
+"""Typed, frozen configs of the perception package (saved next to every checkpoint and report)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, fields
+from typing import Any, Literal
+
+VARIANTS = ("transfuser", "latent", "geometric", "image_only")
+PRESETS = ("paper", "cpu")
+
+
+@dataclass(frozen=True)
+class BEVConfig:
+    """LiDAR bird's-eye view: ``size`` x ``size`` cells over ``extent`` x ``extent`` metres.
+
+    Orientation (documented contract, see ``perception/preprocess.py``): the grid covers
+    x (forward) in [0, extent] and y (left) in [-extent/2, +extent/2] of the ego frame; row 0 is
+    the far edge (x = extent), column 0 the left edge (y = +extent/2), so forward is up and the
+    image is what a top-down view looks like. Channel 0: ground returns, 1: obstacle returns
+    (counts clipped to ``hist_max_per_pixel`` and divided by it), 2: the route target point.
+    """
+
+    size: int = 256
+    extent: float = 32.0
+    hist_max_per_pixel: int = 5
+    ground_height: float = 0.2  # returns below this height (ego frame, ground at z = 0) are ground
+    target_radius_px: int = 5
+
+    def __post_init__(self) -> None:
+        if self.size < 8:
+            raise ValueError(f"BEVConfig.size must be >= 8, got {self.size}")
+        if self.extent <= 0:
+            raise ValueError(f"BEVConfig.extent must be > 0, got {self.extent}")
+        if self.hist_max_per_pixel < 1:
+            raise ValueError(f"BEVConfig.hist_max_per_pixel must be >= 1, got {self.hist_max_per_pixel}")
+
+    @property
+    def resolution(self) -> float:
+        return self.extent / self.size
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """Network architecture. ``preset`` fills sizes: ``paper`` (GPU) or ``cpu`` (2 cores, < 1 h)."""
+
+    variant: Literal["transfuser", "latent", "geometric", "image_only"] = "transfuser"
+    preset: Literal["paper", "cpu"] = "paper"
+    image_height: int = 160
+    image_width: int = 704
+    bev: BEVConfig = field(default_factory=BEVConfig)
+    image_backbone: str = "resnet34"
+    lidar_backbone: str = "resnet18"
+    img_anchors: tuple[int, int] = (5, 22)
+    lidar_anchors: tuple[int, int] = (8, 8)
+    n_layer: int = 4
+    n_head: int = 4
+    block_exp: int = 4
+    dropout: float = 0.1
+    latent_dim: int = 512
+    head_hidden: int = 128
+    pretrained_weights: str | None = None  # optional local torchvision state dict path (no downloads)
+
+    def __post_init__(self) -> None:
+        if self.variant not in VARIANTS:
+            raise ValueError(f"ModelConfig.variant must be one of {VARIANTS}, got {self.variant!r}")
+        if self.preset not in PRESETS:
+            raise ValueError(f"ModelConfig.preset must be one of {PRESETS}, got {self.preset!r}")
+        if self.image_height % 32 or self.image_width % 32:
+            raise ValueError(f"ModelConfig image size must be a multiple of 32, got {self.image_height}x"
+                             f"{self.image_width}")
+        if self.bev.size % 32:
+            raise ValueError(f"ModelConfig.bev.size must be a multiple of 32, got {self.bev.size}")
+
+    @staticmethod
+    def from_preset(preset: str, variant: str = "transfuser", **overrides: Any) -> ModelConfig:
+        """``paper``: 160x704 composite, 256x256 BEV, ResNet-34 / ResNet-18, 4 layers.
+        ``cpu``: the composite resized to 64x352, 128x128 BEV over the same 32 m, ResNet-18 / ResNet-18,
+        1 transformer layer with 2 heads, so a useful model trains on 2 cores in well under an hour."""
+        if preset == "paper":
+            base = ModelConfig(variant=variant, preset="paper")
+        elif preset == "cpu":
+            base = ModelConfig(variant=variant, preset="cpu", image_height=64, image_width=352,
+                               bev=BEVConfig(size=128, target_radius_px=3), image_backbone="resnet18",
+                               lidar_backbone="resnet18", img_anchors=(2, 11), lidar_anchors=(4, 4), n_layer=1,
+                               n_head=2, head_hidden=64)
+        else:
+            raise ValueError(f"preset must be one of {PRESETS}, got {preset!r}")
+        if not overrides:
+            return base
+        values = {f.name: getattr(base, f.name) for f in fields(base)} | overrides
+        return ModelConfig(**values)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @staticmethod
+    def from_dict(data: dict[str, Any]) -> ModelConfig:
+        data = dict(data)
+        if isinstance(data.get("bev"), dict):
+            data["bev"] = BEVConfig(**data["bev"])
+        for key in ("img_anchors", "lidar_anchors"):
+            if isinstance(data.get(key), list):
+                data[key] = tuple(data[key])
+        return ModelConfig(**data)
