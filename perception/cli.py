@@ -1,0 +1,90 @@
+"""``mtarl-perception``: thin command-line entry point (train, benchmark, compare)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from perception.train import TrainConfig, train
+
+    try:
+        config = TrainConfig(data=tuple(args.data), out=args.out, preset=args.preset, variant=args.variant,
+                             train_towns=tuple(args.towns), val_fraction=args.val_fraction, epochs=args.epochs,
+                             max_steps=args.max_steps, batch_size=args.batch_size, lr=args.lr, seed=args.seed,
+                             num_workers=args.num_workers, cache_dir=args.cache_dir, resume=args.resume)
+        result = train(config)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"{args.out}: {result['steps']} steps, best val loss {result['best_val']:.4f}, "
+          f"{result['train_frames']} train / {result['val_frames']} val frames, {result['seconds']:.0f} s")
+    return 0
+
+
+def _cmd_benchmark(args: argparse.Namespace) -> int:
+    from perception.evaluate import benchmark, compare
+
+    try:
+        if args.compare:
+            path = compare([Path(p) for p in args.compare], Path(args.out))
+            print(f"comparison: {path}")
+            return 0
+        if not args.checkpoint or not args.data:
+            print("error: --checkpoint and --data are required (or --compare RUN ...)", file=sys.stderr)
+            return 2
+        towns = tuple(args.towns) if args.towns else None
+        metrics = benchmark(Path(args.checkpoint), args.data, Path(args.out), towns=towns,
+                            cache_dir=Path(args.cache_dir) if args.cache_dir else None)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(json.dumps({k: v for k, v in metrics.items() if k.startswith(("iou.", "mae."))}, indent=1))
+    print(f"report: {Path(args.out) / 'report.md'}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="mtarl-perception", description="mta-rl perception")
+    parser.add_argument("-v", "--verbose", action="store_true")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("train", help="train a TransFuser-style affordance network on data engine shards")
+    p.add_argument("--data", nargs="+", required=True, help="generation directories and/or shard roots")
+    p.add_argument("--out", required=True, help="run directory (last.pt, best.pt, config.json, logs)")
+    p.add_argument("--preset", choices=["paper", "cpu"], default="cpu")
+    p.add_argument("--variant", choices=["transfuser", "latent", "geometric", "image_only"], default="transfuser")
+    p.add_argument("--towns", nargs="+", default=["town03"], help="training towns")
+    p.add_argument("--val-fraction", type=float, default=0.1)
+    p.add_argument("--epochs", type=int, default=10)
+    p.add_argument("--max-steps", type=int, default=None)
+    p.add_argument("--batch-size", type=int, default=16)
+    p.add_argument("--lr", type=float, default=3e-4)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--num-workers", type=int, default=0)
+    p.add_argument("--cache-dir", default=None, help="on-disk cache of preprocessed tensors")
+    p.add_argument("--resume", action="store_true")
+    p.set_defaults(func=_cmd_train)
+    p = sub.add_parser("benchmark", help="metrics.json + report.md (paper Table I) + plots; --compare for Table III")
+    p.add_argument("--checkpoint")
+    p.add_argument("--data", nargs="+")
+    p.add_argument("--towns", nargs="+", default=None, help="only these towns (default: all in --data)")
+    p.add_argument("--out", required=True)
+    p.add_argument("--cache-dir", default=None)
+    p.add_argument("--compare", nargs="+", default=None, help="benchmark report dirs to put in one ablation table")
+    p.set_defaults(func=_cmd_benchmark)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO, stream=sys.stderr,
+                        format="%(levelname)s %(name)s: %(message)s")
+    return int(args.func(args))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,306 @@
+"""Training: multi-task CE + MSE, AdamW with warm-up + cosine schedule, checkpoints, resume, DDP.
+
+Run single-process (``mtarl-perception train ...``) or multi-process / multi-node with
+``torchrun --nproc-per-node N -m perception.cli train ...`` (DDP; gloo on CPU, NCCL on CUDA;
+bf16 autocast on CUDA). Only rank 0 writes logs and checkpoints.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import logging
+import math
+import os
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch.utils.data import DataLoader, DistributedSampler
+from tqdm import tqdm
+
+from data_engine.affordances import AFFORDANCE_INDEX, CATEGORICAL_NAMES, REGRESSION_NAMES, spec_as_dict
+from perception.config import ModelConfig
+
+logger = logging.getLogger(__name__)
+CHECKPOINT_FORMAT = "mtarl-perception/1"
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    data: tuple[str, ...]
+    out: str
+    preset: str = "cpu"
+    variant: str = "transfuser"
+    train_towns: tuple[str, ...] = ("town03",)
+    val_fraction: float = 0.1
+    epochs: int = 10
+    max_steps: int | None = None
+    batch_size: int = 16
+    lr: float = 3e-4
+    weight_decay: float = 0.01
+    warmup_steps: int = 50
+    grad_clip: float = 1.0
+    seed: int = 0
+    num_workers: int = 0
+    cache_dir: str | None = None
+    ce_weight: float = 1.0  # lambda for each categorical head
+    mse_weight: float = 1.0  # lambda for each regression head
+    positive_class_weight: float | None = None  # CE weight of class 1; None = from the training class balance
+    resume: bool = False
+    model_overrides: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not self.data:
+            raise ValueError("TrainConfig.data needs at least one dataset path")
+        if self.batch_size < 1:
+            raise ValueError(f"TrainConfig.batch_size must be >= 1, got {self.batch_size}")
+        if self.lr <= 0:
+            raise ValueError(f"TrainConfig.lr must be > 0, got {self.lr}")
+        if not 0.0 <= self.val_fraction < 1.0:
+            raise ValueError(f"TrainConfig.val_fraction must be in [0, 1), got {self.val_fraction}")
+        if self.epochs < 1:
+            raise ValueError(f"TrainConfig.epochs must be >= 1, got {self.epochs}")
+
+    def model_config(self) -> ModelConfig:
+        return ModelConfig.from_preset(self.preset, self.variant, **self.model_overrides)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+# ---------------------------------------------------------------------- loss
+def affordance_loss(outputs: dict, target: torch.Tensor, class_weights: dict[str, torch.Tensor],
+                    ce_weight: float = 1.0, mse_weight: float = 1.0) -> tuple[torch.Tensor, dict[str, float]]:
+    """sum_c lambda_c CE + sum_r lambda_r MSE over the 9 heads (targets normalised, spec order)."""
+    parts: dict[str, torch.Tensor] = {}
+    for name in CATEGORICAL_NAMES:
+        y = target[:, AFFORDANCE_INDEX[name]].round().long()
+        parts[name] = ce_weight * F.cross_entropy(outputs["logits"][name].float(), y, weight=class_weights.get(name))
+    for name in REGRESSION_NAMES:
+        y = target[:, AFFORDANCE_INDEX[name]]
+        parts[name] = mse_weight * F.mse_loss(outputs["regression"][name].float(), y)
+    total = torch.stack(list(parts.values())).sum()
+    return total, {k: float(v.detach()) for k, v in parts.items()}
+
+
+def class_weights_from_targets(targets: np.ndarray, positive_weight: float | None) -> dict[str, torch.Tensor]:
+    """Inverse-frequency CE weights (clipped to [1, 10]) unless a fixed positive-class weight is given."""
+    out = {}
+    for name in CATEGORICAL_NAMES:
+        col = targets[:, AFFORDANCE_INDEX[name]] > 0.5 if len(targets) else np.zeros(0, bool)
+        if positive_weight is not None:
+            w = positive_weight
+        else:
+            frac = float(col.mean()) if len(col) else 0.5
+            w = float(np.clip((1.0 - frac) / max(frac, 1e-6), 1.0, 10.0))
+        out[name] = torch.tensor([1.0, w], dtype=torch.float32)
+    return out
+
+
+# ---------------------------------------------------------------------- checkpoints
+def save_checkpoint(path: Path, model: torch.nn.Module, optimizer, scheduler, step: int, epoch: int,
+                    train_cfg: TrainConfig, model_cfg: ModelConfig, best_val: float, class_weights: dict) -> None:
+    """Atomic write (tmp + rename) so a crash never leaves a truncated checkpoint."""
+    state = {
+        "format": CHECKPOINT_FORMAT,
+        "model": {k: v.detach().cpu() for k, v in _unwrap(model).state_dict().items()},
+        "optimizer": optimizer.state_dict(),
+        "scheduler": scheduler.state_dict(),
+        "step": step,
+        "epoch": epoch,
+        "best_val": best_val,
+        # Configs as JSON strings: loadable with torch.load(weights_only=True).
+        "model_config": json.dumps(model_cfg.to_dict()),
+        "train_config": json.dumps(train_cfg.to_dict()),
+        "affordance_spec": json.dumps(spec_as_dict()),
+        "class_weights": {k: v.clone() for k, v in class_weights.items()},
+    }
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    torch.save(state, tmp)
+    os.replace(tmp, path)
+
+
+def load_checkpoint(path: Path, expected: ModelConfig | None = None) -> dict:
+    """Load with ``weights_only=True``; reject a checkpoint whose model config differs from ``expected``."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: checkpoint not found")
+    state = torch.load(path, map_location="cpu", weights_only=True)
+    if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+        raise ValueError(f"{path}: not an mta-rl perception checkpoint (format {CHECKPOINT_FORMAT} expected)")
+    state["model_config"] = ModelConfig.from_dict(json.loads(state["model_config"]))
+    state["train_config"] = json.loads(state["train_config"])
+    state["affordance_spec"] = json.loads(state["affordance_spec"])
+    if expected is not None and state["model_config"] != expected:
+        theirs, ours = state["model_config"].to_dict(), expected.to_dict()
+        diff = {k: (theirs[k], ours[k]) for k in ours if theirs.get(k) != ours[k]}
+        raise ValueError(f"{path}: checkpoint model config does not match the requested one: "
+                         f"{ {k: f'{a!r} (checkpoint) vs {b!r} (requested)' for k, (a, b) in diff.items()} }")
+    return state
+
+
+def _unwrap(model: torch.nn.Module) -> torch.nn.Module:
+    return model.module if hasattr(model, "module") else model
+
+
+# ---------------------------------------------------------------------- loop
+def _dist() -> tuple[int, int, bool]:
+    world = int(os.environ.get("WORLD_SIZE", "1"))
+    rank = int(os.environ.get("RANK", "0"))
+    return rank, world, world > 1
+
+
+def build_datasets(cfg: TrainConfig, model_cfg: ModelConfig):
+    from perception.data import AffordanceDataset, episode_split, find_shards
+
+    roots = find_shards(list(cfg.data))
+    cache = Path(cfg.cache_dir) if cfg.cache_dir else None
+    train_filter, val_filter = episode_split(cfg.val_fraction, cfg.seed)
+    train = AffordanceDataset(roots, model_cfg, towns=cfg.train_towns, episode_filter=train_filter, cache_dir=cache)
+    val = AffordanceDataset(roots, model_cfg, towns=cfg.train_towns, episode_filter=val_filter, cache_dir=cache) \
+        if cfg.val_fraction > 0 else None
+    if len(train) == 0:
+        raise ValueError(f"{list(cfg.data)}: no training frames for towns {cfg.train_towns}")
+    return train, val
+
+
+def evaluate_loss(model, loader, class_weights, cfg: TrainConfig, device) -> float:
+    model.eval()
+    total, n = 0.0, 0
+    with torch.no_grad():
+        for batch in loader:
+            out = model(batch["image"].to(device), batch["bev"].to(device))
+            loss, _ = affordance_loss(out, batch["target"].to(device), {k: v.to(device) for k, v in
+                                                                      class_weights.items()}, cfg.ce_weight,
+                                      cfg.mse_weight)
+            total += float(loss) * len(batch["target"])
+            n += len(batch["target"])
+    model.train()
+    return total / max(n, 1)
+
+
+def train(cfg: TrainConfig) -> dict:
+    """Train one run into ``cfg.out``: last.pt, best.pt, config.json, metrics.csv, TensorBoard events."""
+    from perception.models import build_model
+
+    rank, world, distributed = _dist()
+    if distributed and not torch.distributed.is_initialized():
+        backend = "nccl" if torch.cuda.is_available() else "gloo"
+        torch.distributed.init_process_group(backend)
+    device = torch.device(f"cuda:{int(os.environ.get('LOCAL_RANK', 0))}" if torch.cuda.is_available() else "cpu")
+    torch.manual_seed(cfg.seed)
+    out = Path(cfg.out)
+    model_cfg = cfg.model_config()
+    if rank == 0:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "config.json").write_text(json.dumps({"train": cfg.to_dict(), "model": model_cfg.to_dict(),
+                                                     "affordance_spec": spec_as_dict()}, indent=2))
+    train_set, val_set = build_datasets(cfg, model_cfg)
+    class_weights = class_weights_from_targets(train_set.targets(), cfg.positive_class_weight)
+    model = build_model(model_cfg).to(device)
+    optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    sampler = DistributedSampler(train_set, num_replicas=world, rank=rank, shuffle=True, seed=cfg.seed) \
+        if distributed else None
+    generator = torch.Generator().manual_seed(cfg.seed)
+    loader = DataLoader(train_set, batch_size=cfg.batch_size, shuffle=sampler is None, sampler=sampler,
+                        num_workers=cfg.num_workers, drop_last=len(train_set) >= cfg.batch_size * world,
+                        generator=generator, persistent_workers=cfg.num_workers > 0)
+    steps_per_epoch = max(len(loader), 1)
+    total_steps = cfg.max_steps or cfg.epochs * steps_per_epoch
+
+    def lr_factor(step: int) -> float:
+        if step < cfg.warmup_steps:
+            return (step + 1) / cfg.warmup_steps
+        progress = (step - cfg.warmup_steps) / max(total_steps - cfg.warmup_steps, 1)
+        return 0.05 + 0.95 * 0.5 * (1.0 + math.cos(math.pi * min(progress, 1.0)))
+
+    scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, lr_factor)
+    step, start_epoch, best_val = 0, 0, math.inf
+    last = out / "last.pt"
+    if cfg.resume and last.exists():
+        state = load_checkpoint(last, expected=model_cfg)
+        model.load_state_dict(state["model"])
+        optimizer.load_state_dict(state["optimizer"])
+        scheduler.load_state_dict(state["scheduler"])
+        step, start_epoch, best_val = int(state["step"]), int(state["epoch"]), float(state["best_val"])
+        logger.info("resumed from %s at step %d (epoch %d)", last, step, start_epoch)
+    if distributed:
+        model = torch.nn.parallel.DistributedDataParallel(model)
+    val_loader = DataLoader(val_set, batch_size=cfg.batch_size, shuffle=False) if val_set is not None and len(
+        val_set) else None
+    writer = None
+    csv_file = None
+    if rank == 0:
+        try:
+            from torch.utils.tensorboard import SummaryWriter
+
+            writer = SummaryWriter(str(out / "tensorboard"))
+        except ImportError:  # tensorboard is a runtime dependency; keep training if it is missing
+            logger.warning("tensorboard not installed: CSV logs only")
+        new_csv = not (out / "metrics.csv").exists()
+        csv_file = open(out / "metrics.csv", "a", newline="")
+        csv_writer = csv.writer(csv_file)
+        if new_csv:
+            csv_writer.writerow(["step", "epoch", "split", "loss", "lr", "seconds", *CATEGORICAL_NAMES,
+                                 *REGRESSION_NAMES])
+    autocast = torch.autocast("cuda", dtype=torch.bfloat16) if device.type == "cuda" else torch.autocast(
+        "cpu", enabled=False)
+    weights_dev = {k: v.to(device) for k, v in class_weights.items()}
+    started = time.perf_counter()
+    history = []
+    try:
+        model.train()
+        for epoch in range(start_epoch, cfg.epochs):
+            if sampler is not None:
+                sampler.set_epoch(epoch)
+            bar = tqdm(loader, desc=f"epoch {epoch + 1}/{cfg.epochs}", disable=rank != 0, leave=False)
+            for batch in bar:
+                if step >= total_steps:
+                    break
+                with autocast:
+                    outputs = model(batch["image"].to(device), batch["bev"].to(device))
+                    loss, parts = affordance_loss(outputs, batch["target"].to(device), weights_dev, cfg.ce_weight,
+                                                  cfg.mse_weight)
+                optimizer.zero_grad(set_to_none=True)
+                loss.backward()
+                torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
+                optimizer.step()
+                scheduler.step()
+                step += 1
+                history.append(float(loss))
+                if rank == 0:
+                    lr = scheduler.get_last_lr()[0]
+                    bar.set_postfix(loss=f"{float(loss):.4f}")
+                    csv_writer.writerow([step, epoch, "train", f"{float(loss):.6f}", f"{lr:.3e}",
+                                         f"{time.perf_counter() - started:.1f}",
+                                         *[f"{parts[n]:.5f}" for n in (*CATEGORICAL_NAMES, *REGRESSION_NAMES)]])
+                    if writer is not None:
+                        writer.add_scalar("train/loss", float(loss), step)
+                        writer.add_scalar("train/lr", lr, step)
+            val_loss = evaluate_loss(model, val_loader, class_weights, cfg, device) if val_loader is not None \
+                else float(np.mean(history[-steps_per_epoch:]))
+            if rank == 0:
+                csv_writer.writerow([step, epoch, "val", f"{val_loss:.6f}", "", f"{time.perf_counter() - started:.1f}"])
+                csv_file.flush()
+                if writer is not None:
+                    writer.add_scalar("val/loss", val_loss, step)
+                save_checkpoint(last, model, optimizer, scheduler, step, epoch + 1, cfg, model_cfg,
+                                min(best_val, val_loss), class_weights)
+                if val_loss < best_val:
+                    best_val = val_loss
+                    save_checkpoint(out / "best.pt", model, optimizer, scheduler, step, epoch + 1, cfg, model_cfg,
+                                    best_val, class_weights)
+            if step >= total_steps:
+                break
+    finally:
+        if csv_file is not None:
+            csv_file.close()
+        if writer is not None:
+            writer.close()
+    return {"steps": step, "best_val": best_val, "losses": history, "seconds": time.perf_counter() - started,
+            "train_frames": len(train_set), "val_frames": len(val_set) if val_set is not None else 0}

@@ -1,0 +1,80 @@
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from data_engine.dataset.generate import generate, tiny_config
+from perception.config import BEVConfig, ModelConfig
+from perception.data import AffordanceDataset, find_shards
+from perception.predictor import Predictor
+from perception.train import TrainConfig, load_checkpoint, train
+
+TINY_MODEL = {"image_height": 32, "image_width": 128, "bev": {"size": 64, "extent": 32.0, "hist_max_per_pixel": 5,
+                                                              "ground_height": 0.2, "target_radius_px": 2},
+              "img_anchors": (1, 4), "lidar_anchors": (2, 2)}
+
+
+def _overrides() -> dict:
+    out = dict(TINY_MODEL)
+    out["bev"] = BEVConfig(**TINY_MODEL["bev"])
+    return out
+
+
+@pytest.fixture(scope="module")
+def tiny_data(tmp_path_factory):
+    out = tmp_path_factory.mktemp("pdata") / "gen"
+    generate(tiny_config(str(out), towns=("procedural:1",), episodes=2, frames_per_episode=12, vehicles=(3,),
+                         episodes_per_shard=2))
+    return out
+
+
+def _config(data, out, **kw) -> TrainConfig:
+    base = dict(data=(str(data),), out=str(out), preset="cpu", train_towns=("procedural:1",), val_fraction=0.0,
+                epochs=50, batch_size=4, lr=1e-3, warmup_steps=1, model_overrides=_overrides())
+    base.update(kw)
+    return TrainConfig(**base)
+
+
+def test_dataset_reader_shapes_and_cache(tiny_data, tmp_path):
+    cfg = ModelConfig.from_preset("cpu", **_overrides())
+    roots = find_shards([tiny_data])
+    ds = AffordanceDataset(roots, cfg, cache_dir=tmp_path / "cache")
+    assert len(ds) == 24
+    item = ds[3]
+    assert tuple(item["image"].shape) == (3, 32, 128)
+    assert tuple(item["bev"].shape) == (3, 64, 64)
+    assert float(item["bev"][:2].max()) <= 1.0 and float(item["bev"][:2].sum()) > 0  # LiDAR returns in the grid
+    assert tuple(item["target"].shape) == (9,)
+    again = AffordanceDataset(roots, cfg, cache_dir=tmp_path / "cache")  # from the memory-mapped cache
+    assert torch.equal(again[3]["image"], item["image"]) and torch.equal(again[3]["bev"], item["bev"])
+    assert len(AffordanceDataset(roots, cfg, towns=("town01",))) == 0
+
+
+def test_loss_decreases_and_checkpoint_round_trip(tiny_data, tmp_path):
+    result = train(_config(tiny_data, tmp_path / "run", max_steps=30))
+    losses = result["losses"]
+    assert len(losses) == 30 and np.mean(losses[-5:]) < np.mean(losses[:5])
+    run = tmp_path / "run"
+    for name in ("last.pt", "best.pt", "config.json", "metrics.csv"):
+        assert (run / name).exists()
+    state = load_checkpoint(run / "last.pt")
+    assert state["step"] == 30 and state["affordance_spec"]["lookahead_distance"] == 30.0
+    predictor = Predictor.from_checkpoint(run / "last.pt")
+    ds = AffordanceDataset(find_shards([tiny_data]), predictor.config)
+    batch = torch.utils.data.default_collate([ds[0], ds[1]])
+    pred = predictor.predict_tensors(batch["image"], batch["bev"])
+    assert pred.shape == (2, 9) and np.isfinite(pred).all()
+    with pytest.raises(ValueError, match="does not match"):
+        load_checkpoint(run / "last.pt", expected=ModelConfig.from_preset("cpu", "latent", **_overrides()))
+    json.loads((run / "config.json").read_text())
+
+
+def test_resume_continues_the_step_count(tiny_data, tmp_path):
+    run = tmp_path / "run"
+    train(_config(tiny_data, run, max_steps=4))
+    result = train(_config(tiny_data, run, max_steps=8, resume=True))
+    assert result["steps"] == 8 and len(result["losses"]) == 4
+    rows = [line.split(",") for line in (run / "metrics.csv").read_text().splitlines()[1:]]
+    train_steps = [int(r[0]) for r in rows if r[2] == "train"]
+    assert train_steps == list(range(1, 9))
