@@ -52,6 +52,9 @@ class TrainConfig:
     mse_weight: float = 1.0  # lambda for each regression head
     positive_class_weight: float | None = None  # CE weight of class 1; None = from the training class balance
     resume: bool = False
+    # Keep BatchNorm layers on their running statistics. Standard for small per-device batches; it
+    # also makes DDP on CPU exactly equal to one process (SyncBatchNorm is GPU-only).
+    freeze_batchnorm: bool = False
     model_overrides: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -169,6 +172,14 @@ def build_datasets(cfg: TrainConfig, model_cfg: ModelConfig):
     return train, val
 
 
+def _set_train_mode(model: torch.nn.Module, freeze_batchnorm: bool) -> None:
+    model.train()
+    if freeze_batchnorm:
+        for module in model.modules():
+            if isinstance(module, torch.nn.modules.batchnorm._BatchNorm):
+                module.eval()
+
+
 def evaluate_loss(model, loader, class_weights, cfg: TrainConfig, device) -> float:
     model.eval()
     total, n = 0.0, 0
@@ -180,7 +191,7 @@ def evaluate_loss(model, loader, class_weights, cfg: TrainConfig, device) -> flo
                                       cfg.mse_weight)
             total += float(loss) * len(batch["target"])
             n += len(batch["target"])
-    model.train()
+    _set_train_mode(model, cfg.freeze_batchnorm)
     return total / max(n, 1)
 
 
@@ -189,7 +200,8 @@ def train(cfg: TrainConfig) -> dict:
     from perception.models import build_model
 
     rank, world, distributed = _dist()
-    if distributed and not torch.distributed.is_initialized():
+    own_group = distributed and not torch.distributed.is_initialized()
+    if own_group:
         backend = "nccl" if torch.cuda.is_available() else "gloo"
         torch.distributed.init_process_group(backend)
     device = torch.device(f"cuda:{int(os.environ.get('LOCAL_RANK', 0))}" if torch.cuda.is_available() else "cpu")
@@ -204,12 +216,12 @@ def train(cfg: TrainConfig) -> dict:
     class_weights = class_weights_from_targets(train_set.targets(), cfg.positive_class_weight)
     model = build_model(model_cfg).to(device)
     optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    sampler = DistributedSampler(train_set, num_replicas=world, rank=rank, shuffle=True, seed=cfg.seed) \
-        if distributed else None
-    generator = torch.Generator().manual_seed(cfg.seed)
-    loader = DataLoader(train_set, batch_size=cfg.batch_size, shuffle=sampler is None, sampler=sampler,
-                        num_workers=cfg.num_workers, drop_last=len(train_set) >= cfg.batch_size * world,
-                        generator=generator, persistent_workers=cfg.num_workers > 0)
+    # DistributedSampler also for one process: N processes with batch b see exactly the samples that
+    # one process with batch N*b sees, step by step (the DDP equivalence the tests check).
+    sampler = DistributedSampler(train_set, num_replicas=world, rank=rank, shuffle=True, seed=cfg.seed,
+                                 drop_last=len(train_set) >= cfg.batch_size * world)
+    loader = DataLoader(train_set, batch_size=cfg.batch_size, sampler=sampler, num_workers=cfg.num_workers,
+                        drop_last=len(train_set) >= cfg.batch_size * world, persistent_workers=cfg.num_workers > 0)
     steps_per_epoch = max(len(loader), 1)
     total_steps = cfg.max_steps or cfg.epochs * steps_per_epoch
 
@@ -254,10 +266,9 @@ def train(cfg: TrainConfig) -> dict:
     started = time.perf_counter()
     history = []
     try:
-        model.train()
+        _set_train_mode(model, cfg.freeze_batchnorm)
         for epoch in range(start_epoch, cfg.epochs):
-            if sampler is not None:
-                sampler.set_epoch(epoch)
+            sampler.set_epoch(epoch)
             bar = tqdm(loader, desc=f"epoch {epoch + 1}/{cfg.epochs}", disable=rank != 0, leave=False)
             for batch in bar:
                 if step >= total_steps:
@@ -272,7 +283,12 @@ def train(cfg: TrainConfig) -> dict:
                 optimizer.step()
                 scheduler.step()
                 step += 1
-                history.append(float(loss))
+                logged = loss.detach()
+                if distributed:  # report the global-batch loss, not rank 0's share
+                    torch.distributed.all_reduce(logged)
+                    logged /= world
+                history.append(float(logged))
+                loss = logged
                 if rank == 0:
                     lr = scheduler.get_last_lr()[0]
                     bar.set_postfix(loss=f"{float(loss):.4f}")
@@ -302,5 +318,7 @@ def train(cfg: TrainConfig) -> dict:
             csv_file.close()
         if writer is not None:
             writer.close()
+        if own_group:
+            torch.distributed.destroy_process_group()
     return {"steps": step, "best_val": best_val, "losses": history, "seconds": time.perf_counter() - started,
             "train_frames": len(train_set), "val_frames": len(val_set) if val_set is not None else 0}

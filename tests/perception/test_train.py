@@ -1,4 +1,5 @@
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -78,3 +79,31 @@ def test_resume_continues_the_step_count(tiny_data, tmp_path):
     rows = [line.split(",") for line in (run / "metrics.csv").read_text().splitlines()[1:]]
     train_steps = [int(r[0]) for r in rows if r[2] == "train"]
     assert train_steps == list(range(1, 9))
+
+
+def _ddp_worker(rank: int, world: int, port: int, data: str, out: str, result_dir: str) -> None:
+    import os
+
+    os.environ.update(MASTER_ADDR="127.0.0.1", MASTER_PORT=str(port), RANK=str(rank), WORLD_SIZE=str(world),
+                      LOCAL_RANK=str(rank))
+    torch.set_num_threads(1)
+    result = train(_config(data, out, max_steps=3, batch_size=2, freeze_batchnorm=True,
+                           model_overrides=_overrides() | {"dropout": 0.0}))
+    (Path(result_dir) / f"rank{rank}.json").write_text(json.dumps(result["losses"]))
+
+
+@pytest.mark.slow
+def test_ddp_two_cpu_processes_match_one_process(tiny_data, tmp_path):
+    import socket
+
+    import torch.multiprocessing as mp
+
+    single = train(_config(tiny_data, tmp_path / "single", max_steps=3, batch_size=4, freeze_batchnorm=True,
+                           model_overrides=_overrides() | {"dropout": 0.0}))
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    mp.spawn(_ddp_worker, args=(2, port, str(tiny_data), str(tmp_path / "ddp"), str(tmp_path)), nprocs=2)
+    ddp = json.loads((tmp_path / "rank0.json").read_text())
+    assert json.loads((tmp_path / "rank1.json").read_text()) == pytest.approx(ddp, rel=1e-6)
+    assert ddp == pytest.approx(single["losses"], rel=1e-4)
