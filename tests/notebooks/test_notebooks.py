@@ -21,3 +21,28 @@ def test_explore_dataset_notebook_runs_on_a_tiny_dataset(tmp_path, monkeypatch):
     assert not [o for o in outputs if o.get("output_type") == "error"]
     assert any("frames" in "".join(o.get("text", "")) for o in outputs)
     assert sum(1 for o in outputs if "image/png" in o.get("data", {})) >= 3
+
+
+@pytest.mark.slow
+def test_perception_results_notebook_runs_on_a_tiny_run(tmp_path, monkeypatch):
+    from perception.config import BEVConfig
+    from perception.evaluate import benchmark
+    from perception.train import TrainConfig, train
+
+    data = tmp_path / "gen"
+    generate(tiny_config(str(data), towns=("procedural:1",), episodes=1, frames_per_episode=8, vehicles=(3,)))
+    overrides = {"image_height": 32, "image_width": 128, "bev": BEVConfig(size=64, target_radius_px=2),
+                 "img_anchors": (1, 4), "lidar_anchors": (2, 2)}
+    run = tmp_path / "run"
+    train(TrainConfig(data=(str(data),), out=str(run), train_towns=("procedural:1",), val_fraction=0.0, epochs=1,
+                      max_steps=3, batch_size=4, model_overrides=overrides))
+    report = tmp_path / "report"
+    benchmark(run / "last.pt", [str(data)], report)
+    monkeypatch.setenv("MTARL_RUN", str(run))
+    monkeypatch.setenv("MTARL_REPORT", str(report))
+    monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+    nb = nbformat.read(NOTEBOOKS / "02_perception_results.ipynb", as_version=4)
+    NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    assert sum(1 for o in outputs if "image/png" in o.get("data", {})) >= 4
