@@ -163,8 +163,15 @@ def load_shard(root: Path, cfg: ModelConfig, cache_dir: Path | None) -> dict[str
     """Preprocessed arrays of a shard, from the cache when present (memory-mapped)."""
     if cache_dir is None:
         return preprocess_shard(root, cfg)
-    target = cache_dir / root.name / _cache_key(cfg)
+    import hashlib
+
+    # Shard names repeat across generations (shard-000-0000 ...): key the cache by the resolved path.
+    source = str(root.resolve())
+    digest = hashlib.sha256(source.encode()).hexdigest()[:12]
+    target = cache_dir / f"{root.parent.name}-{root.name}-{digest}" / _cache_key(cfg)
     done = target / "done.json"
+    if done.exists() and json.loads(done.read_text()).get("source") != source:
+        shutil.rmtree(target)  # a different dataset at the same place: rebuild
     if not done.exists():
         arrays = preprocess_shard(root, cfg)
         tmp = target.with_name(target.name + ".partial")

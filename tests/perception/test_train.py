@@ -50,6 +50,18 @@ def test_dataset_reader_shapes_and_cache(tiny_data, tmp_path):
     again = AffordanceDataset(roots, cfg, cache_dir=tmp_path / "cache")  # from the memory-mapped cache
     assert torch.equal(again[3]["image"], item["image"]) and torch.equal(again[3]["bev"], item["bev"])
     assert len(AffordanceDataset(roots, cfg, towns=("town01",))) == 0
+    # Another generation whose shards have the same names must not hit this cache.
+    import shutil
+
+    other = tmp_path / "other"
+    shutil.copytree(tiny_data, other)
+    import pyarrow.parquet as pq
+
+    files = sorted((other / "shard-000-0000" / "data").rglob("*.parquet"))
+    table = pq.read_table(files[0])
+    pq.write_table(table.slice(0, len(table)), files[0])  # same content, different path
+    cached = AffordanceDataset(find_shards([other]), cfg, cache_dir=tmp_path / "cache")
+    assert len(list((tmp_path / "cache").iterdir())) == 2 and len(cached) == 24
 
 
 def test_loss_decreases_and_checkpoint_round_trip(tiny_data, tmp_path):
