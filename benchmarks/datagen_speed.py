@@ -10,16 +10,14 @@ i.e. the floor that recording adds encoding / writing / process overhead to.
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import platform
-import shlex
 import shutil
 import sys
 import tempfile
 import time
-from datetime import datetime
 from pathlib import Path
+
+from _common import write_result  # benchmarks/ is on sys.path when run as a script
 
 from data_engine.bench import measure_sensor_speed
 from data_engine.dataset.generate import GenerateConfig, generate
@@ -66,15 +64,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{workers} worker(s): {result['frames_per_s']:.2f} recorded frames/s "
                   f"({result['frames']} frames in {result['seconds']} s, {result['bytes_per_frame'] / 1024:.0f} KiB "
                   f"per frame, 220k frames in {result['hours_for_220k_frames']} h)", flush=True)
-    payload = {"date": datetime.now().isoformat(timespec="seconds"),
-               "command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]),
-               "machine": {"cpu_count": os.cpu_count(), "platform": platform.platform(),
-                           "python": platform.python_version()},
-               "reference_sensors_only": reference, "results": results}
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(payload, indent=2))
-    print(f"wrote {out}")
+    write_result(args.out, {"reference_sensors_only": reference, "results": results})
     return 0
 
 

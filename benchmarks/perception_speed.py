@@ -9,16 +9,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
-import shlex
 import sys
 import time
-from datetime import datetime
 from pathlib import Path
 
 import torch
 import torchvision
+from _common import write_result  # benchmarks/ is on sys.path when run as a script
 
 from perception.config import ModelConfig
 from perception.models import build_model
@@ -113,14 +110,8 @@ def main(argv: list[str] | None = None) -> int:
             row.update(ours_with_data_samples_per_s=round(ours, 2), ratio_with_data=round(ours / floor, 3))
         results[preset] = row
         print(f"{preset}: {json.dumps(row)}", flush=True)
-    payload = {"date": datetime.now().isoformat(timespec="seconds"),
-               "command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]),
-               "machine": {"cpu_count": os.cpu_count(), "platform": platform.platform(), "torch": torch.__version__,
-                           "threads": torch.get_num_threads()}, "batch": args.batch, "results": results}
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(payload, indent=2))
-    print(f"wrote {out}")
+    write_result(args.out, {"torch": torch.__version__, "threads": torch.get_num_threads(), "batch": args.batch,
+                            "results": results})
     return 0
 
 

@@ -12,18 +12,14 @@ client and casts exactly the rays of one of our scans (chunks of 16,383: a batch
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import platform
-import shlex
 import sys
 import time
 from dataclasses import replace
-from datetime import datetime
 from pathlib import Path
 
 import numpy as np
 import pybullet
+from _common import write_result  # benchmarks/ is on sys.path when run as a script
 
 from data_engine.bench import measure_sensor_speed
 from data_engine.sensors.cameras import CameraConfig
@@ -115,16 +111,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"LiDAR {ours['rays']} rays: ours {ours['rays_per_s'] / 1e6:.2f} M rays/s ({ours['ms_per_scan']} ms), "
           f"pybullet.rayTestBatch {reference['rays_per_s'] / 1e6:.2f} M rays/s ({reference['ms_per_scan']} ms), "
           f"ratio {ratio:.1f}x; hits ours {ours['hits']} vs pybullet {reference['hits']}")
-    result = {"date": datetime.now().isoformat(timespec="seconds"),
-              "command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]),
-              "machine": {"cpu_count": os.cpu_count(), "platform": platform.platform(),
-                          "python": platform.python_version()},
-              "town": args.town, "vehicles": args.vehicles, "modes": modes,
-              "lidar": {"ours": ours, "pybullet_rayTestBatch": reference, "ratio": round(ratio, 2)}}
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=2))
-    print(f"wrote {out}")
+    write_result(args.out, {"town": args.town, "vehicles": args.vehicles, "modes": modes,
+                            "lidar": {"ours": ours, "pybullet_rayTestBatch": reference, "ratio": round(ratio, 2)}})
     return 0
 
 

@@ -15,7 +15,6 @@ import json
 import logging
 import os
 import shutil
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -23,36 +22,12 @@ import torch
 from torch.utils.data import Dataset
 
 from data_engine.affordances import AFFORDANCE_NAMES, normalise_vector
-from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, SIDECAR, is_dataset_root, list_shards
+from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, SIDECAR, find_shards
 from perception.config import ModelConfig
 
 logger = logging.getLogger(__name__)
 CACHE_VERSION = 1
-
-
-@dataclass(frozen=True)
-class ShardInfo:
-    root: Path
-    towns: tuple[str, ...]
-    episodes: int
-    frames: int
-
-
-def find_shards(paths: list[str | Path]) -> list[Path]:
-    """Shard roots from a list of shard roots and/or generation directories."""
-    roots: list[Path] = []
-    for raw in paths:
-        path = Path(raw)
-        if is_dataset_root(path):
-            roots.append(path)
-        elif path.is_dir():
-            found = [p for p in list_shards(path) if (p / SIDECAR).is_file()]
-            if not found:
-                raise FileNotFoundError(f"{path}: no finished shards (shard-*/meta/mtarl.json) found")
-            roots.extend(found)
-        else:
-            raise FileNotFoundError(f"{path}: not a dataset root or a directory of shards")
-    return roots
+__all__ = ["AffordanceDataset", "episode_split", "find_shards", "load_shard", "preprocess_shard"]
 
 
 def _read_column(files: list[Path], name: str) -> np.ndarray:

@@ -12,24 +12,14 @@ import numpy as np
 
 from data_engine.dataset.card import write_card
 from data_engine.dataset.generate import _json_default, class_balance
-from data_engine.dataset.schema import LIDAR_KEY, PARTIAL_SUFFIX, SIDECAR, is_dataset_root, list_shards, repo_id_for
+from data_engine.dataset.schema import LIDAR_KEY, PARTIAL_SUFFIX, SIDECAR, find_shards, repo_id_for
 
 
 def merge_shards(sources: list[Path], out: Path, repo_id: str | None = None) -> Path:
     """Merge shard roots (or generation directories holding shards) into one LeRobot dataset at ``out``."""
     from lerobot.datasets.aggregate import aggregate_datasets
 
-    roots: list[Path] = []
-    for src in sources:
-        if is_dataset_root(src):
-            roots.append(src)
-        elif src.is_dir():
-            found = [p for p in list_shards(src) if (p / SIDECAR).is_file()]
-            if not found:
-                raise FileNotFoundError(f"{src}: no finished shards (shard-*/meta/mtarl.json) to merge")
-            roots.extend(found)
-        else:
-            raise FileNotFoundError(f"{src}: not a dataset root or generation directory")
+    roots = find_shards(sources)
     if out.exists():
         raise FileExistsError(f"{out}: already exists; choose a new --out for the merged dataset")
     partial = out.with_name(out.name + PARTIAL_SUFFIX)

@@ -71,3 +71,20 @@ def list_shards(root: Path) -> list[Path]:
 
 def is_dataset_root(path: Path) -> bool:
     return (path / "meta" / "info.json").is_file()
+
+
+def find_shards(paths: list[str | Path]) -> list[Path]:
+    """Finished shard roots from a list of shard roots and/or generation directories."""
+    roots: list[Path] = []
+    for raw in paths:
+        path = Path(raw)
+        if is_dataset_root(path):
+            roots.append(path)
+        elif path.is_dir():
+            found = [p for p in list_shards(path) if (p / SIDECAR).is_file()]
+            if not found:
+                raise FileNotFoundError(f"{path}: no finished shards (shard-*/meta/mtarl.json) found")
+            roots.extend(found)
+        else:
+            raise FileNotFoundError(f"{path}: not a dataset root or a directory of shards")
+    return roots
