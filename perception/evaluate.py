@@ -58,7 +58,8 @@ def compare(runs: list[Path], out: Path) -> Path:
         if not path.is_file():
             raise FileNotFoundError(f"{path}: no metrics.json (run mtarl-perception benchmark first)")
         data = json.loads(path.read_text())
-        name = data.get("meta", {}).get("model_config", {}).get("variant", run.name)
-        tables[f"{name} ({run.name})"] = data.get("metrics", data)
+        variant = (data.get("config") or {}).get("variant") or data.get("meta", {}).get("model_config", {}).get(
+            "variant")
+        tables[f"{variant} ({run.name})" if variant else run.name] = data.get("metrics", data)
     return write_comparison(tables, out)
 
