@@ -70,6 +70,20 @@ def test_round_trip_through_lerobot(generation):
     assert (root / "meta" / "affordance_histograms.png").stat().st_size > 5000
 
 
+def test_shard_opens_in_lerobot_dataset_viz(generation, tmp_path):
+    import shutil
+
+    _, out, manifest = generation
+    tool = shutil.which("lerobot-dataset-viz") or str(Path(sys.executable).parent / "lerobot-dataset-viz")
+    name = manifest["shards"][0]["name"]
+    result = subprocess.run([tool, "--repo-id", f"mtarl/{name}", "--root", str(out / name), "--episode-index", "0",
+                             "--save", "1", "--output-dir", str(tmp_path)], capture_output=True, text=True,
+                            timeout=300, env=dict(os.environ, HF_HUB_OFFLINE="1"))
+    assert result.returncode == 0, result.stderr[-2000:]
+    rrd = list(tmp_path.glob("*.rrd"))
+    assert rrd and rrd[0].stat().st_size > 10_000
+
+
 def test_same_seed_same_columns(generation, tmp_path):
     _, out, manifest = generation
     again = generate(tiny_config(str(tmp_path / "again"), towns=TOWN, episodes=2, frames_per_episode=10,
