@@ -93,8 +93,11 @@ def main(argv: list[str] | None = None) -> int:
     for preset in args.presets:
         cfg = ModelConfig.from_preset(preset)
         steps = args.steps if preset == "cpu" else max(2, args.steps // 4)
-        floor = plain_backbones_step(cfg, args.batch, steps)
-        ours_synthetic = our_training_step(cfg, args.batch, steps)
+        # Reference and ours alternate twice and the best of each counts, so neither pays the warm-up.
+        floor = ours_synthetic = 0.0
+        for _ in range(2):
+            floor = max(floor, plain_backbones_step(cfg, args.batch, steps))
+            ours_synthetic = max(ours_synthetic, our_training_step(cfg, args.batch, steps))
         row = {"plain_backbones_samples_per_s": round(floor, 2), "ours_synthetic_samples_per_s":
                round(ours_synthetic, 2), "ratio_synthetic": round(ours_synthetic / floor, 3),
                "latency_batch1_ms": round(latency_ms(cfg), 1)}
