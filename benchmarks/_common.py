@@ -12,11 +12,21 @@ from pathlib import Path
 from typing import Any
 
 
+def cpu_model() -> str:
+    """CPU name from /proc/cpuinfo (platform.processor() is empty on most Linux systems)."""
+    try:
+        lines = Path("/proc/cpuinfo").read_text().splitlines()
+    except OSError:
+        return ""
+    return next((line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")), "")
+
+
 def run_header() -> dict[str, Any]:
     """Date, command line and machine of this run (recorded with every result)."""
     return {"date": datetime.now().isoformat(timespec="seconds"),
             "command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]),
-            "machine": {"cpu_count": os.cpu_count(), "platform": platform.platform(),
+            "machine": {"processor": platform.processor() or cpu_model(), "machine": platform.machine(),
+                        "cpu_count": os.cpu_count(), "platform": platform.platform(),
                         "python": platform.python_version()}}
 
 

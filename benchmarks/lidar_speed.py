@@ -22,20 +22,16 @@ within 1 cm), to show that both really saw the same geometry.
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import os
-import platform
-import shlex
 import statistics
 import sys
 import time
-from datetime import datetime
 from pathlib import Path
 
 import numpy as np
 import open3d as o3d
 import pybullet
+from _common import write_result  # benchmarks/ is on sys.path when run as a script
 
 from data_engine.sensors.lidar import Lidar, LidarConfig
 from data_engine.sensors.semantics import SemanticLabel
@@ -45,15 +41,6 @@ HERE = Path(__file__).resolve().parent
 PYBULLET_MAX_BATCH = 16_383  # 16,384 rays in one rayTestBatch come back empty
 BLOCK = 36.0  # building pitch: 24 m blocks + 12 m streets
 STREET = 12.0
-
-
-def cpu_model() -> str:
-    """CPU name from /proc/cpuinfo (platform.processor() is empty on most Linux systems)."""
-    try:
-        lines = Path("/proc/cpuinfo").read_text().splitlines()
-    except OSError:
-        return ""
-    return next((line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")), "")
 
 
 def town(rng: np.random.Generator, blocks: tuple[int, int] = (18, 17)) -> tuple[TriangleMesh, BoxSet]:
@@ -233,17 +220,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['ours_rays_per_s']:>12,} {r['open3d_cast_only_rays_per_s']:>17,} {r['pybullet_ms_per_scan']:>12.2f} "
               f"{r['pybullet_rays_per_s']:>16,} {r['ratio']:>6.1f}x {100 * r['agreement']:>9.2f}%")
 
-    result = {
-        "date": datetime.now().isoformat(),
-        "command": shlex.join([sys.executable, *sys.argv]),
-        "machine": {"processor": platform.processor() or cpu_model(), "machine": platform.machine(),
-                    "cpu_count": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version()},
-        "open3d_version": o3d.__version__, "pybullet_api_version": pybullet.getAPIVersion(),
-        "results": results,
-    }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2) + "\n")
-    print(f"\nwrote {args.out}")
+    write_result(args.out, {"open3d_version": o3d.__version__, "pybullet_api_version": pybullet.getAPIVersion(),
+                            "results": results})
     return 0
 
 

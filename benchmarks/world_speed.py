@@ -23,12 +23,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
-import shlex
 import subprocess
 import sys
-from datetime import datetime
 from pathlib import Path
+
+from _common import write_result  # benchmarks/ is on sys.path when run as a script
 
 from data_engine.bench import measure_world_speed
 
@@ -77,15 +76,6 @@ print(json.dumps({
     "render_mode": env.unwrapped.render_mode, "viewer_created": env.unwrapped.viewer is not None,
 }))
 """
-
-
-def cpu_model() -> str:
-    """CPU name from /proc/cpuinfo (platform.processor() is empty on most Linux systems)."""
-    try:
-        lines = Path("/proc/cpuinfo").read_text().splitlines()
-    except OSError:
-        return ""
-    return next((line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")), "")
 
 
 def highway_python() -> Path | None:
@@ -150,16 +140,7 @@ def main(argv: list[str] | None = None) -> int:
 
     for r in ours:
         r["ratio_to_highway_env"] = round(r["steps_per_s"] / ref, 2) if ref else None
-    result = {
-        "date": datetime.now().isoformat(),
-        "command": shlex.join([sys.executable, *sys.argv]),
-        "machine": {"processor": platform.processor() or cpu_model(), "machine": platform.machine(),
-                    "cpu_count": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version()},
-        "steps": args.steps, "repeats": args.repeats, "ours": ours, "highway_env": highway,
-    }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2) + "\n")
-    print(f"\nwrote {args.out}")
+    write_result(args.out, {"steps": args.steps, "repeats": args.repeats, "ours": ours, "highway_env": highway})
     return 0
 
 
