@@ -15,7 +15,7 @@ import numpy as np
 
 from data_engine.sensors.semantics import SemanticLabel
 from data_engine.sensors.shapes import BoxSet, TriangleMesh
-from data_engine.sim.props import PropKind, StaticProps
+from data_engine.sim.props import PropKind, StaticProps, outermost_lanes
 from data_engine.sim.road_network import LaneKind, RoadNetwork
 
 SIDEWALK_HEIGHT = 0.15
@@ -227,14 +227,7 @@ def _sidewalks(net: RoadNetwork, acc: _MeshAccumulator, width: float) -> None:
     """A raised sidewalk with a curb face along the outer (right) edge of every road edge."""
     if width <= 0:
         return
-    outer: dict[str, int] = {}
-    for lane in net.lanes:
-        if lane.kind == LaneKind.CONNECTOR:
-            continue
-        cur = outer.get(lane.edge_id)
-        if cur is None or lane.lane_offset < net.lanes[cur].lane_offset:
-            outer[lane.edge_id] = lane.index
-    for lane_index in sorted(outer.values()):
+    for lane_index in outermost_lanes(net):  # the same edges the buildings line up along
         xy, normal = _lane_polyline(net, lane_index)
         if len(xy) < 2:
             continue

@@ -136,7 +136,7 @@ class _Raster:
         self.grid[i[ok], j[ok]] = True
 
 
-def _rightmost_lanes(network: RoadNetwork) -> list[int]:
+def outermost_lanes(network: RoadNetwork) -> list[int]:
     """The outermost (SUMO index 0 side) surface lane of every edge."""
     best: dict[str, int] = {}
     for lane in network.lanes:
@@ -221,7 +221,7 @@ def _parked_cars(network: RoadNetwork, props: StaticProps, config: PropsConfig, 
 def _buildings(network: RoadNetwork, props: StaticProps, config: PropsConfig, rng: np.random.Generator,
                raster: _Raster) -> None:
     rows = []
-    for lane_index in _rightmost_lanes(network):
+    for lane_index in outermost_lanes(network):
         lane = network.lanes[lane_index]
         s = float(rng.uniform(0.0, 6.0))
         while s < lane.length:
