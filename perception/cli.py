@@ -16,7 +16,11 @@ def _cmd_train(args: argparse.Namespace) -> int:
         config = TrainConfig(data=tuple(args.data), out=args.out, preset=args.preset, variant=args.variant,
                              train_towns=tuple(args.towns), val_fraction=args.val_fraction, epochs=args.epochs,
                              max_steps=args.max_steps, batch_size=args.batch_size, lr=args.lr, seed=args.seed,
-                             num_workers=args.num_workers, cache_dir=args.cache_dir, resume=args.resume)
+                             num_workers=args.num_workers, cache_dir=args.cache_dir, resume=args.resume,
+                             weight_decay=args.weight_decay, warmup_steps=args.warmup_steps,
+                             grad_clip=args.grad_clip, ce_weight=args.ce_weight, mse_weight=args.mse_weight,
+                             positive_class_weight=args.positive_class_weight,
+                             freeze_batchnorm=args.freeze_batchnorm, augment=args.augment)
         result = train(config)
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -39,7 +43,8 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
             return 2
         towns = tuple(args.towns) if args.towns else None
         metrics = benchmark(Path(args.checkpoint), args.data, Path(args.out), towns=towns,
-                            cache_dir=Path(args.cache_dir) if args.cache_dir else None)
+                            cache_dir=Path(args.cache_dir) if args.cache_dir else None,
+                            workers=args.num_workers)
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -66,6 +71,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--num-workers", type=int, default=0)
     p.add_argument("--cache-dir", default=None, help="on-disk cache of preprocessed tensors")
+    p.add_argument("--weight-decay", type=float, default=0.01)
+    p.add_argument("--warmup-steps", type=int, default=50)
+    p.add_argument("--grad-clip", type=float, default=1.0)
+    p.add_argument("--ce-weight", type=float, default=1.0, help="lambda of each categorical (CE) head")
+    p.add_argument("--mse-weight", type=float, default=1.0, help="lambda of each regression (MSE) head")
+    p.add_argument("--positive-class-weight", type=float, default=None,
+                   help="CE weight of class 1 (default: inverse frequency of the training set, clipped to [1, 10])")
+    p.add_argument("--freeze-batchnorm", action="store_true", help="keep BatchNorm on running statistics")
+    p.add_argument("--augment", action="store_true",
+                   help="photometric jitter of the composite (brightness, contrast, saturation), seeded")
     p.add_argument("--resume", action="store_true")
     p.set_defaults(func=_cmd_train)
     p = sub.add_parser("benchmark", help="metrics.json + report.md (paper Table I) + plots; --compare for Table III")
@@ -74,6 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--towns", nargs="+", default=None, help="only these towns (default: all in --data)")
     p.add_argument("--out", required=True)
     p.add_argument("--cache-dir", default=None)
+    p.add_argument("--num-workers", type=int, default=0, help="processes that build a missing cache")
     p.add_argument("--compare", nargs="+", default=None, help="benchmark report dirs to put in one ablation table")
     p.set_defaults(func=_cmd_benchmark)
     return parser

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import torch
 from torch.utils.data import Dataset
+from tqdm import tqdm
 
 from data_engine.affordances import AFFORDANCE_NAMES, normalise_vector
 from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, SIDECAR, find_shards
@@ -27,7 +28,7 @@ from perception.config import ModelConfig
 
 logger = logging.getLogger(__name__)
 CACHE_VERSION = 1
-__all__ = ["AffordanceDataset", "episode_split", "find_shards", "load_shard", "preprocess_shard"]
+__all__ = ["AffordanceDataset", "build_cache", "episode_split", "find_shards", "load_shard", "preprocess_shard"]
 
 
 def _read_column(files: list[Path], name: str) -> np.ndarray:
@@ -134,16 +135,45 @@ def _cache_key(cfg: ModelConfig) -> str:
             f"g{bev.ground_height:g}-t{bev.target_radius_px}-h{bev.hist_max_per_pixel}")
 
 
+def _cache_target(root: Path, cfg: ModelConfig, cache_dir: Path) -> Path:
+    import hashlib
+
+    # Shard names repeat across generations (shard-000-0000 ...): key the cache by the resolved path.
+    digest = hashlib.sha256(str(root.resolve()).encode()).hexdigest()[:12]
+    return cache_dir / f"{root.parent.name}-{root.name}-{digest}" / _cache_key(cfg)
+
+
+def _build_one(root: Path, cfg: ModelConfig, cache_dir: Path) -> int:
+    return len(load_shard(root, cfg, cache_dir)["targets"])
+
+
+def build_cache(roots: list[Path], cfg: ModelConfig, cache_dir: Path, workers: int = 0) -> int:
+    """Preprocess every shard not yet cached, ``workers`` shards at a time; returns the frames cached.
+
+    Decoding + BEV binning is single-threaded per shard, so on a fresh cache one process per core
+    cuts the wait before the first step by about the core count.
+    """
+    todo = [r for r in roots if not (_cache_target(r, cfg, cache_dir) / "done.json").exists()]
+    if not todo:
+        return 0
+    if workers <= 1 or len(todo) == 1:
+        return sum(_build_one(r, cfg, cache_dir) for r in tqdm(todo, desc="cache", unit="shard", leave=False))
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn: the parent may hold torch / OpenMP thread pools, which fork does not copy safely.
+    with ProcessPoolExecutor(max_workers=min(workers, len(todo)),
+                             mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = [pool.submit(_build_one, r, cfg, cache_dir) for r in todo]
+        return sum(f.result() for f in tqdm(futures, desc="cache", unit="shard", leave=False))
+
+
 def load_shard(root: Path, cfg: ModelConfig, cache_dir: Path | None) -> dict[str, np.ndarray]:
     """Preprocessed arrays of a shard, from the cache when present (memory-mapped)."""
     if cache_dir is None:
         return preprocess_shard(root, cfg)
-    import hashlib
-
-    # Shard names repeat across generations (shard-000-0000 ...): key the cache by the resolved path.
     source = str(root.resolve())
-    digest = hashlib.sha256(source.encode()).hexdigest()[:12]
-    target = cache_dir / f"{root.parent.name}-{root.name}-{digest}" / _cache_key(cfg)
+    target = _cache_target(root, cfg, cache_dir)
     done = target / "done.json"
     if done.exists() and json.loads(done.read_text()).get("source") != source:
         shutil.rmtree(target)  # a different dataset at the same place: rebuild

@@ -10,7 +10,7 @@ from torch.utils.data import DataLoader
 from tqdm import tqdm
 
 from data_engine.affordances import AFFORDANCE_INDEX, CATEGORICAL_NAMES, REGRESSION_NAMES
-from perception.data import AffordanceDataset, find_shards
+from perception.data import AffordanceDataset, build_cache, find_shards
 from perception.predictor import Predictor
 
 
@@ -27,12 +27,14 @@ def predict_dataset(predictor: Predictor, dataset: AffordanceDataset, batch_size
 
 
 def benchmark(checkpoint: Path, data: list[str], out: Path, towns: tuple[str, ...] | None = None,
-              cache_dir: Path | None = None, batch_size: int = 32) -> dict:
+              cache_dir: Path | None = None, batch_size: int = 32, workers: int = 0) -> dict:
     from perception.metrics import compute_metrics
     from perception.report import write_report
 
     predictor = Predictor.from_checkpoint(checkpoint)
     roots = find_shards(data)
+    if cache_dir is not None:
+        build_cache(roots, predictor.config, cache_dir, workers)
     dataset = AffordanceDataset(roots, predictor.config, towns=towns, cache_dir=cache_dir)
     pred, true = predict_dataset(predictor, dataset, batch_size)
     pred_class = {n: pred[:, AFFORDANCE_INDEX[n]].round().astype(int) for n in CATEGORICAL_NAMES}

@@ -24,6 +24,7 @@ from torch.utils.data import DataLoader, DistributedSampler
 from tqdm import tqdm
 
 from data_engine.affordances import AFFORDANCE_INDEX, CATEGORICAL_NAMES, REGRESSION_NAMES, spec_as_dict
+from perception.augment import photometric_jitter
 from perception.config import ModelConfig
 
 logger = logging.getLogger(__name__)
@@ -55,6 +56,8 @@ class TrainConfig:
     # Keep BatchNorm layers on their running statistics. Standard for small per-device batches; it
     # also makes DDP on CPU exactly equal to one process (SyncBatchNorm is GPU-only).
     freeze_batchnorm: bool = False
+    augment: bool = False  # seeded photometric jitter of the composite (perception/augment.py)
+    augment_strength: float = 0.3
     model_overrides: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -68,6 +71,8 @@ class TrainConfig:
             raise ValueError(f"TrainConfig.val_fraction must be in [0, 1), got {self.val_fraction}")
         if self.epochs < 1:
             raise ValueError(f"TrainConfig.epochs must be >= 1, got {self.epochs}")
+        if not 0.0 <= self.augment_strength < 1.0:
+            raise ValueError(f"TrainConfig.augment_strength must be in [0, 1), got {self.augment_strength}")
 
     def model_config(self) -> ModelConfig:
         return ModelConfig.from_preset(self.preset, self.variant, **self.model_overrides)
@@ -159,10 +164,14 @@ def _dist() -> tuple[int, int, bool]:
 
 
 def build_datasets(cfg: TrainConfig, model_cfg: ModelConfig):
-    from perception.data import AffordanceDataset, episode_split, find_shards
+    from perception.data import AffordanceDataset, build_cache, episode_split, find_shards
 
     roots = find_shards(list(cfg.data))
     cache = Path(cfg.cache_dir) if cfg.cache_dir else None
+    if cache is not None and _dist()[0] == 0:
+        build_cache(roots, model_cfg, cache, workers=max(cfg.num_workers, 1))
+    if cache is not None and _dist()[2] and torch.distributed.is_initialized():
+        torch.distributed.barrier()  # other ranks read the cache rank 0 just wrote
     train_filter, val_filter = episode_split(cfg.val_fraction, cfg.seed)
     train = AffordanceDataset(roots, model_cfg, towns=cfg.train_towns, episode_filter=train_filter, cache_dir=cache)
     val = AffordanceDataset(roots, model_cfg, towns=cfg.train_towns, episode_filter=val_filter, cache_dir=cache) \
@@ -273,8 +282,13 @@ def train(cfg: TrainConfig) -> dict:
             for batch in bar:
                 if step >= total_steps:
                     break
+                images = batch["image"]
+                if cfg.augment:
+                    # Seeded by (seed, step, rank): a resumed run replays the same factors; ranks draw their own.
+                    generator = torch.Generator().manual_seed(cfg.seed * 1_000_003 + step * 97 + rank)
+                    images = photometric_jitter(images, generator, cfg.augment_strength)
                 with autocast:
-                    outputs = model(batch["image"].to(device), batch["bev"].to(device))
+                    outputs = model(images.to(device), batch["bev"].to(device))
                     loss, parts = affordance_loss(outputs, batch["target"].to(device), weights_dev, cfg.ce_weight,
                                                   cfg.mse_weight)
                 optimizer.zero_grad(set_to_none=True)

@@ -64,6 +64,33 @@ def test_dataset_reader_shapes_and_cache(tiny_data, tmp_path):
     assert len(list((tmp_path / "cache").iterdir())) == 2 and len(cached) == 24
 
 
+def test_parallel_cache_build_equals_serial_preprocessing(tiny_data, tmp_path):
+    import shutil
+
+    from perception.data import build_cache, preprocess_shard
+
+    cfg = ModelConfig.from_preset("cpu", **_overrides())
+    source = find_shards([tiny_data])[0]
+    for name in ("shard-000-0000", "shard-000-0001"):
+        shutil.copytree(source, tmp_path / "two" / name)
+    roots = find_shards([tmp_path / "two"])
+    assert len(roots) == 2
+    assert build_cache(roots, cfg, tmp_path / "cache", workers=2) == 48
+    assert build_cache(roots, cfg, tmp_path / "cache", workers=2) == 0  # everything cached already
+    expected = preprocess_shard(roots[1], cfg)
+    cached = AffordanceDataset([roots[1]], cfg, cache_dir=tmp_path / "cache").parts[0]
+    for key in ("images", "bev", "targets"):
+        assert np.array_equal(np.asarray(cached[key]), expected[key]), key
+
+
+def test_augmented_training_is_deterministic(tiny_data, tmp_path):
+    first = train(_config(tiny_data, tmp_path / "a", max_steps=4, augment=True))
+    second = train(_config(tiny_data, tmp_path / "b", max_steps=4, augment=True))
+    plain = train(_config(tiny_data, tmp_path / "c", max_steps=4))
+    assert first["losses"] == second["losses"]
+    assert first["losses"][1:] != plain["losses"][1:]
+
+
 def test_loss_decreases_and_checkpoint_round_trip(tiny_data, tmp_path):
     result = train(_config(tiny_data, tmp_path / "run", max_steps=30))
     losses = result["losses"]
