@@ -50,6 +50,7 @@ test: install
 
 demo: install
 	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-data demo --out out/demo
+	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-perception demo --out out/demo/perception
 
 clean:
 	rm -rf $(VENV) out

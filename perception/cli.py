@@ -53,6 +53,24 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from perception.demo import PerceptionDemoConfig, run_perception_demo
+
+    try:
+        summary = run_perception_demo(PerceptionDemoConfig(out=args.out, train_episodes=args.train_episodes,
+                                                           test_episodes=args.test_episodes, steps=args.steps,
+                                                           workers=args.workers, seed=args.seed))
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"perception: {summary['train_frames']} town03 frames, {summary['steps']} steps in "
+          f"{summary['train_seconds']:.0f} s -> {summary['checkpoint']}")
+    print("zero-shot town01 IoU %: " + ", ".join(f"{k} {'n/a' if v is None else f'{v:.1f}'}"
+                                                for k, v in summary["iou"].items()))
+    print(f"perception report: {summary['report']}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mtarl-perception", description="mta-rl perception")
     parser.add_argument("-v", "--verbose", action="store_true")
@@ -92,6 +110,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--num-workers", type=int, default=0, help="processes that build a missing cache")
     p.add_argument("--compare", nargs="+", default=None, help="benchmark report dirs to put in one ablation table")
     p.set_defaults(func=_cmd_benchmark)
+    p = sub.add_parser("demo", help="make demo: generate, train the cpu preset on town03 for a few minutes, "
+                                    "benchmark zero-shot on town01")
+    p.add_argument("--out", default="out/demo/perception")
+    p.add_argument("--train-episodes", type=int, default=12)
+    p.add_argument("--test-episodes", type=int, default=4)
+    p.add_argument("--steps", type=int, default=240)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--seed", type=int, default=0)
+    p.set_defaults(func=_cmd_demo)
     return parser
 
 
