@@ -66,6 +66,29 @@ def our_training_step(cfg: ModelConfig, batch: int, steps: int, loader=None) -> 
     return batch * steps / (time.perf_counter() - start)
 
 
+def forward_flops(cfg: ModelConfig) -> dict[str, float]:
+    """Forward GFLOPs at batch 1 of ours and of the plain backbones (torch.utils.flop_counter).
+
+    ``plain / ours`` is the speed ratio a FLOP-bound device would reach: the ceiling for
+    ``ratio_synthetic`` that no implementation detail can lift above.
+    """
+    from torch.utils.flop_counter import FlopCounterMode
+
+    image = torch.randn(1, 3, cfg.image_height, cfg.image_width)
+    bev = torch.rand(1, 3, cfg.bev.size, cfg.bev.size)
+    model = build_model(cfg).eval()
+    with torch.no_grad(), FlopCounterMode(display=False) as ours:
+        model(image, bev)
+    plain_image = getattr(torchvision.models, cfg.image_backbone)(weights=None).eval()
+    plain_lidar = getattr(torchvision.models, cfg.lidar_backbone)(weights=None).eval()
+    with torch.no_grad(), FlopCounterMode(display=False) as plain:
+        plain_image(image)
+        plain_lidar(bev)
+    ours_total, plain_total = ours.get_total_flops() / 1e9, plain.get_total_flops() / 1e9
+    return {"ours_gflops": round(ours_total, 3), "plain_backbones_gflops": round(plain_total, 3),
+            "flop_ceiling_ratio": round(plain_total / ours_total, 3)}
+
+
 def latency_ms(cfg: ModelConfig, repeats: int = 20) -> float:
     model = build_model(cfg).eval()
     image = torch.randn(1, 3, cfg.image_height, cfg.image_width)
@@ -100,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
             ours_synthetic = max(ours_synthetic, our_training_step(cfg, args.batch, steps))
         row = {"plain_backbones_samples_per_s": round(floor, 2), "ours_synthetic_samples_per_s":
                round(ours_synthetic, 2), "ratio_synthetic": round(ours_synthetic / floor, 3),
-               "latency_batch1_ms": round(latency_ms(cfg), 1)}
+               "latency_batch1_ms": round(latency_ms(cfg), 1), **forward_flops(cfg)}
         if args.data:
             from torch.utils.data import DataLoader
 
