@@ -361,8 +361,28 @@ def _single_threaded_libraries() -> None:
     torch.set_num_threads(1)
 
 
-def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, queue) -> None:
+def _exit_when_orphaned(parent_pid: int, period_s: float = 1.0) -> None:
+    """Daemon thread: end this worker when its parent is gone (killed with SIGTERM / SIGKILL).
+
+    Otherwise an orphaned worker keeps writing into a ``.partial`` shard that the next
+    ``--resume`` removes and rewrites under it.
+    """
+    import threading
+
+    def watch() -> None:
+        while True:
+            time.sleep(period_s)
+            if os.getppid() != parent_pid:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="orphan-watch", daemon=True).start()
+
+
+def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, queue,
+                 parent_pid: int | None = None) -> None:
     logging.basicConfig(level=logging.WARNING)
+    if parent_pid is not None:
+        _exit_when_orphaned(parent_pid)
     _single_threaded_libraries()
     runner = EpisodeRunner(config)
     try:
@@ -421,21 +441,26 @@ def generate(config: GenerateConfig) -> dict:
         queue = ctx.Queue()
         for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
             os.environ.setdefault(var, "1")  # inherited by the spawned workers
-        procs = [ctx.Process(target=_worker_main, args=(config, shards, pos, queue), daemon=False)
+        procs = [ctx.Process(target=_worker_main, args=(config, shards, pos, queue, os.getpid()), daemon=False)
                  for pos, shards in enumerate(by_worker.values())]
         for proc in procs:
             proc.start()
         remaining = len(todo)
-        while remaining and any(p.is_alive() for p in procs):
-            try:
-                kind, payload = queue.get(timeout=1.0)
-            except Exception:  # queue.Empty
-                continue
-            if kind == "error":
-                errors.append(payload)
-            remaining -= 1
-        for proc in procs:
-            proc.join()
+        try:
+            while remaining and any(p.is_alive() for p in procs):
+                try:
+                    kind, payload = queue.get(timeout=1.0)
+                except Exception:  # queue.Empty
+                    continue
+                if kind == "error":
+                    errors.append(payload)
+                remaining -= 1
+        finally:  # Ctrl-C / an error here: no worker outlives the generation
+            for proc in procs:
+                if proc.is_alive() and remaining:
+                    proc.terminate()
+            for proc in procs:
+                proc.join()
         errors += [f"worker exited with code {p.exitcode}" for p in procs if p.exitcode not in (0, None)]
     manifest = update_manifest(out, config)
     manifest["seconds"] = round(time.perf_counter() - started, 2)

@@ -179,3 +179,31 @@ def test_sigkill_mid_shard_then_resume(tmp_path):
     from data_engine.dataset.validate import validate
 
     assert validate(out) == []
+
+
+@pytest.mark.slow
+def test_workers_exit_when_the_parent_is_killed(tmp_path):
+    import psutil
+
+    out = tmp_path / "gen"
+    cmd = [sys.executable, "-m", "data_engine.cli", "generate", "--town", TOWN[0], "--episodes", "4",
+           "--frames-per-episode", "2000", "--vehicles", "3", "--episodes-per-shard", "2", "--workers", "2", "--tiny",
+           "--out", str(out)]
+    proc = subprocess.Popen(cmd, env=dict(os.environ, HF_HUB_OFFLINE="1"), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    parent = psutil.Process(proc.pid)
+    deadline = time.time() + 240
+    while time.time() < deadline and not list(out.glob(f"*{PARTIAL_SUFFIX}")):
+        time.sleep(0.05)
+    workers = [p for p in parent.children() if "spawn_main" in " ".join(p.cmdline())]
+    try:
+        assert len(workers) == 2, "expected two generation workers"
+        proc.kill()  # only the parent: the workers must notice and stop writing
+        proc.wait()
+        gone, alive = psutil.wait_procs(workers, timeout=8)  # the watch polls every second
+        assert not alive, f"workers outlived their parent: {[p.pid for p in alive]}"
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL) if psutil.pid_exists(proc.pid) else None
+        for p in workers:
+            if p.is_running():
+                p.kill()
