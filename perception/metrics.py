@@ -23,6 +23,11 @@ Keys of :func:`compute_metrics` (all floats, counts as ints)::
     mae.<reg>                      MAE, normalised units
     mae_m.<reg>                    MAE in metres (lateral_distance and the 4 distances)
     mae_rad.relative_angle         MAE in radians
+    mae_within_d.<dist>            MAE (normalised) over the samples whose true distance is < D only
+    mae_m_within_d.<dist>          the same in metres; count_within_d.<dist> how many samples that is
+
+The ``within_d`` keys exist because "nothing within D" (truth exactly D) is most of any test set,
+and a head that always predicts D scores a small overall MAE while never seeing a car.
 """
 
 from __future__ import annotations
@@ -144,6 +149,11 @@ def compute_metrics(pred_class: Mapping[str, Any], true_class: Mapping[str, Any]
         pred = _as_float(pred_reg[name], f"pred_reg[{name}]", n_samples)
         out[f"mae.{name}"] = _mae(pred, true)
         out[physical_mae_key(name)] = _mae(field.denormalise(pred), field.denormalise(true))
+        if name in DISTANCE_NAMES:
+            near = true < 1.0  # normalised: min(x, D) / D < 1 <=> an object within D
+            out[f"mae_within_d.{name}"] = _mae(pred[near], true[near])
+            out[f"mae_m_within_d.{name}"] = _mae(field.denormalise(pred[near]), field.denormalise(true[near]))
+            out[f"count_within_d.{name}"] = int(near.sum())
     return out
 
 

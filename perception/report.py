@@ -299,6 +299,17 @@ def _has(predictions: Mapping[str, Any] | None, group: str, name: str) -> bool:
     return bool(predictions) and isinstance(predictions.get(group), Mapping) and name in predictions[group]
 
 
+def _within_d(metrics: Mapping[str, Any], name: str) -> str:
+    """``0.214 (6.4 m, n=169)``: the distance MAE over samples with the object inside D only."""
+    key = f"mae_within_d.{name}"
+    if key not in metrics:
+        return ""
+    count = metrics.get(f"count_within_d.{name}", 0)
+    if not count:
+        return "n/a (n=0)"
+    return f"{_fmt(metrics[key], MAE_DIGITS)} ({_fmt(metrics.get(f'mae_m_within_d.{name}'), 1)} m, n={count})"
+
+
 def write_report(out_dir: Path, metrics: Mapping[str, Any], predictions: Mapping[str, Mapping[str, Any]] | None,
                  meta: Mapping[str, Any], *, overwrite: bool = True) -> Path:
     """Write ``metrics.json``, ``report.md`` and the plots of one evaluation into ``out_dir``; return ``out_dir``.
@@ -380,8 +391,9 @@ def _report_markdown(metrics: Mapping[str, Any], meta: Mapping[str, Any], config
     for name in REGRESSION_NAMES:
         key = f"mae.{name}"
         rows.append([_label(name), "MAE", _fmt(metrics.get(key), MAE_DIGITS),
-                     _fmt(PAPER_TABLE_I.get(key), MAE_DIGITS), _physical(metrics, name), ""])
-    lines += _table(["Affordance", "Metric", "Ours", "Paper (Table I)", "Ours, physical MAE", "Class counts (0 / 1)"],
+                     _fmt(PAPER_TABLE_I.get(key), MAE_DIGITS), _physical(metrics, name), _within_d(metrics, name)])
+    lines += _table(["Affordance", "Metric", "Ours", "Paper (Table I)", "Ours, physical MAE",
+                     "Class counts (0 / 1); distances: MAE with the object within D"],
                     ["l", "l", "r", "r", "r", "r"], rows)
 
     lines += ["## Categorical affordances in detail", ""]
@@ -417,8 +429,9 @@ def _report_markdown(metrics: Mapping[str, Any], meta: Mapping[str, Any], config
               "distance x / 2 m and relative angle x / (pi/4), both clipped to [-1, 1]. Predictions are scored "
               "unclipped. The physical MAE denormalises prediction and truth with the same spec (so it is the "
               "normalised MAE times 30 m, 2 m or pi/4 rad). The distance-bin table groups samples by the true "
-              "distance in half-open 5 m bins; the last bin holds exactly D. Tables round to the paper's "
-              "precision; metrics.json keeps full precision.", ""]
+              "distance in half-open 5 m bins; the last bin holds exactly D. \"MAE with the object within D\" is "
+              "the same MAE over the samples whose true distance is below D only (n of them). Tables round to "
+              "the paper's precision; metrics.json keeps full precision.", ""]
     return "\n".join(lines)
 
 

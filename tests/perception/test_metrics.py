@@ -81,6 +81,11 @@ def test_hand_computed_mae_and_physical_units():
     assert m["mae_rad.relative_angle"] == pytest.approx(0.175 * math.pi / 4.0)
     for name in ("vehicle_distance", "traffic_light_distance", "stop_sign_distance", "pedestrian_distance"):
         assert m[f"mae_m.{name}"] == pytest.approx(0.175 * 30.0)
+        # Only the 3 samples with the object inside D (truth < 1): |err| 0.1 0.2 0.4.
+        assert m[f"count_within_d.{name}"] == 3
+        assert m[f"mae_within_d.{name}"] == pytest.approx(0.7 / 3)
+        assert m[f"mae_m_within_d.{name}"] == pytest.approx(0.7 / 3 * 30.0)
+    assert "mae_within_d.lateral_distance" not in m and "mae_within_d.relative_angle" not in m
     assert "mae_m.relative_angle" not in m and "mae_rad.lateral_distance" not in m
 
 
@@ -91,6 +96,8 @@ def test_key_set():
         expected |= {f"iou.{name}", f"iou_mean.{name}", f"acc.{name}", f"count.{name}.0", f"count.{name}.1"}
     for name in REGRESSION_NAMES:
         expected |= {f"mae.{name}", ("mae_rad." if name == "relative_angle" else "mae_m.") + name}
+        if name.endswith("_distance") and name != "lateral_distance":
+            expected |= {f"mae_within_d.{name}", f"mae_m_within_d.{name}", f"count_within_d.{name}"}
     assert set(m) == expected
 
 

@@ -71,6 +71,8 @@ def test_write_report_writes_all_files(tmp_path: Path):
         assert name in md  # every plot is named in the report
     assert "m |" in md and "rad (" in md  # physical-unit column
     assert f"{metrics['count.red_light.0']} / {metrics['count.red_light.1']}" in md
+    within, metres = metrics["mae_within_d.vehicle_distance"], metrics["mae_m_within_d.vehicle_distance"]
+    assert f"{within:.3f} ({metres:.1f} m, n={metrics['count_within_d.vehicle_distance']})" in md
     assert "How computed" in md and "ckpt/best.pt" in md and "town05" in md
 
 

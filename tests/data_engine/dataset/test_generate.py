@@ -200,10 +200,11 @@ def test_workers_exit_when_the_parent_is_killed(tmp_path):
         assert len(workers) == 2, "expected two generation workers"
         proc.kill()  # only the parent: the workers must notice and stop writing
         proc.wait()
-        gone, alive = psutil.wait_procs(workers, timeout=8)  # the watch polls every second
+        _, alive = psutil.wait_procs(workers, timeout=8)  # the watch polls every second
         assert not alive, f"workers outlived their parent: {[p.pid for p in alive]}"
     finally:
-        os.killpg(proc.pid, signal.SIGKILL) if psutil.pid_exists(proc.pid) else None
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
         for p in workers:
             if p.is_running():
                 p.kill()
