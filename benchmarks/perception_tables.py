@@ -1,0 +1,121 @@
+"""Markdown tables (and one summary plot) for BENCHMARKS.md from the perception reports.
+
+Reads ``REPORTS/<run>-<test>/metrics.json`` written by ``mtarl-perception benchmark`` (see
+``benchmarks/perception_experiment.sh``), so the numbers in BENCHMARKS.md are copied by a
+script, not by hand.
+
+    .venv/bin/python benchmarks/perception_tables.py --reports reports --run cpu-transfuser \
+        --tests town01 town02 town03-test procedural7-test
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from data_engine.affordances import CATEGORICAL_NAMES, REGRESSION_NAMES
+from perception.metrics import DISTANCE_NAMES
+from perception.report import PAPER_TABLE_I
+
+VARIANTS = ("transfuser", "latent", "geometric", "image_only")
+
+
+def _load(path: Path) -> dict:
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: missing (run benchmarks/perception_experiment.sh first)")
+    return json.loads(path.read_text())["metrics"]
+
+
+def _fmt(value, digits: int) -> str:
+    return "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
+
+
+def main_table(reports: Path, run: str, tests: list[str]) -> str:
+    metrics = {t: _load(reports / f"{run}-{t}" / "metrics.json") for t in tests}
+    lines = ["| affordance | metric | paper (Table I) | " + " | ".join(tests) + " |",
+             "|---|---|---:|" + "---:|" * len(tests)]
+    for name in CATEGORICAL_NAMES:
+        cells = []
+        for t in tests:
+            m = metrics[t]
+            positives = m.get(f"count.{name}.1", 0)
+            cells.append(_fmt(m.get(f"iou.{name}"), 2) + ("" if positives else " (no positives)"))
+        lines.append(f"| {name} | IoU % | {PAPER_TABLE_I[f'iou.{name}']:.2f} | " + " | ".join(cells) + " |")
+    for name in REGRESSION_NAMES:
+        cells = [_fmt(metrics[t].get(f"mae.{name}"), 3) for t in tests]
+        lines.append(f"| {name} | MAE (norm.) | {PAPER_TABLE_I[f'mae.{name}']:.3f} | " + " | ".join(cells) + " |")
+    for name in DISTANCE_NAMES:
+        cells = []
+        for t in tests:
+            m = metrics[t]
+            cells.append(f"{_fmt(m.get(f'mae_within_d.{name}'), 3)} ({_fmt(m.get(f'mae_m_within_d.{name}'), 1)} m, "
+                         f"n={m.get(f'count_within_d.{name}', 0)})")
+        lines.append(f"| {name} | MAE, object within D | | " + " | ".join(cells) + " |")
+    frames = [str(metrics[t].get("n")) for t in tests]
+    lines.append("| frames | | | " + " | ".join(frames) + " |")
+    return "\n".join(lines)
+
+
+def ablation_table(reports: Path, tests: list[str]) -> str:
+    cols = [("iou.red_light", "red IoU", 1), ("iou.stop_sign", "stop IoU", 1), ("iou.hazard_stop", "hazard IoU", 1),
+            ("mae.lateral_distance", "lateral", 3), ("mae.relative_angle", "angle", 3),
+            ("mae_within_d.vehicle_distance", "vehicle (within D)", 3),
+            ("mae_within_d.traffic_light_distance", "light (within D)", 3)]
+    lines = ["| test set | variant | " + " | ".join(c[1] for c in cols) + " |", "|---|---|" + "---:|" * len(cols)]
+    for t in tests:
+        for variant in VARIANTS:
+            path = reports / f"ablation-{variant}-{t}" / "metrics.json"
+            if not path.is_file():
+                continue
+            m = _load(path)
+            lines.append(f"| {t} | {variant} | " + " | ".join(_fmt(m.get(k), d) for k, _, d in cols) + " |")
+    return "\n".join(lines)
+
+
+def summary_plot(reports: Path, run: str, tests: list[str], out: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    metrics = {t: _load(reports / f"{run}-{t}" / "metrics.json") for t in tests}
+    fig, ax = plt.subplots(figsize=(8, 4))
+    width = 0.8 / (len(tests) + 1)
+    x = np.arange(len(CATEGORICAL_NAMES))
+    ax.bar(x, [PAPER_TABLE_I[f"iou.{n}"] for n in CATEGORICAL_NAMES], width, label="paper (Table I)", color="0.6")
+    for k, t in enumerate(tests, start=1):
+        values = [metrics[t].get(f"iou.{n}") for n in CATEGORICAL_NAMES]
+        ax.bar(x + k * width, [0.0 if v is None else v for v in values], width, label=t)
+    ax.set_xticks(x + width * len(tests) / 2, CATEGORICAL_NAMES)
+    ax.set_ylabel("positive-class IoU %")
+    ax.set_ylim(0, 100)
+    ax.set_title(f"{run}: categorical affordances, paper vs ours")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--reports", default="reports")
+    parser.add_argument("--run", default="cpu-transfuser")
+    parser.add_argument("--tests", nargs="+", default=["town01", "town02", "town03-test", "procedural7-test"])
+    args = parser.parse_args(argv)
+    reports = Path(args.reports)
+    print(main_table(reports, args.run, args.tests))
+    print()
+    print(ablation_table(reports, args.tests))
+    print()
+    print(f"plot: {summary_plot(reports, args.run, args.tests, reports / f'{args.run}-summary.png')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
