@@ -185,7 +185,7 @@ def load_shard(root: Path, cfg: ModelConfig, cache_dir: Path | None) -> dict[str
         tmp.mkdir(parents=True)
         for name, arr in arrays.items():
             np.save(tmp / f"{name}.npy", arr)
-        (tmp / "done.json").write_text(json.dumps({"source": str(root), "frames": len(arrays["targets"])}))
+        (tmp / "done.json").write_text(json.dumps({"source": source, "frames": len(arrays["targets"])}))
         if target.exists():
             shutil.rmtree(target)
         os.replace(tmp, target)

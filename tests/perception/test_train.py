@@ -64,6 +64,25 @@ def test_dataset_reader_shapes_and_cache(tiny_data, tmp_path):
     assert len(list((tmp_path / "cache").iterdir())) == 2 and len(cached) == 24
 
 
+def test_cache_is_reused_when_given_relative_paths(tiny_data, tmp_path, monkeypatch):
+    import os
+
+    import perception.data as data_module
+
+    cfg = ModelConfig.from_preset("cpu", **_overrides())
+    monkeypatch.chdir(tiny_data.parent)
+    roots = find_shards([os.path.relpath(tiny_data)])
+    assert not roots[0].is_absolute()
+    first = AffordanceDataset(roots, cfg, cache_dir=Path(os.path.relpath(tmp_path / "cache")))
+
+    def no_preprocessing(*args, **kwargs):
+        raise AssertionError("cache miss: the shard was preprocessed again")
+
+    monkeypatch.setattr(data_module, "preprocess_shard", no_preprocessing)
+    again = AffordanceDataset(roots, cfg, cache_dir=tmp_path / "cache")  # relative or absolute: same entry
+    assert len(again) == len(first) and torch.equal(again[0]["bev"], first[0]["bev"])
+
+
 def test_parallel_cache_build_equals_serial_preprocessing(tiny_data, tmp_path):
     import shutil
 
