@@ -3,7 +3,7 @@
 # data (town03 train, zero-shot town01 / town02, held-out town03 episodes, an unseen procedural town
 # that has stop signs), the cpu-preset TransFuser run, the equal-budget ablation of the four variants,
 # and every benchmark report. Each step is skipped when its output exists, so an interrupted run
-# continues where it stopped. On 2 cores: ~20 min data, ~40 min main run, ~10 min per ablation variant.
+# continues where it stopped. On 2 cores: ~20 min data, ~65 min main run, ~8 min per ablation variant.
 #
 #   bash benchmarks/perception_experiment.sh            # everything
 #   MAIN_EPOCHS=1 ABLATION_STEPS=100 bash benchmarks/perception_experiment.sh   # a shorter version
@@ -14,8 +14,8 @@ DATA=${DATA:-data}
 RUNS=${RUNS:-runs}
 REPORTS=${REPORTS:-reports}
 CACHE=${CACHE:-$DATA/cache}
-MAIN_EPOCHS=${MAIN_EPOCHS:-2}
-ABLATION_STEPS=${ABLATION_STEPS:-600}
+MAIN_EPOCHS=${MAIN_EPOCHS:-3}
+ABLATION_STEPS=${ABLATION_STEPS:-400}
 export HF_HUB_OFFLINE=1 MPLBACKEND=Agg
 
 gen() {  # gen OUT TOWN EPISODES EPISODES_PER_SHARD SEED   (manifest.json is written when all shards are done)
