@@ -83,18 +83,21 @@ def summary_plot(reports: Path, run: str, tests: list[str], out: Path) -> Path:
     import numpy as np
 
     metrics = {t: _load(reports / f"{run}-{t}" / "metrics.json") for t in tests}
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = plt.subplots(figsize=(9.5, 4))
     width = 0.8 / (len(tests) + 1)
     x = np.arange(len(CATEGORICAL_NAMES))
     ax.bar(x, [PAPER_TABLE_I[f"iou.{n}"] for n in CATEGORICAL_NAMES], width, label="paper (Table I)", color="0.6")
     for k, t in enumerate(tests, start=1):
         values = [metrics[t].get(f"iou.{n}") for n in CATEGORICAL_NAMES]
         ax.bar(x + k * width, [0.0 if v is None else v for v in values], width, label=t)
+        for j, n in enumerate(CATEGORICAL_NAMES):
+            if not metrics[t].get(f"count.{n}.1"):  # nothing to detect: say so instead of a silent 0
+                ax.text(x[j] + k * width, 2, "no positives", rotation=90, ha="center", va="bottom", fontsize=7)
     ax.set_xticks(x + width * len(tests) / 2, CATEGORICAL_NAMES)
     ax.set_ylabel("positive-class IoU %")
     ax.set_ylim(0, 100)
     ax.set_title(f"{run}: categorical affordances, paper vs ours")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)
