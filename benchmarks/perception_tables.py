@@ -71,7 +71,11 @@ def ablation_table(reports: Path, tests: list[str]) -> str:
             if not path.is_file():
                 continue
             m = _load(path)
-            lines.append(f"| {t} | {variant} | " + " | ".join(_fmt(m.get(k), d) for k, _, d in cols) + " |")
+            cells = []
+            for key, _, digits in cols:
+                no_positives = key.startswith("iou.") and not m.get(f"count.{key[4:]}.1")
+                cells.append("no positives" if no_positives else _fmt(m.get(key), digits))
+            lines.append(f"| {t} | {variant} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 

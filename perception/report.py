@@ -456,13 +456,20 @@ def _value(metrics: Mapping[str, Any], column: str) -> float:
     return math.nan if value is None else float(value)
 
 
+def _no_positives(metrics: Mapping[str, Any], column: str) -> bool:
+    """An IoU column on a test set without a single positive (e.g. stop signs in CARLA Town01): the
+    IoU is 0 as soon as there is one false positive, which ranks nothing, so it is not ranked."""
+    return column.startswith("iou.") and metrics.get(f"count.{column[4:]}.1", 1) == 0
+
+
 def best_per_column(runs: Mapping[str, Mapping[str, Any]]) -> dict[str, list[str]]:
     """Runs holding the best value of each column (highest IoU, lowest MAE), compared at the displayed
-    precision so two numbers that read the same are both bold; NaN never wins."""
+    precision so two numbers that read the same are both bold; NaN and IoUs of test sets without
+    positives never win."""
     best: dict[str, list[str]] = {}
     for column in COMPARISON_COLUMNS:
         digits = IOU_DIGITS if column.startswith("iou.") else MAE_DIGITS
-        shown = {run: round(_value(m, column), digits) for run, m in runs.items()}
+        shown = {run: round(_value(m, column), digits) for run, m in runs.items() if not _no_positives(m, column)}
         finite = {run: v for run, v in shown.items() if not math.isnan(v)}
         if not finite:
             best[column] = []
@@ -495,6 +502,8 @@ def write_comparison(runs: Mapping[str, Mapping[str, Any] | Path | str], out_dir
         cells = []
         for column in COMPARISON_COLUMNS:
             text = _fmt(_value(metrics, column), IOU_DIGITS if column.startswith("iou.") else MAE_DIGITS)
+            if _no_positives(metrics, column):
+                text += " (no positives)"
             cells.append(f"**{text}**" if name in best[column] else text)
         rows.append([_run_label(name), *cells])
     if reference is not None:
@@ -506,7 +515,9 @@ def write_comparison(runs: Mapping[str, Mapping[str, Any] | Path | str], out_dir
     lines += ["IoU: positive-class IoU in % (higher is better); MAE in normalised units (lower is better), "
               "as in the paper's Tables I and III. Bold: the best run per column at the shown precision "
               + ("(the italic reference row is not ranked). " if reference is not None else ". ")
-              + "n/a: undefined (0/0 IoU) or missing.", "", "![comparison](comparison.png)", ""]
+              + "n/a: undefined (0/0 IoU) or missing; \"no positives\": the test set has no positive of that "
+              "class, so the IoU only counts false positives and is not ranked.", "",
+              "![comparison](comparison.png)", ""]
 
     payload = {
         "columns": list(COMPARISON_COLUMNS),

@@ -202,6 +202,19 @@ def test_write_comparison_bolds_best_per_column(tmp_path: Path):
     assert data["reference"] == PAPER_TABLE_I
 
 
+def test_write_comparison_does_not_rank_iou_without_positives(tmp_path: Path):
+    runs = {"transfuser": _run(0.0, 0.1), "latent": _run(0.0, 0.2)}
+    for run in runs.values():
+        run["count.stop_sign.1"] = 0  # e.g. CARLA Town01: no stop signs, IoU 0 from false positives only
+        run["count.red_light.1"] = 12
+    runs["latent"]["iou.red_light"] = 40.0
+    out = write_comparison(runs, tmp_path / "cmp")
+    data = json.loads((out / "comparison.json").read_text())
+    assert data["best"]["iou.stop_sign"] == [] and data["best"]["iou.red_light"] == ["latent"]
+    md = (out / "comparison.md").read_text()
+    assert "0.00 (no positives)" in md and "**0.00 (no positives)**" not in md
+
+
 def test_write_comparison_ties_and_report_paths(tmp_path: Path):
     a, b = _evaluation(seed=0), _evaluation(seed=0)
     ra = write_report(tmp_path / "a", a.compute(), None, META)
