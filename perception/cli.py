@@ -65,8 +65,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         return 2
     print(f"perception: {summary['train_frames']} town03 frames, {summary['steps']} steps in "
           f"{summary['train_seconds']:.0f} s -> {summary['checkpoint']}")
-    print("zero-shot town01 IoU %: " + ", ".join(f"{k} {'n/a' if v is None else f'{v:.1f}'}"
-                                                for k, v in summary["iou"].items()))
+    def shown(name: str, iou: float | None) -> str:
+        if not summary["positives"].get(name):
+            return f"{name} n/a (no positives)"
+        return f"{name} {'n/a' if iou is None else f'{iou:.1f}'}"
+
+    print("zero-shot town01 IoU %: " + ", ".join(shown(k, v) for k, v in summary["iou"].items()))
     print(f"perception report: {summary['report']}")
     return 0
 

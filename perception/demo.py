@@ -76,6 +76,7 @@ def run_perception_demo(config: PerceptionDemoConfig) -> dict:
                "train_seconds": round(result["seconds"], 1), "best_val_loss": result["best_val"],
                "checkpoint": str(run / "best.pt"), "report": str(out / "report" / "report.md"),
                "iou": {k[4:]: v for k, v in metrics.items() if k.startswith("iou.")},
+               "positives": {k[6:-2]: v for k, v in metrics.items() if k.startswith("count.") and k.endswith(".1")},
                "mae": {k[4:]: v for k, v in metrics.items() if k.startswith("mae.")}}
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     logger.info("perception demo: %d steps in %.0f s, report %s", result["steps"], result["seconds"],

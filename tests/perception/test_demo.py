@@ -12,6 +12,7 @@ def test_perception_demo_trains_and_writes_a_zero_shot_report(tmp_path):
                                                        frames_per_episode=8, steps=3, batch_size=4, workers=1,
                                                        tiny=True))
     assert summary["steps"] == 3
+    assert set(summary["positives"]) == {"red_light", "stop_sign", "hazard_stop"}
     metrics = json.loads((out / "report" / "metrics.json").read_text())
     assert metrics["meta"]["towns"] == ["town01"]
     assert (out / "report" / "report.md").read_text().startswith("# Perception report")
@@ -21,3 +22,16 @@ def test_perception_demo_trains_and_writes_a_zero_shot_report(tmp_path):
 def test_demo_config_rejects_bad_sizes(tmp_path):
     with pytest.raises(ValueError, match="steps"):
         PerceptionDemoConfig(out=str(tmp_path), steps=0)
+
+
+def test_demo_cli_prints_no_positives_instead_of_a_zero(monkeypatch, capsys):
+    import perception.demo as demo_module
+    from perception.cli import main
+
+    summary = {"train_frames": 10, "steps": 2, "train_seconds": 1.0, "checkpoint": "run/best.pt",
+               "report": "report/report.md", "iou": {"red_light": 12.5, "stop_sign": 0.0, "hazard_stop": None},
+               "positives": {"red_light": 4, "stop_sign": 0, "hazard_stop": 0}}
+    monkeypatch.setattr(demo_module, "run_perception_demo", lambda config: summary)
+    assert main(["demo", "--out", "unused"]) == 0
+    out = capsys.readouterr().out
+    assert "red_light 12.5" in out and "stop_sign n/a (no positives)" in out and "report/report.md" in out
