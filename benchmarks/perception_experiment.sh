@@ -37,7 +37,7 @@ train() {  # train RUN VARIANT EXTRA...
   local run=$1 variant=$2; shift 2
   [ -f "$RUNS/$run/best.pt" ] && [ -f "$RUNS/$run/done" ] && return 0
   "$BIN/mtarl-perception" train --data "${TRAIN_DATA[@]}" --out "$RUNS/$run" --preset cpu --variant "$variant" \
-    --batch-size 16 --lr 3e-4 --augment --num-workers 2 --cache-dir "$CACHE" --resume "$@"
+    --batch-size 16 --lr 3e-4 --num-workers 2 --cache-dir "$CACHE" --resume "$@"
   touch "$RUNS/$run/done"
 }
 bench() {  # bench RUN
@@ -48,12 +48,15 @@ bench() {  # bench RUN
   done
 }
 
-train cpu-transfuser transfuser --epochs "$MAIN_EPOCHS"
+train cpu-transfuser transfuser --epochs "$MAIN_EPOCHS" --augment
 bench cpu-transfuser
 for variant in transfuser latent geometric image_only; do
-  train "ablation-$variant" "$variant" --epochs 100 --max-steps "$ABLATION_STEPS"
+  train "ablation-$variant" "$variant" --epochs 100 --max-steps "$ABLATION_STEPS" --augment
   bench "ablation-$variant"
 done
+# A/B of the photometric augmentation at the ablation budget.
+train ablation-transfuser-noaug transfuser --epochs 100 --max-steps "$ABLATION_STEPS"
+bench ablation-transfuser-noaug
 for test in "${TESTS[@]}"; do
   "$BIN/mtarl-perception" benchmark --out "$REPORTS/ablation-$test" \
     --compare "$REPORTS"/ablation-{transfuser,latent,geometric,image_only}-"$test"
