@@ -278,7 +278,10 @@ def train(cfg: TrainConfig) -> dict:
         _set_train_mode(model, cfg.freeze_batchnorm)
         for epoch in range(start_epoch, cfg.epochs):
             sampler.set_epoch(epoch)
-            bar = tqdm(loader, desc=f"epoch {epoch + 1}/{cfg.epochs}", disable=rank != 0, leave=False)
+            # A step-limited run (--max-steps) ends long before cfg.epochs: show the step budget instead.
+            label = f"epoch {epoch + 1}/{cfg.epochs}" if cfg.max_steps is None else \
+                f"epoch {epoch + 1}, step {step}/{total_steps}"
+            bar = tqdm(loader, desc=label, disable=rank != 0, leave=False)
             for batch in bar:
                 if step >= total_steps:
                     break
