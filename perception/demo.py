@@ -68,7 +68,7 @@ def run_perception_demo(config: PerceptionDemoConfig) -> dict:
     result = train(TrainConfig(data=(str(train_dir),), out=str(run), preset="cpu", variant="transfuser",
                                epochs=1000, max_steps=config.steps, batch_size=config.batch_size,
                                warmup_steps=min(50, max(1, config.steps // 10)), seed=config.seed,
-                               num_workers=min(config.workers, 2), cache_dir=str(out / "cache"), augment=True,
+                               num_workers=min(config.workers, 2), cache_dir=str(out / "cache"), augment=False,
                                model_overrides=overrides))
     metrics = benchmark(run / "best.pt", [str(test_dir)], out / "report", cache_dir=out / "cache",
                         workers=config.workers)
