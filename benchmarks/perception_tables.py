@@ -18,7 +18,7 @@ from pathlib import Path
 
 from data_engine.affordances import CATEGORICAL_NAMES, REGRESSION_NAMES
 from perception.metrics import DISTANCE_NAMES
-from perception.report import PAPER_TABLE_I
+from perception.report import PAPER_TABLE_I, no_positives
 
 VARIANTS = ("transfuser", "latent", "geometric", "image_only")
 
@@ -41,8 +41,7 @@ def main_table(reports: Path, run: str, tests: list[str]) -> str:
         cells = []
         for t in tests:
             m = metrics[t]
-            positives = m.get(f"count.{name}.1", 0)
-            cells.append(_fmt(m.get(f"iou.{name}"), 2) + ("" if positives else " (no positives)"))
+            cells.append(_fmt(m.get(f"iou.{name}"), 2) + (" (no positives)" if no_positives(m, f"iou.{name}") else ""))
         lines.append(f"| {name} | IoU % | {PAPER_TABLE_I[f'iou.{name}']:.2f} | " + " | ".join(cells) + " |")
     for name in REGRESSION_NAMES:
         cells = [_fmt(metrics[t].get(f"mae.{name}"), 3) for t in tests]
@@ -73,8 +72,7 @@ def ablation_table(reports: Path, tests: list[str]) -> str:
             m = _load(path)
             cells = []
             for key, _, digits in cols:
-                no_positives = key.startswith("iou.") and not m.get(f"count.{key[4:]}.1")
-                cells.append("no positives" if no_positives else _fmt(m.get(key), digits))
+                cells.append("no positives" if no_positives(m, key) else _fmt(m.get(key), digits))
             lines.append(f"| {t} | {variant} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -95,7 +93,7 @@ def summary_plot(reports: Path, run: str, tests: list[str], out: Path) -> Path:
         values = [metrics[t].get(f"iou.{n}") for n in CATEGORICAL_NAMES]
         ax.bar(x + k * width, [0.0 if v is None else v for v in values], width, label=t)
         for j, n in enumerate(CATEGORICAL_NAMES):
-            if not metrics[t].get(f"count.{n}.1"):  # nothing to detect: say so instead of a silent 0
+            if no_positives(metrics[t], f"iou.{n}"):  # nothing to detect: say so instead of a silent 0
                 ax.text(x[j] + k * width, 2, "no positives", rotation=90, ha="center", va="bottom", fontsize=7)
     ax.set_xticks(x + width * len(tests) / 2, CATEGORICAL_NAMES)
     ax.set_ylabel("positive-class IoU %")

@@ -456,7 +456,7 @@ def _value(metrics: Mapping[str, Any], column: str) -> float:
     return math.nan if value is None else float(value)
 
 
-def _no_positives(metrics: Mapping[str, Any], column: str) -> bool:
+def no_positives(metrics: Mapping[str, Any], column: str) -> bool:
     """An IoU column on a test set without a single positive (e.g. stop signs in CARLA Town01): the
     IoU is 0 as soon as there is one false positive, which ranks nothing, so it is not ranked."""
     return column.startswith("iou.") and metrics.get(f"count.{column[4:]}.1", 1) == 0
@@ -469,7 +469,7 @@ def best_per_column(runs: Mapping[str, Mapping[str, Any]]) -> dict[str, list[str
     best: dict[str, list[str]] = {}
     for column in COMPARISON_COLUMNS:
         digits = IOU_DIGITS if column.startswith("iou.") else MAE_DIGITS
-        shown = {run: round(_value(m, column), digits) for run, m in runs.items() if not _no_positives(m, column)}
+        shown = {run: round(_value(m, column), digits) for run, m in runs.items() if not no_positives(m, column)}
         finite = {run: v for run, v in shown.items() if not math.isnan(v)}
         if not finite:
             best[column] = []
@@ -502,7 +502,7 @@ def write_comparison(runs: Mapping[str, Mapping[str, Any] | Path | str], out_dir
         cells = []
         for column in COMPARISON_COLUMNS:
             text = _fmt(_value(metrics, column), IOU_DIGITS if column.startswith("iou.") else MAE_DIGITS)
-            if _no_positives(metrics, column):
+            if no_positives(metrics, column):
                 text += " (no positives)"
             cells.append(f"**{text}**" if name in best[column] else text)
         rows.append([_run_label(name), *cells])
