@@ -1,0 +1,227 @@
+"""The MTA-RL reward (paper Sec. III-C): R = R_lane + R_speed + R_smooth + R_prog + R_rule + R_event.
+
+Every term is a pure function of a small :class:`RewardInputs` record built by the env from
+*ground truth* (the paper's reward is simulator-side, privileged), so each can be unit tested on
+hand-built states. The coefficients the paper prints are the defaults of :class:`RewardConfig`.
+
+Values the paper leaves open, and what we chose (also in the README):
+
+- ``v_des`` (desired speed): ``world.desired_speed()`` (the free-road target: min(0.9 x speed limit,
+  curve speed, 12 m/s)), capped by the stopping profile of the active stopping constraint,
+  ``sqrt(2 a_stop d)`` with ``a_stop = 2.0`` m/s^2 and ``d`` the distance to where the car must stand,
+  so the desired speed falls smoothly to 0 at a red light, stop line, pedestrian or stopped queue.
+- ``v_max`` (maximum allowable speed): the legal speed limit of the current route lane
+  (``Affordances.speed_limit``, 13.89 m/s on most lanes of Town01-03), floored at 1 m/s.
+- ``D_stop`` = 15 m: about the comfortable stopping distance from 50 km/h at 3.5 m/s^2 (~14 m);
+  beyond it R_rule's speed penalty is zero.
+- ``v_stop`` = 1.0 m/s: below it the car counts as stopping and earns the full-stop bonus, scaled
+  by ``1 - v / v_stop``.
+- ``Delta k``: the waypoint-index increment for waypoints ``waypoint_spacing = 1.0`` m apart (the
+  planner's spacing), taken as the *continuous* index (metres of route progress / spacing). An
+  integer index at 10 Hz would read 0 on most steps below 10 m/s and the "not moving" penalty
+  would then fire while the car is in fact rolling. ``I_move = Delta k >= move_threshold`` (0.02,
+  i.e. 0.2 m/s).
+- ``I_free``: 1 when no stopping constraint is active (``world.stopping_constraint() is None``),
+  so standing still at a red light, a stop line, behind a stopped queue or for a pedestrian is not
+  punished as "not moving".
+- ``R_rule``'s ``d(t)``: the distance of that same active stopping constraint; without one R_rule is 0.
+- ``R_event``: one value per control step: the penalty of the episode's termination reason (the
+  most severe event of the step), plus ``+100`` for each destination reached in the step.
+
+``RewardConfig(shaping="sparse")`` drops R_rule (the paper's Table VII / Fig. 4 ablation); the other
+terms stay.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Literal
+
+TERM_NAMES: tuple[str, ...] = ("lane", "speed", "smooth", "prog", "rule", "event")
+"""Reward terms in the paper's order; the env reports each as ``info["reward_<term>"]``."""
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """Coefficients of the paper's reward (defaults as printed) and our documented choices."""
+
+    shaping: Literal["dense", "sparse"] = "dense"
+    # R_lane
+    w_l1: float = 1.0
+    w_l2: float = 0.2
+    # R_speed
+    w_s1: float = 0.65
+    w_s2: float = -0.7
+    # R_smooth
+    w_sm1: float = -0.7
+    w_sm2: float = -0.5
+    # R_prog
+    w_pr1: float = 0.4
+    waypoint_spacing: float = 1.0  # m between route waypoints for Delta k
+    move_threshold: float = 0.02  # Delta k at or above this counts as moving (I_move)
+    # R_rule
+    w_r1: float = -1.8
+    w_r2: float = 1.5
+    d_stop: float = 15.0  # D_stop, m
+    v_stop: float = 1.0  # m/s
+    stop_zone: float = 2.0  # the paper's "d(t) < 2" of the full-stop bonus, m
+    # v_des / v_max
+    stop_decel: float = 2.0  # m/s^2 of the stopping profile that caps v_des near a constraint
+    min_v_max: float = 1.0  # floor of v_max (the lane speed limit), m/s
+    # R_event (one-time rewards, Table III)
+    red_light_violation: float = -100.0
+    stop_sign_violation: float = -100.0
+    collision_vehicle: float = -100.0
+    collision_pedestrian: float = -100.0
+    collision_other: float = -50.0
+    off_lane: float = -50.0
+    off_road: float = -50.0
+    no_progress: float = -50.0
+    destination: float = 100.0
+
+    def __post_init__(self) -> None:
+        if self.shaping not in ("dense", "sparse"):
+            raise ValueError(f"RewardConfig.shaping must be 'dense' or 'sparse', got {self.shaping!r}")
+        for name in ("waypoint_spacing", "d_stop", "v_stop", "stop_zone", "stop_decel", "min_v_max"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+                raise ValueError(f"RewardConfig.{name} must be a finite number > 0, got {value!r}")
+        for f in fields(self):
+            if f.name != "shaping" and not math.isfinite(float(getattr(self, f.name))):
+                raise ValueError(f"RewardConfig.{f.name} must be finite, got {getattr(self, f.name)!r}")
+        if self.move_threshold < 0:
+            raise ValueError(f"RewardConfig.move_threshold must be >= 0, got {self.move_threshold}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> RewardConfig:
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ValueError(f"RewardConfig: unknown field(s) {unknown}")
+        return cls(**data)
+
+    def event_value(self, reason: str) -> float:
+        """One-time reward of a termination reason / event kind (``Termination`` / ``EventKind`` values)."""
+        table = {
+            "red_light_violation": self.red_light_violation, "stop_sign_violation": self.stop_sign_violation,
+            "collision_vehicle": self.collision_vehicle, "collision_pedestrian": self.collision_pedestrian,
+            "collision_other": self.collision_other, "off_lane": self.off_lane, "off_road": self.off_road,
+            "no_progress": self.no_progress, "destination_reached": self.destination,
+        }
+        return table.get(reason, 0.0)
+
+
+@dataclass(frozen=True)
+class RewardInputs:
+    """Ground-truth quantities of one control step (physical units)."""
+
+    lateral_distance: float  # m, + left of the route lane centre
+    relative_angle: float  # rad, now
+    prev_relative_angle: float  # rad, one control step ago
+    speed: float  # m/s
+    free_speed: float  # m/s, world.desired_speed() (free-road target)
+    speed_limit: float  # m/s of the current route lane (v_max)
+    steer: float  # executed steering command now, [-1, 1]
+    prev_steer: float  # executed steering command one control step ago
+    progress_delta: float  # m of route progress during this control step (>= 0)
+    constraint_distance: float | None  # m to where the car must stand for the active stopping constraint
+    termination: str | None = None  # Termination value that ends the episode this step (None: goes on)
+    destinations: int = 0  # destinations reached this step
+
+
+@dataclass(frozen=True)
+class RewardTerms:
+    lane: float
+    speed: float
+    smooth: float
+    prog: float
+    rule: float
+    event: float
+
+    @property
+    def total(self) -> float:
+        return self.lane + self.speed + self.smooth + self.prog + self.rule + self.event
+
+    def as_dict(self) -> dict[str, float]:
+        return {name: getattr(self, name) for name in TERM_NAMES}
+
+
+# ---------------------------------------------------------------------- helpers
+def v_max(cfg: RewardConfig, speed_limit: float) -> float:
+    """The maximum allowable speed: the lane's legal limit (floored)."""
+    return max(float(speed_limit), cfg.min_v_max)
+
+
+def desired_speed(cfg: RewardConfig, free_speed: float, constraint_distance: float | None) -> float:
+    """v_des: the free-road target capped by the stopping profile ``sqrt(2 a d)`` of the active constraint."""
+    v = max(float(free_speed), 0.0)
+    if constraint_distance is None:
+        return v
+    return min(v, math.sqrt(2.0 * cfg.stop_decel * max(float(constraint_distance), 0.0)))
+
+
+def waypoint_increment(cfg: RewardConfig, progress_delta: float) -> float:
+    """Delta k: waypoints passed this step (continuous index, ``waypoint_spacing`` m apart)."""
+    return max(float(progress_delta), 0.0) / cfg.waypoint_spacing
+
+
+def eta(cfg: RewardConfig, distance: float) -> float:
+    """Distance decay ``1 - min(d, D_stop) / D_stop``: 1 at the constraint, 0 beyond D_stop."""
+    return 1.0 - min(max(float(distance), 0.0), cfg.d_stop) / cfg.d_stop
+
+
+# ---------------------------------------------------------------------- the six terms
+def lane_reward(cfg: RewardConfig, lateral_distance: float, relative_angle: float) -> float:
+    return cfg.w_l1 * math.exp(-2.5 * abs(lateral_distance)) + cfg.w_l2 / (1.0 + 3.0 * abs(relative_angle))
+
+
+def speed_reward(cfg: RewardConfig, speed: float, v_des: float, vmax: float) -> float:
+    tracking = 1.0 - min(1.0, abs(speed - v_des) / vmax)
+    overspeed = max(0.0, speed - vmax) / vmax
+    return cfg.w_s1 * tracking + cfg.w_s2 * overspeed
+
+
+def smooth_reward(cfg: RewardConfig, steer: float, prev_steer: float, relative_angle: float,
+                  prev_relative_angle: float) -> float:
+    dtheta = abs(math.remainder(relative_angle - prev_relative_angle, 2.0 * math.pi))
+    return cfg.w_sm1 * abs(steer - prev_steer) + cfg.w_sm2 * dtheta
+
+
+def progress_reward(cfg: RewardConfig, delta_k: float, free: bool) -> float:
+    moving = delta_k >= cfg.move_threshold and delta_k > 0.0
+    return cfg.w_pr1 * (delta_k - (1.0 if free and not moving else 0.0))
+
+
+def rule_reward(cfg: RewardConfig, constraint_distance: float | None, speed: float, vmax: float) -> float:
+    """Late-braking penalty near an active stopping constraint plus the full-stop bonus; 0 when sparse."""
+    if cfg.shaping == "sparse" or constraint_distance is None:
+        return 0.0
+    d = max(float(constraint_distance), 0.0)
+    penalty = cfg.w_r1 * eta(cfg, d) * speed / vmax
+    stopped = d < cfg.stop_zone and speed < cfg.v_stop
+    bonus = cfg.w_r2 * (1.0 - speed / cfg.v_stop) if stopped else 0.0
+    return penalty + bonus
+
+
+def event_reward(cfg: RewardConfig, termination: str | None, destinations: int) -> float:
+    value = cfg.destination * destinations
+    if termination is not None:
+        value += cfg.event_value(termination)
+    return value
+
+
+def compute_reward(cfg: RewardConfig, x: RewardInputs) -> RewardTerms:
+    vmax = v_max(cfg, x.speed_limit)
+    v_des = desired_speed(cfg, x.free_speed, x.constraint_distance)
+    return RewardTerms(
+        lane=lane_reward(cfg, x.lateral_distance, x.relative_angle),
+        speed=speed_reward(cfg, x.speed, v_des, vmax),
+        smooth=smooth_reward(cfg, x.steer, x.prev_steer, x.relative_angle, x.prev_relative_angle),
+        prog=progress_reward(cfg, waypoint_increment(cfg, x.progress_delta), x.constraint_distance is None),
+        rule=rule_reward(cfg, x.constraint_distance, x.speed, vmax),
+        event=event_reward(cfg, x.termination, x.destinations),
+    )

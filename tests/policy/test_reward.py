@@ -1,0 +1,142 @@
+"""Each reward term on hand-built states, against values worked out by hand from the paper's formulas."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from policy.reward import (
+    TERM_NAMES,
+    RewardConfig,
+    RewardInputs,
+    compute_reward,
+    desired_speed,
+    event_reward,
+    lane_reward,
+    progress_reward,
+    rule_reward,
+    smooth_reward,
+    speed_reward,
+    waypoint_increment,
+)
+
+CFG = RewardConfig()
+
+
+def test_paper_coefficients_are_the_defaults() -> None:
+    assert (CFG.w_l1, CFG.w_l2, CFG.w_s1, CFG.w_s2, CFG.w_sm1, CFG.w_sm2, CFG.w_pr1, CFG.w_r1, CFG.w_r2) == (
+        1.0, 0.2, 0.65, -0.7, -0.7, -0.5, 0.4, -1.8, 1.5)
+    table = {"red_light_violation": -100, "stop_sign_violation": -100, "collision_vehicle": -100,
+             "collision_pedestrian": -100, "collision_other": -50, "off_lane": -50, "off_road": -50,
+             "no_progress": -50, "destination_reached": 100}
+    for reason, value in table.items():
+        assert CFG.event_value(reason) == value
+    assert CFG.event_value("time_cap") == 0.0
+
+
+def test_config_validation_and_round_trip() -> None:
+    with pytest.raises(ValueError, match="shaping"):
+        RewardConfig(shaping="medium")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="d_stop"):
+        RewardConfig(d_stop=0.0)
+    with pytest.raises(ValueError, match="unknown"):
+        RewardConfig.from_dict({"w_l1": 1.0, "bogus": 2})
+    cfg = RewardConfig(shaping="sparse", w_pr1=0.3)
+    assert RewardConfig.from_dict(cfg.to_dict()) == cfg
+
+
+def test_lane_term() -> None:
+    assert lane_reward(CFG, 0.0, 0.0) == pytest.approx(1.2)
+    assert lane_reward(CFG, 0.4, -0.2) == pytest.approx(math.exp(-1.0) + 0.2 / 1.6)
+    # Symmetric in the signs, decreasing in the magnitudes.
+    assert lane_reward(CFG, -0.4, 0.2) == pytest.approx(lane_reward(CFG, 0.4, -0.2))
+    assert lane_reward(CFG, 1.0, 0.0) < lane_reward(CFG, 0.5, 0.0)
+
+
+def test_speed_term_tracking_and_overspeed() -> None:
+    assert speed_reward(CFG, 10.0, 10.0, 13.89) == pytest.approx(0.65)
+    assert speed_reward(CFG, 5.0, 10.0, 10.0) == pytest.approx(0.65 * 0.5)
+    assert speed_reward(CFG, 0.0, 12.0, 10.0) == pytest.approx(0.0)  # tracking error saturates at v_max
+    # 15 m/s on a 10 m/s lane (v_des 9): tracking 1 - 6/10, overspeed -0.7 * 5/10.
+    assert speed_reward(CFG, 15.0, 9.0, 10.0) == pytest.approx(0.65 * 0.4 - 0.35)
+
+
+def test_desired_speed_follows_the_stopping_profile() -> None:
+    assert desired_speed(CFG, 12.0, None) == 12.0
+    assert desired_speed(CFG, 12.0, 100.0) == 12.0
+    assert desired_speed(CFG, 12.0, 4.0) == pytest.approx(math.sqrt(2 * 2.0 * 4.0))
+    assert desired_speed(CFG, 12.0, 0.0) == 0.0
+    assert desired_speed(CFG, 12.0, -1.0) == 0.0
+
+
+def test_smooth_term() -> None:
+    assert smooth_reward(CFG, 0.3, 0.3, 0.1, 0.1) == 0.0
+    assert smooth_reward(CFG, 0.5, -0.1, 0.05, 0.15) == pytest.approx(-0.7 * 0.6 - 0.5 * 0.1)
+    # The heading change is taken across the +-pi wrap.
+    assert smooth_reward(CFG, 0.0, 0.0, math.pi - 0.01, -math.pi + 0.01) == pytest.approx(-0.5 * 0.02)
+
+
+def test_progress_term_free_and_held() -> None:
+    assert waypoint_increment(CFG, 0.8) == pytest.approx(0.8)
+    assert waypoint_increment(RewardConfig(waypoint_spacing=2.0), 0.8) == pytest.approx(0.4)
+    assert progress_reward(CFG, 0.8, free=True) == pytest.approx(0.32)
+    assert progress_reward(CFG, 0.0, free=True) == pytest.approx(-0.4)  # standing on a free road
+    assert progress_reward(CFG, 0.01, free=True) == pytest.approx(0.4 * (0.01 - 1.0))  # creeping counts as still
+    assert progress_reward(CFG, 0.0, free=False) == 0.0  # held by a constraint: no penalty
+
+
+def test_rule_term_penalises_late_braking_and_rewards_the_stop() -> None:
+    vmax = 10.0
+    assert rule_reward(CFG, None, 8.0, vmax) == 0.0
+    assert rule_reward(CFG, 20.0, 8.0, vmax) == 0.0  # beyond D_stop
+    assert rule_reward(CFG, 7.5, 8.0, vmax) == pytest.approx(-1.8 * 0.5 * 0.8)
+    # Standing 1 m before the line: no speed penalty, full bonus.
+    assert rule_reward(CFG, 1.0, 0.0, vmax) == pytest.approx(1.5)
+    # Rolling at 0.5 m/s inside the stop zone: penalty + half the bonus.
+    expected = -1.8 * (1 - 1.0 / 15.0) * 0.05 + 1.5 * 0.5
+    assert rule_reward(CFG, 1.0, 0.5, vmax) == pytest.approx(expected)
+    assert rule_reward(CFG, 3.0, 0.0, vmax) == 0.0  # stopped, but outside the 2 m zone
+    assert rule_reward(RewardConfig(shaping="sparse"), 7.5, 8.0, vmax) == 0.0
+
+
+def test_event_term() -> None:
+    assert event_reward(CFG, None, 0) == 0.0
+    assert event_reward(CFG, "collision_pedestrian", 0) == -100.0
+    assert event_reward(CFG, "no_progress", 0) == -50.0
+    assert event_reward(CFG, None, 1) == 100.0
+    assert event_reward(CFG, "off_road", 1) == 50.0
+    assert event_reward(CFG, "time_cap", 0) == 0.0
+
+
+def _inputs(**overrides: object) -> RewardInputs:
+    base = dict(lateral_distance=0.2, relative_angle=0.05, prev_relative_angle=0.0, speed=9.0, free_speed=12.0,
+                speed_limit=13.89, steer=0.1, prev_steer=0.0, progress_delta=0.9, constraint_distance=None)
+    return RewardInputs(**(base | overrides))  # type: ignore[arg-type]
+
+
+def test_compute_reward_sums_the_terms() -> None:
+    terms = compute_reward(CFG, _inputs())
+    assert tuple(terms.as_dict()) == TERM_NAMES
+    assert terms.lane == pytest.approx(math.exp(-0.5) + 0.2 / 1.15)
+    assert terms.speed == pytest.approx(0.65 * (1 - 3.0 / 13.89))
+    assert terms.smooth == pytest.approx(-0.07 - 0.025)
+    assert terms.prog == pytest.approx(0.36)
+    assert terms.rule == 0.0 and terms.event == 0.0
+    assert terms.total == pytest.approx(sum(terms.as_dict().values()))
+
+
+def test_compute_reward_near_a_red_light() -> None:
+    x = _inputs(constraint_distance=4.0, speed=6.0, progress_delta=0.6)
+    dense = compute_reward(CFG, x)
+    v_des = math.sqrt(16.0)
+    assert dense.speed == pytest.approx(0.65 * (1 - 2.0 / 13.89))
+    assert dense.rule == pytest.approx(-1.8 * (1 - 4.0 / 15.0) * 6.0 / 13.89)
+    assert v_des == 4.0
+    sparse = compute_reward(RewardConfig(shaping="sparse"), x)
+    assert sparse.rule == 0.0
+    assert sparse.total == pytest.approx(dense.total - dense.rule)
+    # Held at the light, nothing moving: no "not moving" penalty.
+    held = compute_reward(CFG, _inputs(constraint_distance=1.0, speed=0.0, progress_delta=0.0))
+    assert held.prog == 0.0 and held.rule == pytest.approx(1.5)
+    assert held.speed == pytest.approx(0.65 * (1 - math.sqrt(4.0) / 13.89))
