@@ -1,10 +1,11 @@
 """Privileged rule-based expert driver (the CARLA autopilot's role in data collection).
 
-It reads ground truth from the world (affordances, lead-vehicle speed, junction
-reservations), follows its route with pure pursuit, keeps speed limits and slows for
+It reads ground truth from the world's public oracle queries (affordances, lead-vehicle
+speed, desired speed, junction reservations), follows its route with pure pursuit, keeps speed limits and slows for
 curves, car-follows with IDM, stops for red/yellow lights, makes full stops at stop
 signs, yields to pedestrians and to background vehicles holding a conflicting junction
-movement, and replans a new route at the destination.
+movement, and replans a new route at the destination (``replan=False``: keeps its route and
+stops at its end, for fixed evaluation routes).
 
 Noise injection (short, temporally correlated steering/throttle perturbations with natural
 recovery, as in CIL/TransFuser data collection) makes lateral offsets and heading errors
@@ -43,6 +44,7 @@ class ExpertConfig:
     noise_junction_margin: float = 20.0
     pedestrian_caution: float = 4.5  # m from the route centre: walkers this close ahead are yielded to
     replan_min_length: float = 250.0
+    replan: bool = True  # False: never replace the route (fixed evaluation routes); brake to a stop at its end
     # Scenario mix: probability that a (re)planned route is forced through a stop-sign approach
     # or a signalised approach, so the rare categorical affordances get enough positives.
     via_stop_sign_probability: float = 0.5
@@ -99,35 +101,17 @@ class ExpertDriver:
         angle = math.atan(ego.cfg.wheelbase * curvature)
         return max(-1.0, min(1.0, angle / ego.cfg.max_steer))
 
-    def _curve_speed(self) -> float:
-        world, cfg = self.world, self.config
-        route = world.route
-        s0 = world.route_progress
-        speeds = [cfg.max_speed]
-        for ahead in (5.0, 10.0, 15.0, 20.0):
-            a = route.index_at(s0 + ahead)
-            b = route.index_at(s0 + ahead + 6.0)
-            if b <= a:
-                continue
-            dh = abs(math.remainder(float(route.heading[b] - route.heading[a]), 2 * math.pi))
-            ds = float(route.s[b] - route.s[a])
-            curvature = dh / max(ds, 1e-3)
-            if curvature > 1e-3:
-                # Allow braking down to the curve speed over the distance to it.
-                v_curve = math.sqrt(cfg.lateral_accel / curvature)
-                speeds.append(math.sqrt(v_curve ** 2 + 2 * cfg.comfort_decel * max(ahead - 5.0, 0.0)))
-        return min(speeds)
-
     def _longitudinal(self, dt: float) -> float:
         world, cfg = self.world, self.config
         ego = world.ego
         aff = world.affordances()
         v = ego.speed
-        v0 = max(1.0, min(aff.speed_limit * cfg.speed_factor, self._curve_speed()))
+        v0 = world.desired_speed(speed_factor=cfg.speed_factor, max_speed=cfg.max_speed,
+                                 lateral_accel=cfg.lateral_accel, comfort_decel=cfg.comfort_decel)
         D = LOOKAHEAD_DISTANCE
         obstacles: list[tuple[float, float]] = []  # (gap from the front bumper, obstacle speed)
         if aff.vehicle_distance < D:
-            obstacles.append((aff.vehicle_distance, world.lead_vehicle_speed))
+            obstacles.append((aff.vehicle_distance, world.lead_vehicle_speed()))
         if aff.pedestrian_distance < D:
             obstacles.append((aff.pedestrian_distance, 0.0))
         wide = world.pedestrian_near_path(cfg.pedestrian_caution)
@@ -155,6 +139,12 @@ class ExpertDriver:
             dist = world.next_connector_distance()
             if dist is not None and dist > 0.5:
                 obstacles.append((max(dist - cfg.stop_margin, 0.0), 0.0))
+        if not cfg.replan:
+            # Fixed route: a virtual standing obstacle placed so the car's centre stops ~1 m before the end.
+            half = ego.cfg.length / 2.0
+            to_end = world.route.length - world.route_progress - half
+            if to_end < D:
+                obstacles.append((max(to_end + half + cfg.min_gap - 1.0, 0.0), 0.0))
         accel = cfg.max_accel * (1.0 - (v / v0) ** 4)
         for gap, speed in obstacles:
             s_star = cfg.min_gap + max(0.0, v * cfg.time_headway + v * (v - speed) / (
@@ -209,6 +199,8 @@ class ExpertDriver:
         return world.planner.random_route_from(start_lane, self.rng, cfg.replan_min_length, start_s=start_s)
 
     def _maybe_replan(self) -> None:
+        if not self.config.replan:
+            return
         world = self.world
         route = world.route
         if route.length - world.route_progress > 15.0:

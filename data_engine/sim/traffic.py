@@ -581,6 +581,10 @@ class Traffic:
                 return start_s
         return None
 
+    def holds_any(self, connectors: np.ndarray) -> bool:
+        """Whether a background vehicle currently holds (reserves or occupies) any of ``connectors``."""
+        return bool(self._held_count[connectors].any())
+
     def _can_enter(self, i: int, c: int) -> bool:
         conflicts = self.net.conflicts.get(c)
         if conflicts is not None and len(conflicts):

@@ -8,22 +8,22 @@ and config give bit-identical trajectories.
 from __future__ import annotations
 
 import hashlib
-import itertools
 import logging
 import math
 from dataclasses import asdict, dataclass, field
-from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances, braking_distance
-from data_engine.sim.geometry import box_corners, oriented_boxes_overlap, point_in_polygon, wrap_angle
-from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS, Pedestrians, plan_crossing
-from data_engine.sim.planner import RoadOption, Route, RoutePlanner
+from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances
+from data_engine.sim.events import Event, EventDetector, EventKind, StepResult
+from data_engine.sim.geometry import box_corners
+from data_engine.sim.oracle import PEDESTRIAN_CORRIDOR, VEHICLE_CORRIDOR, Oracle, StoppingConstraint
+from data_engine.sim.pedestrians import Pedestrians, plan_crossing
+from data_engine.sim.planner import Route, RoutePlanner
 from data_engine.sim.props import PropKind, PropsConfig, StaticProps, generate_props
-from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
+from data_engine.sim.road_network import LaneKind, RoadNetwork
 from data_engine.sim.signals import SignalController
 from data_engine.sim.towns import load_town
 from data_engine.sim.traffic import Traffic, TrafficConfig
@@ -32,43 +32,11 @@ from data_engine.sim.vehicle import EgoControl, EgoVehicle, EgoVehicleConfig
 logger = logging.getLogger(__name__)
 
 _NO_MARKS = np.zeros(0, dtype=np.int64)
-VEHICLE_CORRIDOR = 1.5  # half-width of the path corridor for vehicles (m from the route centre)
-PEDESTRIAN_CORRIDOR = 1.8  # half-width for pedestrians (ego half-width + margin)
+NO_PROGRESS_MIN_GAIN = 0.5  # m of route progress that resets the no-progress counter
 
-
-class EventKind(StrEnum):
-    COLLISION_VEHICLE = "collision_vehicle"
-    COLLISION_PEDESTRIAN = "collision_pedestrian"
-    COLLISION_OTHER = "collision_other"
-    RED_LIGHT = "red_light_violation"
-    STOP_SIGN = "stop_sign_violation"
-    OFF_ROAD = "off_road"
-    OFF_LANE = "off_lane"
-    DESTINATION = "destination_reached"
-
-
-@dataclass(frozen=True)
-class Event:
-    kind: EventKind
-    step: int
-    impact_speed: float = 0.0  # m/s relative speed at first contact (collisions)
-    other: str = ""  # what was hit / which light or sign
-
-    def as_dict(self) -> dict:
-        return {"kind": str(self.kind), "step": self.step, "impact_speed": self.impact_speed, "other": self.other}
-
-
-@dataclass(frozen=True)
-class StepResult:
-    step: int
-    time: float
-    events: tuple[Event, ...]
-    route_index: int  # nearest route waypoint (progress)
-    route_progress: float  # metres along the route
-    route_length: float
-    off_road: bool
-    off_lane: bool
-    distance: float  # metres driven this step
+# Re-exported: event records and the corridor widths used to live here.
+__all__ = ["PEDESTRIAN_CORRIDOR", "VEHICLE_CORRIDOR", "Event", "EventKind", "Snapshot", "StepResult", "World",
+           "WorldConfig"]
 
 
 @dataclass(frozen=True)
@@ -130,7 +98,14 @@ class Snapshot:
 
 
 class World:
-    """Ego + background traffic + pedestrians + signals; see DESIGN.md "The world"."""
+    """Ego + background traffic + pedestrians + signals; see DESIGN.md "The world".
+
+    The world orchestrates: it advances the actors, keeps the ego's route bookkeeping (nearest
+    waypoint, route frame, odometer, progress), and delegates event detection to
+    :class:`~data_engine.sim.events.EventDetector` and every ground-truth query to
+    :class:`~data_engine.sim.oracle.Oracle`. Queries are pure and cached per world state
+    (:attr:`state_version` changes on every step, reset, new route or teleport).
+    """
 
     def __init__(self, config: WorldConfig, network: RoadNetwork) -> None:
         self.config = config
@@ -144,13 +119,16 @@ class World:
         self.pedestrians = Pedestrians(network, config.max_pedestrians)
         self.props: StaticProps = generate_props(network, config.props, config.map_seed)
         self.extra_static = StaticProps()  # placed by scenarios / tests (parked cars in lanes, ...)
-        self._build_stop_lines()
+        self.events = EventDetector(self)
+        self.oracle = Oracle(self)
+        lines = self.events.lines  # kept under the old names for the sensor rig (stop-line paint)
+        self._line_xy, self._line_dir, self._line_half = lines.xy, lines.direction, lines.half_width
         self._prop_grid_dirty = True
         self._static_near_key: tuple[float, float] | None = None
         self.route: Route | None = None
-        self.lead_vehicle_speed = 0.0
         self._frame_cache: tuple[float, float, float, int] | None = None
-        self._pair_index: tuple[np.ndarray, np.ndarray] | None = None
+        self._version = 0
+        self._track_progress = False  # switched on by the first read of no_progress_steps
         self.step_count = 0
         self.time = 0.0
 
@@ -159,30 +137,8 @@ class World:
         return cls(config, load_town(config.town))
 
     # ------------------------------------------------------------------ setup
-    def _build_stop_lines(self) -> None:
-        """Stop lines at the end of every incoming lane with a light or a stop sign."""
-        net = self.network
-        rows = []
-        for lane in net.lanes:
-            if lane.kind != LaneKind.DRIVING:
-                continue
-            conns = [net.lanes[c] for c in lane.successors if net.lanes[c].is_connector]
-            has_light = any(c.tl_id is not None for c in conns)
-            has_stop = lane.index in net.stop_sign_lanes
-            if not (has_light or has_stop):
-                continue
-            end = net.wp_xy[lane.wp_start + lane.wp_count]
-            heading = net.wp_heading[lane.wp_start + lane.wp_count - 1]
-            rows.append((lane.index, end[0], end[1], heading, lane.width / 2.0, has_light, has_stop))
-        arr = np.array(rows, dtype=np.float64) if rows else np.zeros((0, 7))
-        self._line_lane = arr[:, 0].astype(np.int64)
-        self._line_xy = arr[:, 1:3]
-        self._line_dir = np.stack([np.cos(arr[:, 3]), np.sin(arr[:, 3])], axis=1) if rows else np.zeros((0, 2))
-        self._line_half = arr[:, 4]
-        self._line_light = arr[:, 5].astype(bool)
-        self._line_stop = arr[:, 6].astype(bool)
-
-    def _all_static(self) -> StaticProps:
+    def all_static(self) -> StaticProps:
+        """Generated props followed by the ones placed by scenarios (parked cars), merged."""
         if self._prop_grid_dirty:
             merged = StaticProps(signal_heads=dict(self.props.signal_heads))  # generated props come first
             for source in (self.props, self.extra_static):
@@ -194,16 +150,21 @@ class World:
             self._prop_grid_dirty = False
         return self._static
 
-    def _static_near_ego(self) -> np.ndarray:
-        """Static props within ~60 m of the ego, refreshed every 2 s of sim time or 40 m driven."""
+    _all_static = all_static  # old name, still read by the sensor rig and the renderer
+
+    def static_near_ego(self) -> tuple[np.ndarray, np.ndarray]:
+        """(indices of static props within ~60 m of the ego, every prop's bounding radius).
+
+        The index set is refreshed after 40 m driven (or when props change).
+        """
         ego = self.ego
         key = self._static_near_key
         if key is None or abs(key[0] - ego.x) + abs(key[1] - ego.y) > 40.0 or self._prop_grid_dirty:
-            static = self._all_static()
+            static = self.all_static()
             d2 = (static.x - ego.x) ** 2 + (static.y - ego.y) ** 2
             self._static_near = np.nonzero(d2 < (60.0 + self._static_radius) ** 2)[0]
             self._static_near_key = (ego.x, ego.y)
-        return self._static_near
+        return self._static_near, self._static_radius
 
     def add_parked_vehicle(self, x: float, y: float, yaw: float, length: float = 4.6, width: float = 1.85,
                            height: float = 1.5) -> int:
@@ -211,8 +172,9 @@ class World:
         k = self.extra_static.append(PropKind.PARKED_CAR, x, y, yaw, length, width, height, 3)
         self._prop_grid_dirty = True
         self._static_near_key = None
-        self._all_static()
+        self.all_static()
         self._refresh_static_marks()
+        self._version += 1
         return k
 
     def _refresh_static_marks(self) -> None:
@@ -228,6 +190,16 @@ class World:
             if len(gids):
                 marks.append((base + k, gids))
         self.traffic.set_static_obstacles(marks)
+
+    def invalidate(self) -> None:
+        """Drop cached query results after changing state by hand (e.g. ``signals.set_phase`` in a test)."""
+        self._version += 1
+        self._frame_cache = None
+
+    @property
+    def state_version(self) -> int:
+        """Changes whenever the state the oracle reads changes (cache key of every query)."""
+        return self._version
 
     # ------------------------------------------------------------------ reset
     def reset(self, seed: int, route: Route | None = None) -> StepResult:
@@ -251,16 +223,11 @@ class World:
         self._odometer = 0.0
         self._last_stop_odometer = -1e9
         self._last_stop_route_s = -1e9
-        self._contacts: set[tuple[str, int]] = set()
-        self._bg_contacts: set[tuple[int, int]] = set()
-        self.bg_collision_count = 0
-        self._prev_front = np.array(self.ego.front)
-        self._line_near_key: tuple[float, float] | None = None
-        self._off_road = False
-        self._off_lane = False
+        self.events.reset()
         self._destination_done = False
-        self._affordance_cache: tuple[int, Affordances] | None = None
+        self._version += 1
         self._update_route_index()
+        self._reset_progress()
         return StepResult(0, 0.0, (), self._route_index, self.route_progress, self.route.length, False, False, 0.0)
 
     def place_ego(self, route_s: float, lateral: float = 0.0, heading_offset: float = 0.0, speed: float = 0.0) -> None:
@@ -272,24 +239,32 @@ class World:
         self._route_index = min(route.index_at(route_s), len(route.xy) - 2)
         self._frame_cache = None
         self._update_route_index()
-        self._prev_front = np.array(self.ego.front)
-        self._line_near_key = None
-        self._contacts = set()
-        self._affordance_cache = None
+        self.events.teleported()
+        self._version += 1
+        self._reset_progress()
 
     def set_route(self, route: Route) -> None:
-        """Replace the ego's route (expert replanning, fixed evaluation routes)."""
+        """Replace the ego's route (expert replanning, fixed evaluation routes).
+
+        The no-progress bookkeeping restarts on the new route.
+        """
         self.route = route
         self._route_index = 0
         self._frame_cache = None
         self._last_stop_route_s = -1e9  # route coordinates changed
         self._update_route_index(window=len(route.xy))
-        self._affordance_cache = None
+        self._version += 1
+        self._reset_progress()
+
+    def _reset_progress(self) -> None:
+        self._progress_anchor = self.route_progress
+        self._no_progress = 0
 
     # ------------------------------------------------------------------ step
     def step(self, control: EgoControl) -> StepResult:
         ego = self.ego
         prev_speed = ego.speed
+        self._version += 1
         distance = ego.step(control, self.dt)
         self._odometer += distance
         self.step_count += 1
@@ -312,21 +287,97 @@ class World:
             self._last_stop_odometer = self._odometer
             self._last_stop_route_s = self.route_progress + ego.cfg.length / 2.0
         events: list[Event] = []
-        self._collision_events(events, prev_speed)
+        detector = self.events
+        detector.collisions(events, prev_speed)
         if deciding:
             # Background contacts are a diagnostic (must stay 0); they last several steps, 10 Hz sees them.
-            self._background_collisions()
-        self._stop_line_events(events)
-        self._surface_events(events)
+            detector.background_collisions()
+        detector.stop_lines(events)
+        detector.surface(events)
         if not self._destination_done and self.route_progress >= self.route.length - 3.0 and math.hypot(
                 ego.x - self.route.xy[-1, 0], ego.y - self.route.xy[-1, 1]) < 5.0:
             self._destination_done = True
             events.append(Event(EventKind.DESTINATION, self.step_count))
-        self._affordance_cache = None
+        if self._track_progress and self.step_count % self.config.control_interval == 0:
+            self._count_progress()
         return StepResult(self.step_count, self.time, tuple(events), self._route_index, self.route_progress,
-                          self.route.length, self._off_road, self._off_lane, distance)
+                          self.route.length, detector.off_road, detector.off_lane, distance)
 
-    # ------------------------------------------------------------------ ego helpers
+    def _count_progress(self) -> None:
+        """No-progress bookkeeping, once per control step (the oracle is only asked when the car stalls)."""
+        progress = self.route_progress
+        if progress >= self._progress_anchor + NO_PROGRESS_MIN_GAIN:
+            self._progress_anchor = progress
+            self._no_progress = 0
+        elif self.stopping_constraint() is None:
+            self._no_progress += 1
+
+    # ------------------------------------------------------------------ ego bookkeeping
+    @property
+    def odometer(self) -> float:
+        """Metres driven by the ego since the last reset."""
+        return self._odometer
+
+    @property
+    def last_stop_odometer(self) -> float:
+        """Odometer reading when the ego last stood still (speed < 0.1 m/s); -1e9 if never."""
+        return self._last_stop_odometer
+
+    @property
+    def last_stop_route_s(self) -> float:
+        """Route s of the ego front when it last stood still on the current route; -1e9 if never."""
+        return self._last_stop_route_s
+
+    @property
+    def route_index(self) -> int:
+        """Index of the route waypoint nearest the ego."""
+        return self._route_index
+
+    @property
+    def route_progress(self) -> float:
+        """Metres along the current route (the ego centre projected on it)."""
+        return self._route_frame()[0]
+
+    @property
+    def route_completion(self) -> float:
+        """``route_progress / route.length`` clipped to [0, 1]."""
+        length = self.route.length
+        return min(max(self.route_progress / length, 0.0), 1.0) if length > 0 else 1.0
+
+    @property
+    def no_progress_steps(self) -> int:
+        """Control steps (10 Hz) since route progress last advanced by >= 0.5 m.
+
+        Not counted while :meth:`stopping_constraint` holds the car (red light, stop sign,
+        pedestrian, a queue, a junction yield); reset by ``reset``, ``set_route`` and ``place_ego``.
+
+        Counting needs the oracle at every stalled control step, so a world only counts once this
+        property has been read (it then counts for the rest of its life): users that never ask
+        (data generation, the speed benchmark) pay nothing. Read it once right after ``reset``.
+        """
+        if not self._track_progress:
+            self._track_progress = True
+            self._reset_progress()
+        return self._no_progress
+
+    @property
+    def destination_reached(self) -> bool:
+        """Whether ``destination_reached`` fired on the current route."""
+        return self._destination_done
+
+    @property
+    def bg_collision_count(self) -> int:
+        """Contacts between background vehicles so far (a diagnostic; must stay 0)."""
+        return self.events.bg_collision_count
+
+    @property
+    def off_road(self) -> bool:
+        return self.events.off_road
+
+    @property
+    def off_lane(self) -> bool:
+        return self.events.off_lane
+
     def _ego_marks(self) -> tuple[np.ndarray, int]:
         """Waypoints the ego body covers (for background traffic) and the connector it claims."""
         ego = self.ego
@@ -362,12 +413,14 @@ class World:
         self._route_index = lo + int(np.argmin(d2))
         self._frame_cache = None
 
-    def _route_frame(self) -> tuple[float, float, float, int]:
+    def route_frame(self) -> tuple[float, float, float, int]:
         """(route s, lateral offset + left, route heading, segment index) of the ego centre."""
         if self._frame_cache is not None:
             return self._frame_cache
         self._frame_cache = self._compute_route_frame()
         return self._frame_cache
+
+    _route_frame = route_frame
 
     def _compute_route_frame(self) -> tuple[float, float, float, int]:
         route = self.route
@@ -392,10 +445,6 @@ class World:
         if best is None:
             return float(route.s[-1]), 0.0, float(route.heading[-1]), n - 1
         return best[1], best[2], best[3], best[4]
-
-    @property
-    def route_progress(self) -> float:
-        return self._route_frame()[0]
 
     # ------------------------------------------------------------------ pedestrians
     def _maybe_spawn_pedestrians(self) -> None:
@@ -444,322 +493,41 @@ class World:
         return self.pedestrians.spawn(crossing[0], crossing[1], crossing[2], speed, crossing[3], wait,
                                       ego_triggered) is not None
 
-    # ------------------------------------------------------------------ events
-    def _collision_events(self, events: list[Event], prev_speed: float) -> None:
-        ego = self.ego
-        cfg = ego.cfg
-        ego_r = math.hypot(cfg.length, cfg.width) / 2.0
-        contacts: set[tuple[str, int]] = set()
-        ego_vel = np.array([math.cos(ego.yaw), math.sin(ego.yaw)]) * ego.speed
-        tr = self.traffic
-        if tr.n:
-            near = np.nonzero((tr.x - ego.x) ** 2 + (tr.y - ego.y) ** 2 < (4.0 + ego_r) ** 2)[0]
-            if len(near):
-                hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, tr.x[near], tr.y[near],
-                                             tr.yaw[near], tr.length[near], tr.width[near])
-                for i in near[hit]:
-                    contacts.add(("vehicle", int(i)))
-                    if ("vehicle", int(i)) not in self._contacts:
-                        other_vel = np.array([math.cos(tr.yaw[i]), math.sin(tr.yaw[i])]) * tr.speed[i]
-                        events.append(Event(EventKind.COLLISION_VEHICLE, self.step_count,
-                                            float(np.linalg.norm(ego_vel - other_vel)), f"vehicle:{int(i)}"))
-        for ped in self.pedestrians.active:
-            dx, dy = ped.x - ego.x, ped.y - ego.y
-            lx = math.cos(ego.yaw) * dx + math.sin(ego.yaw) * dy
-            ly = -math.sin(ego.yaw) * dx + math.cos(ego.yaw) * dy
-            if abs(lx) <= cfg.length / 2 + PEDESTRIAN_RADIUS and abs(ly) <= cfg.width / 2 + PEDESTRIAN_RADIUS:
-                key = ("pedestrian", ped.ped_id)
-                contacts.add(key)
-                if key not in self._contacts:
-                    events.append(Event(EventKind.COLLISION_PEDESTRIAN, self.step_count, ego.speed,
-                                        f"pedestrian:{ped.ped_id}"))
-        static = self._all_static()
-        if len(static):
-            near = self._static_near_ego()
-            near = near[np.hypot(static.x[near] - ego.x, static.y[near] - ego.y) < self._static_radius[near] + ego_r]
-            if len(near):
-                hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, static.x[near],
-                                             static.y[near], static.yaw[near], static.length[near], static.width[near])
-                for k in near[hit]:
-                    kind = PropKind(int(static.kind[k]))
-                    key = ("static", int(k))
-                    contacts.add(key)
-                    if key not in self._contacts:
-                        event_kind = EventKind.COLLISION_VEHICLE if kind == PropKind.PARKED_CAR else \
-                            EventKind.COLLISION_OTHER
-                        events.append(Event(event_kind, self.step_count, max(ego.speed, prev_speed),
-                                            f"{kind.name.lower()}:{int(k)}"))
-        self._contacts = contacts
-
-    def _background_collisions(self) -> None:
-        """Count new contacts between background vehicles (should stay zero)."""
-        tr = self.traffic
-        if tr.n < 2:
-            return
-        if self._pair_index is None or len(self._pair_index[0]) != tr.n * (tr.n - 1) // 2:
-            self._pair_index = np.triu_indices(tr.n, k=1)
-        ia, ib = self._pair_index
-        r = np.hypot(tr.length, tr.width) / 2.0
-        reach = r[ia] + r[ib]
-        close = np.nonzero((tr.x[ia] - tr.x[ib]) ** 2 + (tr.y[ia] - tr.y[ib]) ** 2 < reach * reach)[0]
-        current: set[tuple[int, int]] = set()
-        if len(close):
-            a, b = ia[close], ib[close]
-            hit = oriented_boxes_overlap(tr.x[a], tr.y[a], tr.yaw[a], tr.length[a], tr.width[a],
-                                         tr.x[b], tr.y[b], tr.yaw[b], tr.length[b], tr.width[b])
-            current = {(int(i), int(j)) for i, j in zip(a[hit], b[hit], strict=True)}
-        self.bg_collision_count += len(current - self._bg_contacts)
-        self._bg_contacts = current
-
-    def _stop_line_events(self, events: list[Event]) -> None:
-        front = self.ego.front
-        prev = self._prev_front
-        self._prev_front = front
-        if len(self._line_xy) == 0:
-            return
-        key = self._line_near_key
-        if key is None or abs(key[0] - front[0]) + abs(key[1] - front[1]) > 20.0:
-            d2 = ((self._line_xy - front) ** 2).sum(axis=1)
-            self._line_near = np.nonzero(d2 < 50.0 ** 2)[0].tolist()
-            self._line_near_key = (float(front[0]), float(front[1]))
-        crossed = []
-        for k in self._line_near:  # a handful of lines: plain floats beat numpy here
-            lx, ly = self._line_xy[k]
-            dx, dy = self._line_dir[k]
-            now = (front[0] - lx) * dx + (front[1] - ly) * dy
-            before = (prev[0] - lx) * dx + (prev[1] - ly) * dy
-            if before < 0 <= now and abs(-(front[0] - lx) * dy + (front[1] - ly) * dx) <= self._line_half[k] + 0.5:
-                crossed.append(k)
-        for k in crossed:
-            lane = int(self._line_lane[k])
-            # Only a crossing *from* that lane counts (not drifting past the end of a parallel lane).
-            came_from = self.network.locate(float(prev[0]), float(prev[1]), yaw=self.ego.yaw,
-                                            kinds=(LaneKind.DRIVING,))
-            if came_from is None or came_from.lane != lane:
-                continue
-            if self._line_light[k] and self._movement_signal(lane) == Signal.RED:
-                conn = self._movement_connector(lane)
-                tl = self.network.lanes[conn].tl_id if conn is not None else ""
-                events.append(Event(EventKind.RED_LIGHT, self.step_count, self.ego.speed, f"light:{tl}"))
-            if self._line_stop[k] and self._odometer - self._last_stop_odometer > 10.0:
-                events.append(Event(EventKind.STOP_SIGN, self.step_count, self.ego.speed,
-                                    f"stop:{self.network.lanes[lane].lane_id}"))
-
-    def _movement_connector(self, lane: int) -> int | None:
-        """The connector the ego takes out of ``lane``: the route's, else None."""
-        route_lanes = self.route.lanes
-        for a, b in itertools.pairwise(route_lanes):
-            if a == lane and self.network.lanes[b].is_connector:
-                return b
-        return None
-
-    def _movement_signal(self, lane: int) -> Signal:
-        conn = self._movement_connector(lane)
-        state = self.signals.state
-        if conn is not None:
-            return Signal(int(state[conn]))
-        conns = [c for c in self.network.lanes[lane].successors if self.network.lanes[c].is_connector]
-        codes = [int(state[c]) for c in conns]
-        return Signal.RED if codes and all(c == Signal.RED for c in codes) else Signal.GREEN
-
-    def _surface_events(self, events: list[Event]) -> None:
-        ego = self.ego
-        net = self.network
-        _s, lateral, heading, _ = self._route_frame()
-        route_lane = net.lanes[int(self.route.lane[self._route_index])]
-        on_route_lane = abs(lateral) <= route_lane.width / 2.0
-        off_road = False
-        off_lane = False
-        if not on_route_lane:
-            lanes = net.surface_lanes_at(ego.x, ego.y, margin=0.25)
-            if len(lanes) == 0:
-                off_road = not self._in_junction_area(ego.x, ego.y)
-            else:
-                aligned = False
-                opposite = False
-                for ln in lanes:
-                    lane = net.lanes[int(ln)]
-                    if lane.kind == LaneKind.CONNECTOR:
-                        aligned = True
-                        continue
-                    loc = net.project_to_lane(int(ln), ego.x, ego.y)
-                    if abs(wrap_angle(loc.heading - heading)) > math.radians(120):
-                        opposite = True
-                    else:
-                        aligned = True
-                off_lane = opposite and not aligned
-        if off_road and not self._off_road:
-            events.append(Event(EventKind.OFF_ROAD, self.step_count, ego.speed))
-        if off_lane and not self._off_lane:
-            events.append(Event(EventKind.OFF_LANE, self.step_count, ego.speed))
-        self._off_road, self._off_lane = off_road, off_lane
-
-    def _in_junction_area(self, x: float, y: float) -> bool:
-        for junction in self.network.junctions.values():
-            if len(junction.shape) >= 3 and abs(junction.center[0] - x) < 60 and abs(junction.center[1] - y) < 60:
-                if point_in_polygon(np.array([[x, y]]), junction.shape)[0]:
-                    return True
-        return False
-
-    # ------------------------------------------------------------------ affordances
+    # ------------------------------------------------------------------ oracle queries (pure, cached per state)
     def affordances(self) -> Affordances:
         """Ground-truth affordances of the current state (physical units, DESIGN.md table)."""
-        if self._affordance_cache is not None and self._affordance_cache[0] == self.step_count:
-            return self._affordance_cache[1]
-        value = self._compute_affordances()
-        self._affordance_cache = (self.step_count, value)
-        return value
+        return self.oracle.affordances()
 
-    def _compute_affordances(self) -> Affordances:
-        ego = self.ego
-        net = self.network
-        route = self.route
-        D = LOOKAHEAD_DISTANCE
-        s_centre, lateral, heading, seg = self._route_frame()
-        half = ego.cfg.length / 2.0
-        s_front = s_centre + half
-        relative_angle = float(wrap_angle(ego.yaw - heading))
-        # Route window ahead: waypoints from the ego rear to front + D (+ margin for boxes).
-        lo = max(seg - 8, 0)
-        hi = route.index_at(s_front + D + 6.0) + 2
-        win_xy = route.xy[lo:hi]
-        win_s = route.s[lo:hi]
-        win_dir = np.stack([np.cos(route.heading[lo:hi]), np.sin(route.heading[lo:hi])], axis=1)
+    def lead_vehicle_speed(self) -> float:
+        """m/s of the lead vehicle inside the path corridor within D; 0.0 if none (or a parked car)."""
+        return self.oracle.lead_vehicle_speed()
 
-        def along_route(points: np.ndarray, corridor: float) -> np.ndarray:
-            """Along-route s of each point inside the corridor (inf outside)."""
-            if len(points) == 0:
-                return np.zeros(0)
-            diff = points[:, None, :] - win_xy[None, :, :]
-            dist2 = (diff ** 2).sum(axis=2)
-            k = np.argmin(dist2, axis=1)
-            dk = diff[np.arange(len(points)), k]
-            dirk = win_dir[k]
-            along = (dk * dirk).sum(axis=1)
-            lat = np.abs(dk[:, 0] * -dirk[:, 1] + dk[:, 1] * dirk[:, 0])
-            s_pts = win_s[k] + along
-            inside = (lat <= corridor) & (np.sqrt(dist2[np.arange(len(points)), k]) <= corridor + 1.5)
-            return np.where(inside, s_pts, np.inf)
+    def stopping_constraint(self) -> StoppingConstraint | None:
+        """The nearest active reason to stand within D (see :meth:`Oracle.stopping_constraint`)."""
+        return self.oracle.stopping_constraint()
 
-        # Vehicles (background + parked cars): nearest corner/centre inside the corridor ahead.
-        tr = self.traffic
-        static = self._all_static()
-        cars = static.kind == PropKind.PARKED_CAR
-        xs = np.concatenate([tr.x, static.x[cars]])
-        ys = np.concatenate([tr.y, static.y[cars]])
-        yaws = np.concatenate([tr.yaw, static.yaw[cars]])
-        lengths = np.concatenate([tr.length, static.length[cars]])
-        widths = np.concatenate([tr.width, static.width[cars]])
-        vehicle_distance = D
-        self.lead_vehicle_speed = 0.0
-        if len(xs):
-            near = np.nonzero(np.hypot(xs - ego.x, ys - ego.y) < D + half + 8.0)[0]
-            if len(near):
-                corners = box_corners(xs[near], ys[near], yaws[near], lengths[near], widths[near])
-                # Points on the box outline: corners and edge midpoints (rear/front/side faces).
-                mids = 0.5 * (corners + np.roll(corners, -1, axis=1))
-                pts = np.concatenate([corners, mids], axis=1).reshape(-1, 2)
-                s_pts = along_route(pts, VEHICLE_CORRIDOR).reshape(len(near), -1)
-                gap = s_pts.min(axis=1) - s_front
-                ok = (gap > -half) & np.isfinite(gap)
-                if ok.any():
-                    k = int(np.argmin(np.where(ok, gap, np.inf)))
-                    vehicle_distance = float(min(max(gap[k], 0.0), D))
-                    lead = int(near[k])
-                    self.lead_vehicle_speed = float(tr.speed[lead]) if lead < tr.n else 0.0
-        pedestrian_distance = D
-        peds = self.pedestrians.positions()
-        if len(peds):
-            s_p = along_route(peds, PEDESTRIAN_CORRIDOR + PEDESTRIAN_RADIUS) - PEDESTRIAN_RADIUS - s_front
-            s_p = s_p[(s_p > -half) & np.isfinite(s_p)]
-            if len(s_p):
-                pedestrian_distance = float(min(max(s_p.min(), 0.0), D))
-        # Lights and stop signs along the route (connector entries).
-        light_distance, red_light = D, 0
-        stop_distance, stop_sign = D, 0
-        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
-            if entry < s_front - 0.5:
-                continue
-            if entry - s_front > D:
-                break
-            lane = net.lanes[lane_index]
-            if not lane.is_connector:
-                continue
-            dist = max(float(entry - s_front), 0.0)
-            if lane.tl_id is not None and light_distance >= D:
-                light_distance = dist
-                red_light = int(self.signals.state[lane_index] in (Signal.RED, Signal.YELLOW))
-            if lane.stop_sign and stop_distance >= D:
-                stop_distance = dist
-                completed = entry - 10.0 <= self._last_stop_route_s <= entry + 0.5
-                stop_sign = int(not completed)
-        hazard_range = braking_distance(ego.speed)
-        hazard_stop = int(min(vehicle_distance, pedestrian_distance) <= hazard_range and
-                          min(vehicle_distance, pedestrian_distance) < D)
-        idx = self._route_index
-        lane_now = net.lanes[int(route.lane[idx])]
-        target_k = route.index_at(s_centre + max(8.0, 2.0 * ego.speed))
-        tx, ty = route.xy[target_k] - (ego.x, ego.y)
-        c, s = math.cos(ego.yaw), math.sin(ego.yaw)
-        target = (float(c * tx + s * ty), float(-s * tx + c * ty))
-        return Affordances(
-            lateral_distance=float(lateral), relative_angle=relative_angle, vehicle_distance=vehicle_distance,
-            traffic_light_distance=light_distance, stop_sign_distance=stop_distance,
-            pedestrian_distance=pedestrian_distance, red_light=red_light, stop_sign=stop_sign,
-            hazard_stop=hazard_stop, command=int(route.command[idx]) if len(route.command) else int(
-                RoadOption.LANEFOLLOW),
-            speed_limit=float(lane_now.speed_limit), in_junction=bool(lane_now.is_connector), target_point=target)
+    def desired_speed(self, **overrides: float) -> float:
+        """Free-road target speed in m/s (see :meth:`Oracle.desired_speed`; keyword overrides for the expert)."""
+        return self.oracle.desired_speed(**overrides)
 
-    # ------------------------------------------------------------------ privileged queries (expert driver)
-    def _next_connector(self, max_distance: float) -> tuple[int, float] | None:
-        """(connector lane, distance from the ego front to its entry) of the next junction movement."""
-        route = self.route
-        s_front = self.route_progress + self.ego.cfg.length / 2.0
-        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
-            if entry < s_front - 0.3:
-                continue
-            if entry - s_front > max_distance:
-                return None
-            if self.network.lanes[lane_index].is_connector:
-                return lane_index, float(entry - s_front)
-        return None
+    def next_connector(self, max_distance: float = LOOKAHEAD_DISTANCE) -> int | None:
+        """The next junction connector on the route within ``max_distance`` of the ego front."""
+        return self.oracle.next_connector(max_distance)
 
     def next_connector_distance(self, max_distance: float = LOOKAHEAD_DISTANCE) -> float | None:
-        nxt = self._next_connector(max_distance)
-        return None if nxt is None else nxt[1]
+        """Distance from the ego front to the entry of the next junction connector (None beyond)."""
+        return self.oracle.next_connector_distance(max_distance)
+
+    def next_light_is_yellow(self) -> bool:
+        return self.oracle.next_light_is_yellow()
 
     def pedestrian_near_path(self, corridor: float, max_distance: float = LOOKAHEAD_DISTANCE) -> float:
         """Along-route distance to the nearest pedestrian within ``corridor`` m of the route (inf if none)."""
-        peds = self.pedestrians.positions()
-        if len(peds) == 0:
-            return math.inf
-        route = self.route
-        s_front = self.route_progress + self.ego.cfg.length / 2.0
-        lo = self._route_index
-        hi = route.index_at(s_front + max_distance) + 2
-        pts = route.xy[lo:hi]
-        d = np.sqrt(((peds[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2))
-        k = d.argmin(axis=1)
-        near = d[np.arange(len(peds)), k] <= corridor
-        if not near.any():
-            return math.inf
-        return float(max((route.s[lo + k[near]] - s_front).min(), 0.0))
-
-    def next_light_is_yellow(self) -> bool:
-        nxt = self._next_connector(LOOKAHEAD_DISTANCE)
-        return nxt is not None and self.signals.state[nxt[0]] == Signal.YELLOW
-
-    def next_connector(self, max_distance: float = LOOKAHEAD_DISTANCE) -> int | None:
-        nxt = self._next_connector(max_distance)
-        return None if nxt is None else nxt[0]
+        return self.oracle.pedestrian_near_path(corridor, max_distance)
 
     def junction_conflict_ahead(self, max_distance: float) -> bool:
         """A background vehicle holds a movement that crosses or merges with the ego's next one."""
-        nxt = self._next_connector(max_distance)
-        if nxt is None:
-            return False
-        conflicts = self.network.conflicts.get(nxt[0])
-        return conflicts is not None and bool(self.traffic._held_count[conflicts].any())
+        return self.oracle.junction_conflict_ahead(max_distance)
 
     # ------------------------------------------------------------------ views
     def snapshot(self) -> Snapshot:

@@ -50,12 +50,12 @@ def test_red_light_ahead_and_stop_line_distance():
     world.place_ego(line_s - 20.0 - world.ego.cfg.length / 2)
     world.signals.set_phase(lane.tl_id, red_phase)
     assert world.signals.state[conn] == Signal.RED
-    world._affordance_cache = None
+    world.invalidate()
     aff = world.affordances()
     assert aff.red_light == 1
     assert aff.traffic_light_distance == pytest.approx(20.0, abs=0.05)
     world.signals.set_phase(lane.tl_id, green_phase)
-    world._affordance_cache = None
+    world.invalidate()
     assert world.affordances().red_light == 0
     world.place_ego(line_s - 40.0)  # light beyond D: no light within D
     assert world.affordances().traffic_light_distance == LOOKAHEAD_DISTANCE

@@ -1,0 +1,284 @@
+"""What happened this step, as data: collisions, stop-line violations, off-road / off-lane.
+
+:class:`EventDetector` holds the little state event detection needs between steps
+(current contacts, the previous front-bumper position, the current surface flags) and
+turns the world's state after a step into :class:`Event` records. The world calls it once
+per simulation step; nothing here changes the world.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from data_engine.sim.geometry import oriented_boxes_overlap, point_in_polygon, wrap_angle
+from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS
+from data_engine.sim.props import PropKind
+from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
+
+if TYPE_CHECKING:
+    from data_engine.sim.world import World
+
+
+class EventKind(StrEnum):
+    COLLISION_VEHICLE = "collision_vehicle"
+    COLLISION_PEDESTRIAN = "collision_pedestrian"
+    COLLISION_OTHER = "collision_other"
+    RED_LIGHT = "red_light_violation"
+    STOP_SIGN = "stop_sign_violation"
+    OFF_ROAD = "off_road"
+    OFF_LANE = "off_lane"
+    DESTINATION = "destination_reached"
+
+
+@dataclass(frozen=True)
+class Event:
+    kind: EventKind
+    step: int
+    impact_speed: float = 0.0  # m/s relative speed at first contact (collisions)
+    other: str = ""  # what was hit / which light or sign
+
+    def as_dict(self) -> dict:
+        return {"kind": str(self.kind), "step": self.step, "impact_speed": self.impact_speed, "other": self.other}
+
+
+@dataclass(frozen=True)
+class StepResult:
+    step: int
+    time: float
+    events: tuple[Event, ...]
+    route_index: int  # nearest route waypoint (progress)
+    route_progress: float  # metres along the route
+    route_length: float
+    off_road: bool
+    off_lane: bool
+    distance: float  # metres driven this step
+
+
+@dataclass(frozen=True)
+class StopLines:
+    """Stop lines at the end of every incoming lane with a light or a stop sign (struct of arrays)."""
+
+    lane: np.ndarray  # (L,) int64 incoming lane
+    xy: np.ndarray  # (L, 2) line centre (the lane's end)
+    direction: np.ndarray  # (L, 2) unit travel direction at the line
+    half_width: np.ndarray  # (L,) half the lane width
+    light: np.ndarray  # (L,) bool: a connector out of the lane is signalised
+    stop: np.ndarray  # (L,) bool: the lane has a stop sign
+
+    def __len__(self) -> int:
+        return len(self.lane)
+
+    @classmethod
+    def build(cls, net: RoadNetwork) -> StopLines:
+        rows = []
+        for lane in net.lanes:
+            if lane.kind != LaneKind.DRIVING:
+                continue
+            conns = [net.lanes[c] for c in lane.successors if net.lanes[c].is_connector]
+            has_light = any(c.tl_id is not None for c in conns)
+            has_stop = lane.index in net.stop_sign_lanes
+            if not (has_light or has_stop):
+                continue
+            end = net.wp_xy[lane.wp_start + lane.wp_count]
+            heading = net.wp_heading[lane.wp_start + lane.wp_count - 1]
+            rows.append((lane.index, end[0], end[1], heading, lane.width / 2.0, has_light, has_stop))
+        arr = np.array(rows, dtype=np.float64) if rows else np.zeros((0, 7))
+        direction = np.stack([np.cos(arr[:, 3]), np.sin(arr[:, 3])], axis=1) if rows else np.zeros((0, 2))
+        return cls(arr[:, 0].astype(np.int64), arr[:, 1:3], direction, arr[:, 4], arr[:, 5].astype(bool),
+                   arr[:, 6].astype(bool))
+
+
+class EventDetector:
+    """Per-step event detection over a :class:`World` (collisions, stop lines, surface)."""
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+        self.lines = StopLines.build(world.network)
+        self._pair_index: tuple[np.ndarray, np.ndarray] | None = None
+        self.reset()
+
+    def reset(self) -> None:
+        self.contacts: set[tuple[str, int]] = set()
+        self._bg_contacts: set[tuple[int, int]] = set()
+        self.bg_collision_count = 0
+        self.prev_front = np.array(self.world.ego.front)
+        self._line_near_key: tuple[float, float] | None = None
+        self.off_road = False
+        self.off_lane = False
+
+    def teleported(self) -> None:
+        """The ego was placed somewhere else: forget contacts and the previous bumper position."""
+        self.prev_front = np.array(self.world.ego.front)
+        self._line_near_key = None
+        self.contacts = set()
+
+    # ------------------------------------------------------------------ collisions
+    def collisions(self, events: list[Event], prev_speed: float) -> None:
+        world = self.world
+        ego = world.ego
+        cfg = ego.cfg
+        step = world.step_count
+        ego_r = math.hypot(cfg.length, cfg.width) / 2.0
+        contacts: set[tuple[str, int]] = set()
+        ego_vel = np.array([math.cos(ego.yaw), math.sin(ego.yaw)]) * ego.speed
+        tr = world.traffic
+        if tr.n:
+            near = np.nonzero((tr.x - ego.x) ** 2 + (tr.y - ego.y) ** 2 < (4.0 + ego_r) ** 2)[0]
+            if len(near):
+                hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, tr.x[near], tr.y[near],
+                                             tr.yaw[near], tr.length[near], tr.width[near])
+                for i in near[hit]:
+                    contacts.add(("vehicle", int(i)))
+                    if ("vehicle", int(i)) not in self.contacts:
+                        other_vel = np.array([math.cos(tr.yaw[i]), math.sin(tr.yaw[i])]) * tr.speed[i]
+                        events.append(Event(EventKind.COLLISION_VEHICLE, step,
+                                            float(np.linalg.norm(ego_vel - other_vel)), f"vehicle:{int(i)}"))
+        for ped in world.pedestrians.active:
+            dx, dy = ped.x - ego.x, ped.y - ego.y
+            lx = math.cos(ego.yaw) * dx + math.sin(ego.yaw) * dy
+            ly = -math.sin(ego.yaw) * dx + math.cos(ego.yaw) * dy
+            if abs(lx) <= cfg.length / 2 + PEDESTRIAN_RADIUS and abs(ly) <= cfg.width / 2 + PEDESTRIAN_RADIUS:
+                key = ("pedestrian", ped.ped_id)
+                contacts.add(key)
+                if key not in self.contacts:
+                    events.append(Event(EventKind.COLLISION_PEDESTRIAN, step, ego.speed, f"pedestrian:{ped.ped_id}"))
+        static = world.all_static()
+        if len(static):
+            near, radius = world.static_near_ego()
+            near = near[np.hypot(static.x[near] - ego.x, static.y[near] - ego.y) < radius[near] + ego_r]
+            if len(near):
+                hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, static.x[near],
+                                             static.y[near], static.yaw[near], static.length[near], static.width[near])
+                for k in near[hit]:
+                    kind = PropKind(int(static.kind[k]))
+                    key = ("static", int(k))
+                    contacts.add(key)
+                    if key not in self.contacts:
+                        event_kind = EventKind.COLLISION_VEHICLE if kind == PropKind.PARKED_CAR else \
+                            EventKind.COLLISION_OTHER
+                        events.append(Event(event_kind, step, max(ego.speed, prev_speed),
+                                            f"{kind.name.lower()}:{int(k)}"))
+        self.contacts = contacts
+
+    def background_collisions(self) -> None:
+        """Count new contacts between background vehicles (should stay zero)."""
+        tr = self.world.traffic
+        if tr.n < 2:
+            return
+        if self._pair_index is None or len(self._pair_index[0]) != tr.n * (tr.n - 1) // 2:
+            self._pair_index = np.triu_indices(tr.n, k=1)
+        ia, ib = self._pair_index
+        r = np.hypot(tr.length, tr.width) / 2.0
+        reach = r[ia] + r[ib]
+        close = np.nonzero((tr.x[ia] - tr.x[ib]) ** 2 + (tr.y[ia] - tr.y[ib]) ** 2 < reach * reach)[0]
+        current: set[tuple[int, int]] = set()
+        if len(close):
+            a, b = ia[close], ib[close]
+            hit = oriented_boxes_overlap(tr.x[a], tr.y[a], tr.yaw[a], tr.length[a], tr.width[a],
+                                         tr.x[b], tr.y[b], tr.yaw[b], tr.length[b], tr.width[b])
+            current = {(int(i), int(j)) for i, j in zip(a[hit], b[hit], strict=True)}
+        self.bg_collision_count += len(current - self._bg_contacts)
+        self._bg_contacts = current
+
+    # ------------------------------------------------------------------ stop lines
+    def stop_lines(self, events: list[Event]) -> None:
+        world = self.world
+        lines = self.lines
+        front = world.ego.front
+        prev = self.prev_front
+        self.prev_front = front
+        if len(lines) == 0:
+            return
+        key = self._line_near_key
+        if key is None or abs(key[0] - front[0]) + abs(key[1] - front[1]) > 20.0:
+            d2 = ((lines.xy - front) ** 2).sum(axis=1)
+            self._line_near = np.nonzero(d2 < 50.0 ** 2)[0].tolist()
+            self._line_near_key = (float(front[0]), float(front[1]))
+        crossed = []
+        for k in self._line_near:  # a handful of lines: plain floats beat numpy here
+            lx, ly = lines.xy[k]
+            dx, dy = lines.direction[k]
+            now = (front[0] - lx) * dx + (front[1] - ly) * dy
+            before = (prev[0] - lx) * dx + (prev[1] - ly) * dy
+            if before < 0 <= now and abs(-(front[0] - lx) * dy + (front[1] - ly) * dx) <= lines.half_width[k] + 0.5:
+                crossed.append(k)
+        for k in crossed:
+            lane = int(lines.lane[k])
+            # Only a crossing *from* that lane counts (not drifting past the end of a parallel lane).
+            came_from = world.network.locate(float(prev[0]), float(prev[1]), yaw=world.ego.yaw,
+                                             kinds=(LaneKind.DRIVING,))
+            if came_from is None or came_from.lane != lane:
+                continue
+            if lines.light[k] and self.movement_signal(lane) == Signal.RED:
+                conn = self.movement_connector(lane)
+                tl = world.network.lanes[conn].tl_id if conn is not None else ""
+                events.append(Event(EventKind.RED_LIGHT, world.step_count, world.ego.speed, f"light:{tl}"))
+            if lines.stop[k] and world.odometer - world.last_stop_odometer > 10.0:
+                events.append(Event(EventKind.STOP_SIGN, world.step_count, world.ego.speed,
+                                    f"stop:{world.network.lanes[lane].lane_id}"))
+
+    def movement_connector(self, lane: int) -> int | None:
+        """The connector the ego takes out of ``lane``: the route's, else None."""
+        route_lanes = self.world.route.lanes
+        net = self.world.network
+        for a, b in itertools.pairwise(route_lanes):
+            if a == lane and net.lanes[b].is_connector:
+                return b
+        return None
+
+    def movement_signal(self, lane: int) -> Signal:
+        conn = self.movement_connector(lane)
+        state = self.world.signals.state
+        if conn is not None:
+            return Signal(int(state[conn]))
+        net = self.world.network
+        conns = [c for c in net.lanes[lane].successors if net.lanes[c].is_connector]
+        codes = [int(state[c]) for c in conns]
+        return Signal.RED if codes and all(c == Signal.RED for c in codes) else Signal.GREEN
+
+    # ------------------------------------------------------------------ surface
+    def surface(self, events: list[Event]) -> None:
+        world = self.world
+        ego = world.ego
+        net = world.network
+        _s, lateral, heading, _ = world.route_frame()
+        route_lane = net.lanes[int(world.route.lane[world.route_index])]
+        on_route_lane = abs(lateral) <= route_lane.width / 2.0
+        off_road = False
+        off_lane = False
+        if not on_route_lane:
+            lanes = net.surface_lanes_at(ego.x, ego.y, margin=0.25)
+            if len(lanes) == 0:
+                off_road = not self.in_junction_area(ego.x, ego.y)
+            else:
+                aligned = False
+                opposite = False
+                for ln in lanes:
+                    lane = net.lanes[int(ln)]
+                    if lane.kind == LaneKind.CONNECTOR:
+                        aligned = True
+                        continue
+                    loc = net.project_to_lane(int(ln), ego.x, ego.y)
+                    if abs(wrap_angle(loc.heading - heading)) > math.radians(120):
+                        opposite = True
+                    else:
+                        aligned = True
+                off_lane = opposite and not aligned
+        if off_road and not self.off_road:
+            events.append(Event(EventKind.OFF_ROAD, world.step_count, ego.speed))
+        if off_lane and not self.off_lane:
+            events.append(Event(EventKind.OFF_LANE, world.step_count, ego.speed))
+        self.off_road, self.off_lane = off_road, off_lane
+
+    def in_junction_area(self, x: float, y: float) -> bool:
+        for junction in self.world.network.junctions.values():
+            if len(junction.shape) >= 3 and abs(junction.center[0] - x) < 60 and abs(junction.center[1] - y) < 60:
+                if point_in_polygon(np.array([[x, y]]), junction.shape)[0]:
+                    return True
+        return False

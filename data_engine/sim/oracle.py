@@ -1,0 +1,339 @@
+"""Ground-truth oracle: the affordances and the privileged queries of the current world state.
+
+Everything here is a pure query: nothing changes the world, call order does not matter,
+and results are cached until the world's state changes (a step, a reset, a new route, a
+teleport; see ``World.state_version``). The expert driver, the policy reward and the
+evaluation read these instead of the world's private state.
+
+Stopping constraints (:meth:`Oracle.stopping_constraint`) are what legitimately hold the
+ego in place; the world suspends its no-progress counter while one holds the car.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances, braking_distance
+from data_engine.sim.geometry import box_corners, wrap_angle
+from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS
+from data_engine.sim.planner import RoadOption
+from data_engine.sim.props import PropKind
+from data_engine.sim.road_network import Signal
+
+if TYPE_CHECKING:
+    from data_engine.sim.world import World
+
+VEHICLE_CORRIDOR = 1.5  # half-width of the path corridor for vehicles (m from the route centre)
+PEDESTRIAN_CORRIDOR = 1.8  # half-width for pedestrians (ego half-width + margin)
+
+# The expert's free-road speed model (ExpertConfig uses the same defaults; desired_speed() takes overrides).
+SPEED_FACTOR = 0.9  # fraction of the lane speed limit
+MAX_SPEED = 12.0  # m/s
+LATERAL_ACCEL = 2.0  # m/s^2 allowed in curves
+COMFORT_DECEL = 3.5  # m/s^2
+MIN_DESIRED_SPEED = 1.0  # m/s floor of the desired speed (a lane's limit never stalls the car)
+PEDESTRIAN_CAUTION = 4.5  # m from the route centre: walkers this close ahead are yielded to
+JUNCTION_YIELD_DISTANCE = 12.0  # m: a conflicting held movement within this of the entry makes the ego wait
+SLOW_LEAD_SPEED = 1.0  # m/s: a lead vehicle slower than this (a queue, a stopped car) holds the ego
+
+
+class ConstraintKind(StrEnum):
+    RED_LIGHT = "red_light"
+    STOP_SIGN = "stop_sign"
+    PEDESTRIAN = "pedestrian"
+    VEHICLE = "vehicle"  # a stopped / much slower lead vehicle that holds the ego (queue at a light)
+    JUNCTION_YIELD = "junction_yield"  # a background vehicle holds a conflicting junction movement
+
+
+@dataclass(frozen=True)
+class StoppingConstraint:
+    kind: ConstraintKind
+    distance: float  # m along the route from the ego front bumper to where the car must stand (>= 0)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"kind": str(self.kind), "distance": self.distance}
+
+
+class Oracle:
+    """Privileged, side-effect-free queries over a :class:`World` (cached per world state)."""
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+        self._version = -1
+        self._cache: dict[Any, Any] = {}
+
+    def _cached(self, key: Any, compute: Callable[[], Any]) -> Any:
+        version = self.world.state_version
+        if version != self._version:
+            self._cache.clear()
+            self._version = version
+        if key not in self._cache:
+            self._cache[key] = compute()
+        return self._cache[key]
+
+    # ------------------------------------------------------------------ affordances
+    def affordances(self) -> Affordances:
+        """Ground-truth affordances of the current state (physical units, DESIGN.md table)."""
+        return self._perception()[0]
+
+    def lead_vehicle_speed(self) -> float:
+        """m/s of the lead vehicle inside the corridor within D (0.0 if none, or a parked car)."""
+        return self._perception()[1]
+
+    def lead_is_background(self) -> bool:
+        """Whether the lead vehicle within D is a (moving) background vehicle, not a parked car."""
+        return self._perception()[2]
+
+    def _perception(self) -> tuple[Affordances, float, bool]:
+        return self._cached("affordances", self._compute_affordances)
+
+    def _compute_affordances(self) -> tuple[Affordances, float, bool]:
+        world = self.world
+        ego = world.ego
+        net = world.network
+        route = world.route
+        D = LOOKAHEAD_DISTANCE
+        s_centre, lateral, heading, seg = world.route_frame()
+        half = ego.cfg.length / 2.0
+        s_front = s_centre + half
+        relative_angle = float(wrap_angle(ego.yaw - heading))
+        # Route window ahead: waypoints from the ego rear to front + D (+ margin for boxes).
+        lo = max(seg - 8, 0)
+        hi = route.index_at(s_front + D + 6.0) + 2
+        win_xy = route.xy[lo:hi]
+        win_s = route.s[lo:hi]
+        win_dir = np.stack([np.cos(route.heading[lo:hi]), np.sin(route.heading[lo:hi])], axis=1)
+
+        def along_route(points: np.ndarray, corridor: float) -> np.ndarray:
+            """Along-route s of each point inside the corridor (inf outside)."""
+            if len(points) == 0:
+                return np.zeros(0)
+            diff = points[:, None, :] - win_xy[None, :, :]
+            dist2 = (diff ** 2).sum(axis=2)
+            k = np.argmin(dist2, axis=1)
+            dk = diff[np.arange(len(points)), k]
+            dirk = win_dir[k]
+            along = (dk * dirk).sum(axis=1)
+            lat = np.abs(dk[:, 0] * -dirk[:, 1] + dk[:, 1] * dirk[:, 0])
+            s_pts = win_s[k] + along
+            inside = (lat <= corridor) & (np.sqrt(dist2[np.arange(len(points)), k]) <= corridor + 1.5)
+            return np.where(inside, s_pts, np.inf)
+
+        # Vehicles (background + parked cars): nearest corner/centre inside the corridor ahead.
+        tr = world.traffic
+        static = world.all_static()
+        cars = static.kind == PropKind.PARKED_CAR
+        xs = np.concatenate([tr.x, static.x[cars]])
+        ys = np.concatenate([tr.y, static.y[cars]])
+        yaws = np.concatenate([tr.yaw, static.yaw[cars]])
+        lengths = np.concatenate([tr.length, static.length[cars]])
+        widths = np.concatenate([tr.width, static.width[cars]])
+        vehicle_distance = D
+        lead_speed = 0.0
+        lead_background = False
+        if len(xs):
+            near = np.nonzero(np.hypot(xs - ego.x, ys - ego.y) < D + half + 8.0)[0]
+            if len(near):
+                corners = box_corners(xs[near], ys[near], yaws[near], lengths[near], widths[near])
+                # Points on the box outline: corners and edge midpoints (rear/front/side faces).
+                mids = 0.5 * (corners + np.roll(corners, -1, axis=1))
+                pts = np.concatenate([corners, mids], axis=1).reshape(-1, 2)
+                s_pts = along_route(pts, VEHICLE_CORRIDOR).reshape(len(near), -1)
+                gap = s_pts.min(axis=1) - s_front
+                ok = (gap > -half) & np.isfinite(gap)
+                if ok.any():
+                    k = int(np.argmin(np.where(ok, gap, np.inf)))
+                    vehicle_distance = float(min(max(gap[k], 0.0), D))
+                    lead = int(near[k])
+                    if gap[k] < D:  # the box window reaches past D; a lead beyond D is no lead
+                        lead_background = lead < tr.n
+                        lead_speed = float(tr.speed[lead]) if lead_background else 0.0
+        pedestrian_distance = D
+        peds = world.pedestrians.positions()
+        if len(peds):
+            s_p = along_route(peds, PEDESTRIAN_CORRIDOR + PEDESTRIAN_RADIUS) - PEDESTRIAN_RADIUS - s_front
+            s_p = s_p[(s_p > -half) & np.isfinite(s_p)]
+            if len(s_p):
+                pedestrian_distance = float(min(max(s_p.min(), 0.0), D))
+        # Lights and stop signs along the route (connector entries).
+        light_distance, red_light = D, 0
+        stop_distance, stop_sign = D, 0
+        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
+            if entry < s_front - 0.5:
+                continue
+            if entry - s_front > D:
+                break
+            lane = net.lanes[lane_index]
+            if not lane.is_connector:
+                continue
+            dist = max(float(entry - s_front), 0.0)
+            if lane.tl_id is not None and light_distance >= D:
+                light_distance = dist
+                red_light = int(world.signals.state[lane_index] in (Signal.RED, Signal.YELLOW))
+            if lane.stop_sign and stop_distance >= D:
+                stop_distance = dist
+                completed = entry - 10.0 <= world.last_stop_route_s <= entry + 0.5
+                stop_sign = int(not completed)
+        hazard_range = braking_distance(ego.speed)
+        hazard_stop = int(min(vehicle_distance, pedestrian_distance) <= hazard_range and
+                          min(vehicle_distance, pedestrian_distance) < D)
+        idx = world.route_index
+        lane_now = net.lanes[int(route.lane[idx])]
+        target_k = route.index_at(s_centre + max(8.0, 2.0 * ego.speed))
+        tx, ty = route.xy[target_k] - (ego.x, ego.y)
+        c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+        target = (float(c * tx + s * ty), float(-s * tx + c * ty))
+        value = Affordances(
+            lateral_distance=float(lateral), relative_angle=relative_angle, vehicle_distance=vehicle_distance,
+            traffic_light_distance=light_distance, stop_sign_distance=stop_distance,
+            pedestrian_distance=pedestrian_distance, red_light=red_light, stop_sign=stop_sign,
+            hazard_stop=hazard_stop, command=int(route.command[idx]) if len(route.command) else int(
+                RoadOption.LANEFOLLOW),
+            speed_limit=float(lane_now.speed_limit), in_junction=bool(lane_now.is_connector), target_point=target)
+        return value, lead_speed, lead_background
+
+    # ------------------------------------------------------------------ speed model
+    def curve_speed(self, lateral_accel: float = LATERAL_ACCEL, comfort_decel: float = COMFORT_DECEL,
+                    max_speed: float = MAX_SPEED) -> float:
+        """Highest speed (m/s) that can still brake down to every curve speed 5-20 m ahead on the route."""
+        return self._cached(("curve", lateral_accel, comfort_decel, max_speed),
+                            lambda: self._compute_curve_speed(lateral_accel, comfort_decel, max_speed))
+
+    def _compute_curve_speed(self, lateral_accel: float, comfort_decel: float, max_speed: float) -> float:
+        world = self.world
+        route = world.route
+        s0 = world.route_progress
+        speeds = [max_speed]
+        for ahead in (5.0, 10.0, 15.0, 20.0):
+            a = route.index_at(s0 + ahead)
+            b = route.index_at(s0 + ahead + 6.0)
+            if b <= a:
+                continue
+            dh = abs(math.remainder(float(route.heading[b] - route.heading[a]), 2 * math.pi))
+            ds = float(route.s[b] - route.s[a])
+            curvature = dh / max(ds, 1e-3)
+            if curvature > 1e-3:
+                # Allow braking down to the curve speed over the distance to it.
+                v_curve = math.sqrt(lateral_accel / curvature)
+                speeds.append(math.sqrt(v_curve ** 2 + 2 * comfort_decel * max(ahead - 5.0, 0.0)))
+        return min(speeds)
+
+    def desired_speed(self, speed_factor: float = SPEED_FACTOR, max_speed: float = MAX_SPEED,
+                      lateral_accel: float = LATERAL_ACCEL, comfort_decel: float = COMFORT_DECEL) -> float:
+        """Free-road target speed (m/s) the expert uses: ``max(1, min(limit * 0.9, curve speed, 12))``.
+
+        ``limit`` is the speed limit of the route lane under the ego, the curve speed keeps the
+        lateral acceleration at 2 m/s^2 on the curves 5-20 m ahead (with comfortable braking to
+        them). Lead vehicles, lights and signs are not in it (see :meth:`stopping_constraint`).
+        """
+        limit = self.affordances().speed_limit
+        return max(MIN_DESIRED_SPEED, min(limit * speed_factor, self.curve_speed(lateral_accel, comfort_decel,
+                                                                                   max_speed)))
+
+    # ------------------------------------------------------------------ junctions and walkers
+    def _next_connector(self, max_distance: float) -> tuple[int, float] | None:
+        """(connector lane, distance from the ego front to its entry) of the next junction movement."""
+        return self._cached(("next_connector", max_distance), lambda: self._find_next_connector(max_distance))
+
+    def _find_next_connector(self, max_distance: float) -> tuple[int, float] | None:
+        world = self.world
+        route = world.route
+        s_front = world.route_progress + world.ego.cfg.length / 2.0
+        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
+            if entry < s_front - 0.3:
+                continue
+            if entry - s_front > max_distance:
+                return None
+            if world.network.lanes[lane_index].is_connector:
+                return lane_index, float(entry - s_front)
+        return None
+
+    def next_connector(self, max_distance: float = LOOKAHEAD_DISTANCE) -> int | None:
+        nxt = self._next_connector(max_distance)
+        return None if nxt is None else nxt[0]
+
+    def next_connector_distance(self, max_distance: float = LOOKAHEAD_DISTANCE) -> float | None:
+        nxt = self._next_connector(max_distance)
+        return None if nxt is None else nxt[1]
+
+    def next_light_is_yellow(self) -> bool:
+        nxt = self._next_connector(LOOKAHEAD_DISTANCE)
+        return nxt is not None and self.world.signals.state[nxt[0]] == Signal.YELLOW
+
+    def junction_conflict_ahead(self, max_distance: float) -> bool:
+        """A background vehicle holds a movement that crosses or merges with the ego's next one."""
+        nxt = self._next_connector(max_distance)
+        if nxt is None:
+            return False
+        conflicts = self.world.network.conflicts.get(nxt[0])
+        return conflicts is not None and self.world.traffic.holds_any(conflicts)
+
+    def pedestrian_near_path(self, corridor: float, max_distance: float = LOOKAHEAD_DISTANCE) -> float:
+        """Along-route distance to the nearest pedestrian within ``corridor`` m of the route (inf if none)."""
+        return self._cached(("pedestrian_near_path", corridor, max_distance),
+                            lambda: self._compute_pedestrian_near_path(corridor, max_distance))
+
+    def _compute_pedestrian_near_path(self, corridor: float, max_distance: float) -> float:
+        world = self.world
+        peds = world.pedestrians.positions()
+        if len(peds) == 0:
+            return math.inf
+        route = world.route
+        s_front = world.route_progress + world.ego.cfg.length / 2.0
+        lo = world.route_index
+        hi = route.index_at(s_front + max_distance) + 2
+        pts = route.xy[lo:hi]
+        d = np.sqrt(((peds[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2))
+        k = d.argmin(axis=1)
+        near = d[np.arange(len(peds)), k] <= corridor
+        if not near.any():
+            return math.inf
+        return float(max((route.s[lo + k[near]] - s_front).min(), 0.0))
+
+    # ------------------------------------------------------------------ stopping constraints
+    def stopping_constraint(self) -> StoppingConstraint | None:
+        """The nearest active reason within D for the ego to stand still, else None.
+
+        * ``RED_LIGHT``: the next light on the route is red, or yellow while the ego can still
+          stop before the line at 3.5 m/s^2; distance to the stop line.
+        * ``STOP_SIGN``: a stop sign whose full stop is not yet done; distance to its line.
+        * ``PEDESTRIAN``: a walker in the path corridor (the affordance) or within 4.5 m of the
+          route ahead (about to step in, the expert yields to them); distance to the walker.
+        * ``VEHICLE``: the lead background vehicle in the corridor moves slower than 1 m/s (a
+          queue, a car waiting at a light); distance = the gap to its rear. Parked cars do not
+          count: nothing ever releases them, so the no-progress rule must be able to end the episode.
+        * ``JUNCTION_YIELD``: a background vehicle holds a movement that conflicts with the ego's
+          next junction movement entered within 12 m; distance to the junction entry.
+        """
+        return self._cached("constraint", self._compute_stopping_constraint)
+
+    def _compute_stopping_constraint(self) -> StoppingConstraint | None:
+        world = self.world
+        aff = self.affordances()
+        D = LOOKAHEAD_DISTANCE
+        found: list[StoppingConstraint] = []
+        if aff.red_light and aff.traffic_light_distance < D:
+            v = world.ego.speed
+            can_stop = v * v / (2.0 * COMFORT_DECEL) <= aff.traffic_light_distance + 0.5
+            if not self.next_light_is_yellow() or can_stop:
+                found.append(StoppingConstraint(ConstraintKind.RED_LIGHT, aff.traffic_light_distance))
+        if aff.stop_sign and aff.stop_sign_distance < D:
+            found.append(StoppingConstraint(ConstraintKind.STOP_SIGN, aff.stop_sign_distance))
+        walker = min(aff.pedestrian_distance, self.pedestrian_near_path(PEDESTRIAN_CAUTION))
+        if walker < D:
+            found.append(StoppingConstraint(ConstraintKind.PEDESTRIAN, float(walker)))
+        if aff.vehicle_distance < D and self.lead_is_background() and self.lead_vehicle_speed() < SLOW_LEAD_SPEED:
+            found.append(StoppingConstraint(ConstraintKind.VEHICLE, aff.vehicle_distance))
+        if self.junction_conflict_ahead(JUNCTION_YIELD_DISTANCE):
+            dist = self.next_connector_distance()
+            if dist is not None:
+                found.append(StoppingConstraint(ConstraintKind.JUNCTION_YIELD, max(dist, 0.0)))
+        if not found:
+            return None
+        return min(found, key=lambda c: c.distance)  # min() keeps the first of equal distances

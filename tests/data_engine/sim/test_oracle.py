@@ -1,0 +1,127 @@
+"""The world's public oracle queries: pure (order-independent, cached per state) and correct."""
+
+import math
+
+import pytest
+
+from data_engine.sim.oracle import ConstraintKind, StoppingConstraint
+from data_engine.sim.vehicle import EgoControl
+from tests.data_engine.sim.helpers import find_connector, follow_control, quiet_world, route_through
+
+HOLD = EgoControl(0.0, -1.0)
+
+
+def _world(light=None, stop=None, vehicles=0):
+    world = quiet_world("procedural:3", vehicles=vehicles)
+    conn = find_connector(world.network, light=light, stop=stop)
+    world.reset(0, route=route_through(world.network, conn))
+    return world, conn
+
+
+def _set_signal(world, conn, chars):
+    lane = world.network.lanes[conn]
+    program = world.network.traffic_lights[lane.tl_id]
+    phase = next(i for i, (_, st) in enumerate(program.phases) if st[lane.link_index] in chars)
+    world.signals.set_phase(lane.tl_id, phase)
+    world.invalidate()
+
+
+def test_lead_vehicle_speed_is_a_query_independent_of_call_order():
+    world, _ = _world(light=False)
+    world.place_ego(6.0)
+    half = world.ego.cfg.length / 2
+    world.add_parked_vehicle(*world.route.point_at(6.0 + half + 10.0 + 2.3))
+    # Asked before affordances() ever ran (it used to be a side effect of affordances()).
+    assert world.lead_vehicle_speed() == 0.0
+    assert world.affordances().vehicle_distance == pytest.approx(10.0, abs=0.2)
+    assert world.lead_vehicle_speed() == 0.0
+    # Parked cars hold nobody legitimately: no VEHICLE constraint (the no-progress rule must end it).
+    assert world.stopping_constraint() is None
+
+
+def test_lead_background_vehicle_speed_matches_traffic():
+    from data_engine.expert import ExpertConfig, ExpertDriver
+
+    world = quiet_world("procedural:3", vehicles=30)
+    world.reset(4)
+    expert = ExpertDriver(world, ExpertConfig(noise_rate=0.0))
+    seen = 0
+    for _ in range(300):
+        speed = world.lead_vehicle_speed()  # before affordances(): order must not matter
+        aff = world.affordances()
+        if aff.vehicle_distance < 30.0 and speed > 0:
+            assert any(math.isclose(speed, float(v)) for v in world.traffic.speed)
+            seen += 1
+        else:
+            assert speed == 0.0 or aff.vehicle_distance < 30.0
+        control = expert.act(0.1)[1]
+        for _ in range(world.config.control_interval):
+            world.step(control)
+    assert seen > 0
+
+
+def test_red_light_is_the_stopping_constraint_with_its_distance():
+    world, conn = _world(light=True)
+    line_s = world.route.lane_entry_s[1]
+    half = world.ego.cfg.length / 2
+    world.place_ego(line_s - 12.0 - half)
+    _set_signal(world, conn, "r")
+    constraint = world.stopping_constraint()
+    assert constraint == StoppingConstraint(ConstraintKind.RED_LIGHT, pytest.approx(12.0, abs=0.05))
+    _set_signal(world, conn, "Gg")
+    assert world.stopping_constraint() is None
+
+
+def test_unserved_stop_sign_is_a_constraint_until_the_stop_is_done():
+    world, _ = _world(stop=True)
+    line_s = world.route.lane_entry_s[1]
+    half = world.ego.cfg.length / 2
+    world.place_ego(line_s - 8.0 - half, speed=3.0)
+    c = world.stopping_constraint()
+    assert c is not None and c.kind == ConstraintKind.STOP_SIGN and c.distance == pytest.approx(8.0, abs=0.05)
+    for _ in range(200):
+        world.step(HOLD)
+    assert world.ego.speed < 0.1
+    assert world.stopping_constraint() is None
+
+
+def test_desired_speed_is_the_lane_limit_fraction_on_a_straight():
+    world, _ = _world(light=False)
+    world.place_ego(5.0)
+    limit = world.affordances().speed_limit
+    assert world.desired_speed() == pytest.approx(max(1.0, min(0.9 * limit, 12.0)))
+    assert world.desired_speed(speed_factor=0.5) == pytest.approx(max(1.0, min(0.5 * limit, 12.0)))
+
+
+def test_odometer_progress_and_completion():
+    world, _ = _world(light=False)
+    assert world.odometer == 0.0 and world.route_completion == 0.0
+    driven = 0.0
+    for _ in range(100):
+        driven += world.step(follow_control(world, 6.0)).distance
+    assert world.odometer == pytest.approx(driven)
+    assert world.route_progress == pytest.approx(driven, rel=0.05)
+    assert world.route_completion == pytest.approx(world.route_progress / world.route.length)
+
+
+def test_no_progress_counts_control_steps_and_pauses_at_a_red_light():
+    world, conn = _world(light=True)
+    assert world.no_progress_steps == 0  # the first read switches counting on
+    interval = world.config.control_interval
+    for _ in range(10 * interval):  # standing on a free road: 10 control steps without progress
+        world.step(HOLD)
+    assert world.no_progress_steps == 10
+    line_s = world.route.lane_entry_s[1]
+    world.place_ego(line_s - 3.0 - world.ego.cfg.length / 2)
+    _set_signal(world, conn, "r")
+    assert world.no_progress_steps == 0
+    for _ in range(30 * interval):  # held by the red light: not counted
+        world.step(HOLD)
+        _set_signal(world, conn, "r")  # keep it red whatever the program says
+    assert world.no_progress_steps == 0
+    for _ in range(20):  # driving again resets the counter
+        world.step(follow_control(world, 5.0))
+    _set_signal(world, conn, "Gg")
+    for _ in range(5 * interval):
+        world.step(HOLD)
+    assert 3 <= world.no_progress_steps <= 5
