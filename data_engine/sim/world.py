@@ -246,9 +246,11 @@ class World:
     def set_route(self, route: Route) -> None:
         """Replace the ego's route (expert replanning, fixed evaluation routes).
 
-        The no-progress bookkeeping restarts on the new route.
+        The destination flag and the no-progress bookkeeping restart on the new route, so every
+        route reached fires its own ``destination_reached``.
         """
         self.route = route
+        self._destination_done = False
         self._route_index = 0
         self._frame_cache = None
         self._last_stop_route_s = -1e9  # route coordinates changed
