@@ -10,7 +10,8 @@ the repeats.
 Definitions (also printed in the report next to the numbers, :data:`DEFINITIONS`):
 
 * AS: km/h, mean over the episode's control steps of the ego speed; then mean over episodes.
-* RC: fraction of the route's length passed (route progress / route length, in [0, 1]); mean over episodes.
+* RC: fraction of the route's length passed (route progress / route length, in [0, 1]; 1 for an
+  episode that reached the destination, which the world signals within 3 m of the end); mean over episodes.
 * TD: metres driven, **summed** over the episodes of the repeat (as VLM-RL sums over its 10 routes).
 * CR: fraction of episodes that end in a collision (vehicle, pedestrian or other object).
 * CS: ego speed (km/h) at the collision that ended the episode, mean over the collision episodes;
@@ -50,7 +51,8 @@ RECORD_FIELDS_USED = ("termination", "distance_m", "route_completion", "avg_spee
 
 DEFINITIONS = {
     "AS": "average speed, km/h: mean ego speed over the episode's control steps, mean over episodes",
-    "RC": "route completion: route length passed / route length, in [0, 1], mean over episodes",
+    "RC": "route completion: route length passed / route length, in [0, 1] (1 at the destination), mean over "
+          "episodes",
     "TD": "total distance, m: metres driven summed over the routes of one repeat",
     "CR": "collision rate: share of episodes ending in a collision (vehicle, pedestrian, object)",
     "CS": "collision speed, km/h: ego speed at the ending collision, mean over collision episodes (0 if none)",

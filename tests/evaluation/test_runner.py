@@ -1,0 +1,150 @@
+import csv
+import json
+
+import pytest
+
+from evaluation.cli import main
+from evaluation.config import EvalConfig, episode_seed
+from evaluation.records import COLUMNS, WALL_COLUMNS, episode_filename
+from evaluation.routes import make_routes
+from evaluation.runner import EvalInputError, merge, run
+
+CONTRACT = ["town", "route_id", "density", "repeat", "seed", "agent", "termination", "distance_m",
+            "route_completion", "avg_speed_kmh", "collision_speed_kmh"]
+TERMINATIONS = {"collision_vehicle", "collision_pedestrian", "collision_other", "red_light_violation",
+                "stop_sign_violation", "off_road", "off_lane", "no_progress", "route_completed", "time_cap"}
+
+
+@pytest.fixture(scope="module")
+def routes(tmp_path_factory):
+    path = tmp_path_factory.mktemp("routes") / "p3.json"
+    make_routes("procedural:3", count=2, seed=0, out=path, target_length=70.0)
+    return str(path)
+
+
+def cfg(routes, out, **kw):
+    base = dict(out=str(out), agent="expert", towns=(), routes=(routes,), densities=(3,), repeats=2,
+                time_cap_base_s=20.0, time_cap_min_speed_mps=4.0, report=False)
+    return EvalConfig(**(base | kw))
+
+
+def rows(path):
+    with open(path / "episodes.csv", newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def without_wall(table):
+    # git_sha too: other commits land in this shared checkout between two runs of a test.
+    return [{k: v for k, v in r.items() if not k.startswith("wall_") and k != "git_sha"} for r in table]
+
+
+@pytest.fixture(scope="module")
+def first_run(routes, tmp_path_factory):
+    out = tmp_path_factory.mktemp("run") / "a"
+    info = run(cfg(routes, out), progress=False)
+    return out, info
+
+
+def test_records_follow_the_contract(first_run):
+    out, info = first_run
+    table = rows(out)
+    assert len(table) == 4  # 2 routes x 1 density x 2 repeats
+    assert list(table[0])[: len(CONTRACT)] == CONTRACT and list(table[0]) == list(COLUMNS)
+    assert [(r["route_id"], r["repeat"]) for r in table] == [
+        ("procedural3_00", "0"), ("procedural3_01", "0"), ("procedural3_00", "1"), ("procedural3_01", "1")]
+    for r in table:
+        assert r["termination"] in TERMINATIONS
+        assert int(r["seed"]) == episode_seed(0, "procedural:3", r["route_id"], 3, int(r["repeat"]))
+        assert 0.0 <= float(r["route_completion"]) <= 1.0 and float(r["distance_m"]) > 0
+        assert int(r["steps"]) <= int(r["time_cap_steps"])
+        assert float(r["sim_seconds"]) == pytest.approx(int(r["steps"]) * 0.1)
+        assert len(r["git_sha"]) >= 7
+    # The expert drives these short routes to the end.
+    assert sum(r["termination"] == "route_completed" for r in table) >= 3
+    cell = info["aggregated"]["procedural:3"]["3"]
+    for m in ("AS", "RC", "TD", "CR", "CS", "DPV"):
+        assert set(cell[m]) == {"mean", "std"}
+    assert len(info["per_episode"]) == 4
+    saved = json.loads((out / "eval_info.json").read_text())
+    assert saved["aggregated"]["procedural:3"]["3"]["TD"]["mean"] == pytest.approx(cell["TD"]["mean"])
+    assert json.loads((out / "config.json").read_text())["agent"] == "expert"
+    stored = json.loads((out / "episodes" / episode_filename("procedural:3/procedural3_00/3/0")).read_text())
+    xyv = stored["trajectory"]["xyv"]
+    assert len(xyv) >= 2 and all(len(p) == 3 for p in xyv)
+
+
+def test_same_arguments_give_identical_records_and_workers_do_not_matter(routes, first_run, tmp_path):
+    out, _ = first_run
+    again = tmp_path / "again"
+    run(cfg(routes, again), progress=False)
+    assert without_wall(rows(again)) == without_wall(rows(out))
+    assert all(c in rows(again)[0] for c in WALL_COLUMNS)
+    parallel = tmp_path / "parallel"
+    run(cfg(routes, parallel, workers=2), progress=False)
+    assert without_wall(rows(parallel)) == without_wall(rows(out))
+
+
+def test_resume_reruns_only_missing_episodes(routes, first_run, tmp_path):
+    out, _ = first_run
+    partial = tmp_path / "partial"
+    run(cfg(routes, partial), progress=False)
+    victim = partial / "episodes" / episode_filename("procedural:3/procedural3_01/3/1")
+    victim.unlink()  # as if the run was killed while this episode was in flight
+    (partial / "episodes" / ".half-written.json.123.tmp").write_text("{")
+    kept = (partial / "episodes" / episode_filename("procedural:3/procedural3_00/3/0")).read_text()
+    with pytest.raises(EvalInputError, match="--resume"):
+        run(cfg(routes, partial), progress=False)
+    run(cfg(routes, partial, resume=True), progress=False)
+    assert victim.is_file()
+    assert (partial / "episodes" / episode_filename("procedural:3/procedural3_00/3/0")).read_text() == kept
+    assert without_wall(rows(partial)) == without_wall(rows(out))
+    with pytest.raises(EvalInputError, match="seed changed"):
+        run(cfg(routes, partial, resume=True, seed=5), progress=False)
+
+
+def test_shards_merge_to_the_full_grid(routes, first_run, tmp_path):
+    out, _ = first_run
+    a, b = tmp_path / "s0", tmp_path / "s1"
+    run(cfg(routes, a, shard_index=0, num_shards=2), progress=False)
+    info_b = run(cfg(routes, b, shard_index=1, num_shards=2), progress=False)
+    assert len(rows(a)) == 2 and len(rows(b)) == 2 and not info_b["provenance"]["complete"]
+    merged = merge([a, b], tmp_path / "merged")
+    assert merged["provenance"]["complete"]
+    assert without_wall(rows(tmp_path / "merged")) == without_wall(rows(out))
+    assert (tmp_path / "merged" / "report.md").is_file()
+
+
+def test_cli_run_writes_the_report(routes, tmp_path, capsys):
+    out = tmp_path / "cli"
+    code = main(["run", "--agent", "random", "--routes", routes, "--densities", "2", "--repeats", "1",
+                 "--max-routes", "1", "--time-cap-base", "5", "--quiet", "--out", str(out)])
+    assert code == 0
+    table = rows(out)
+    assert len(table) == 1 and table[0]["agent"] == "random"
+    report = (out / "report.md").read_text()
+    assert "| procedural:3 | **random (ground_truth)** (ours, run) |" in report
+    assert (out / "plots" / "metrics.png").stat().st_size > 1000
+    assert (out / "plots" / "trajectories_procedural_3.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--towns", "town09"], "town09"),
+    (["--towns", "procedural:2"], "make-routes"),
+    (["--routes", "ROUTES_BAD"], "rebuilds differently"),
+    (["--routes", "nope.json"], "not found"),
+    (["--routes", "ROUTES", "--observation", "predicted", "--perception", "missing.pt"], "missing.pt"),
+    (["--routes", "ROUTES", "--agent", "sac:missing.zip"], "missing.zip"),
+    (["--routes", "ROUTES", "--agent", "teleport"], "agent"),
+])
+def test_bad_input_is_one_line_exit_2_and_writes_nothing(routes, tmp_path, capsys, args, message):
+    bad = tmp_path / "bad.json"
+    data = json.loads(open(routes).read())
+    data["routes"][0]["route_sha256"] = "0" * 64
+    bad.write_text(json.dumps(data))
+    args = [str(bad) if a == "ROUTES_BAD" else routes if a == "ROUTES" else a for a in args]
+    out = tmp_path / "out"
+    code = main(["run", *args, "--densities", "2", "--repeats", "1", "--quiet", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert message in err and err.count("\n") == 1
+    assert not out.exists()
