@@ -1,0 +1,259 @@
+"""Agents sharing one protocol with the evaluation package: SAC, CAL's rule-based controller, the expert, random.
+
+``act(observation, info)`` gets the env's (12,) observation and its ``info`` dict and returns the
+(2,) float32 action (steer, long). Only :class:`ExpertAgent` reads the world (privileged upper
+bound); :class:`RuleBasedAgent` and :class:`SACAgent` act on the observation vector, so they drive on
+whichever affordances the env observes (predicted, noisy or true). The rule agent also reads
+``info["command"]``, the route planner's next manoeuvre (navigation, not perception; CAL's
+controller gets the same high-level command).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from data_engine.sim.planner import RoadOption
+from policy.env import decode_observation
+
+if TYPE_CHECKING:
+    from policy.env import DrivingEnv
+
+
+@runtime_checkable
+class Agent(Protocol):
+    def reset(self, seed: int) -> None: ...
+
+    def act(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray: ...
+
+
+def _action(steer: float, long: float) -> np.ndarray:
+    return np.array([min(max(steer, -1.0), 1.0), min(max(long, -1.0), 1.0)], dtype=np.float32)
+
+
+# ---------------------------------------------------------------------- random
+class RandomAgent:
+    """Uniform random actions in [-1, 1]^2 from a seeded generator."""
+
+    def __init__(self, seed: int = 0) -> None:
+        self.reset(seed)
+
+    def reset(self, seed: int) -> None:
+        self.rng = np.random.default_rng([seed, 0xA6E7])
+
+    def act(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        return self.rng.uniform(-1.0, 1.0, size=2).astype(np.float32)
+
+
+# ---------------------------------------------------------------------- expert
+class ExpertAgent:
+    """The privileged rule-based expert of data collection, noise off, no replanning (the env replans)."""
+
+    def __init__(self, env: DrivingEnv) -> None:
+        from data_engine.expert import ExpertConfig, ExpertDriver
+
+        self.env = env
+        self.driver = ExpertDriver(env.world, ExpertConfig(noise_rate=0.0, replan=False))
+        self.dt = env.world.config.control_interval * env.world.dt
+
+    def reset(self, seed: int) -> None:
+        self.driver.reset(np.random.default_rng([seed, 0xE4]))
+
+    def act(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        clean, _executed = self.driver.act(self.dt)
+        return _action(clean.steer, clean.long)
+
+
+# ---------------------------------------------------------------------- CAL rule-based controller
+@dataclass(frozen=True)
+class CALConfig:
+    """CAL's rule-based affordance controller (xl-sr/CAL ``CAL_agent.py``, ``controller/params``), adapted.
+
+    CAL works in km/h at CARLA's 20 fps with a wall-clock PID; we keep its km/h laws and gains and
+    run the PIDs on the 0.1 s control step. Adaptations, each because our setting differs:
+
+    - ``speed_limit_kmh`` 43.2 (= 12 m/s, the world's free-road cap; CAL hard-codes 30 km/h for
+      CARLA 0.8's towns, our lanes are 50 km/h); on a turn command the limit is CAL's 16 km/h.
+    - red light: CAL brakes as soon as its (short-range) light classifier fires; our flag covers the
+      whole 30 m horizon, so the red state starts where CAL's braking law (brake 0.8 v / 30 km/h, full
+      brake below 5 km/h) stops the car ``stop_margin`` m before the line.
+    - stop sign (CARLA 0.8 had none): the same stopping law toward the stop line while the flag
+      says the stop is not yet done; the flag clears once the car has stood still.
+    - the flags are 0/1 (argmax of the perception heads), so CAL's probability thresholds
+      (hazard 0.9, red 0.98) become ``> 0.5``.
+    - over the limit: CAL brakes above limit + 10 km/h; on a turn command we use limit + 2 km/h, because
+      from our 43 km/h cruise the car otherwise coasts into a 10 m-radius junction turn at 25 km/h.
+    - Stanley: CAL's gains per command (k straight 1, left 0.5, right 1; damping D 0.1 / 0.05 / 0.075,
+      lambda 0.1), with the speed in m/s as in the standard Stanley law (``atan2(k e, v)``); CAL divides
+      by km/h, which makes the cross-track term 3.6x weaker, and the car then left the lane in our turns.
+      Our steer sign is + left, CAL/CARLA's + right, and our lateral distance is + left, so
+      steer = -(theta + atan2(k e, v)) / 35 deg.
+    """
+
+    speed_limit_kmh: float = 43.2
+    turn_limit_kmh: float = 16.0
+    over_limit_margin_kmh: float = 10.0
+    over_limit_margin_turn_kmh: float = 2.0
+    follow_c: float = 3.0
+    follow_d0: float = -0.5
+    follow_max_distance: float = 30.0  # m: clip(limit, 30, 50) in CAL, i.e. 30 m at these limits
+    cruise_pid: tuple[float, float, float] = (0.06, 0.0258, 0.014)
+    follow_pid: tuple[float, float, float] = (0.16, 0.08, 0.01)
+    windup_guard: float = 20.0
+    max_throttle: float = 0.8
+    red_brake_gain: float = 0.8  # brake = gain * v / 30 km/h
+    red_full_brake_below_kmh: float = 5.0
+    over_limit_brake_gain: float = 0.3
+    stop_margin: float = 2.0  # m before the line where the stopping law should end
+    max_brake_decel: float = 8.0  # m/s^2 of the ego at brake 1 (EgoVehicleConfig.max_brake)
+    stanley_k: tuple[float, float, float] = (1.0, 0.5, 1.0)  # straight, left, right
+    stanley_damping: tuple[float, float, float] = (0.1, 0.05, 0.075)
+    stanley_lambda: float = 0.1
+    max_steer_deg: float = 35.0
+    dt: float = 0.1
+
+
+class PID:
+    """IvPID-style PID on the control step (CAL's ``PID_Controller.py`` with sim time)."""
+
+    def __init__(self, gains: tuple[float, float, float], windup: float, dt: float) -> None:
+        self.kp, self.ki, self.kd = gains
+        self.windup = windup
+        self.dt = dt
+        self.reset()
+
+    def reset(self) -> None:
+        self.integral = 0.0
+        self.last_error: float | None = None
+
+    def __call__(self, error: float) -> float:
+        self.integral = min(max(self.integral + error * self.dt, -self.windup), self.windup)
+        derivative = 0.0 if self.last_error is None else (error - self.last_error) / self.dt
+        self.last_error = error
+        return self.kp * error + self.ki * self.integral + self.kd * derivative
+
+
+class RuleBasedAgent:
+    """CAL's controller on the observed affordances; ``state`` names the longitudinal state of the last act."""
+
+    STATES = ("hazard_stop", "red_light", "stop_sign", "over_limit", "following", "cruising", "standing")
+
+    def __init__(self, config: CALConfig | None = None) -> None:
+        self.config = config or CALConfig()
+        cfg = self.config
+        self.cruise = PID(cfg.cruise_pid, cfg.windup_guard, cfg.dt)
+        self.follow = PID(cfg.follow_pid, cfg.windup_guard, cfg.dt)
+        self.state = "cruising"
+
+    def reset(self, seed: int) -> None:
+        self.cruise.reset()
+        self.follow.reset()
+        self.state = "cruising"
+
+    # ------------------------------------------------------------------ longitudinal
+    def _stopping_law_distance(self, v_kmh: float) -> float:
+        """Metres CAL's red-light braking law needs to stop from ``v_kmh`` (brake ~ v, full below 5 km/h)."""
+        cfg = self.config
+        k = cfg.red_brake_gain * cfg.max_brake_decel / 30.0 * 3.6  # 1/s: a = k v under the law
+        v, v_full = v_kmh / 3.6, cfg.red_full_brake_below_kmh / 3.6
+        return max(v - v_full, 0.0) / k + min(v, v_full) ** 2 / (2.0 * cfg.max_brake_decel)
+
+    def _stop_brake(self, v_kmh: float) -> float:
+        cfg = self.config
+        return 1.0 if v_kmh <= cfg.red_full_brake_below_kmh else min(cfg.red_brake_gain * v_kmh / 30.0, 1.0)
+
+    def longitudinal(self, obs: dict[str, float], command: int) -> tuple[float, float, str]:
+        """(throttle, brake, state) from decoded observations (physical units)."""
+        cfg = self.config
+        v_kmh = obs["speed"] * 3.6
+        turning = command in (int(RoadOption.LEFT), int(RoadOption.RIGHT))
+        limit = cfg.turn_limit_kmh if turning else cfg.speed_limit_kmh
+        reach = self._stopping_law_distance(v_kmh) + cfg.stop_margin + obs["speed"] * cfg.dt
+        if obs["hazard_stop"] > 0.5:
+            self.cruise.reset()
+            self.follow.reset()
+            return 0.0, 1.0, "hazard_stop"
+        if obs["red_light"] > 0.5 and obs["traffic_light_distance"] <= reach:
+            self.cruise.reset()
+            self.follow.reset()
+            return 0.0, self._stop_brake(v_kmh), "red_light"
+        if obs["stop_sign"] > 0.5 and obs["stop_sign_distance"] <= reach:
+            self.cruise.reset()
+            self.follow.reset()
+            return 0.0, self._stop_brake(v_kmh), "stop_sign"
+        margin = cfg.over_limit_margin_turn_kmh if turning else cfg.over_limit_margin_kmh
+        if v_kmh > limit + margin:
+            self.cruise.reset()  # the wound-up integral would otherwise fight the brake
+            return 0.0, min(cfg.over_limit_brake_gain * v_kmh / 30.0, 1.0), "over_limit"
+        d = obs["vehicle_distance"]
+        if d < cfg.follow_max_distance:
+            target = limit * (1.0 - math.exp(-(cfg.follow_c / limit) * d - cfg.follow_d0))
+            self.cruise.reset()
+            throttle = self.follow(max(target, 0.0) - v_kmh)
+            # CAL's follower never brakes by itself: a negative output is zero throttle.
+            return min(max(throttle, 0.0), cfg.max_throttle), 0.0, "following"
+        self.follow.reset()
+        throttle = self.cruise(limit - v_kmh)
+        return min(max(throttle, 0.0), cfg.max_throttle), 0.0, "cruising"
+
+    # ------------------------------------------------------------------ lateral
+    def lateral(self, obs: dict[str, float], command: int) -> float:
+        """Stanley steering on lateral distance + relative angle, CAL's damping, normalised by 35 deg."""
+        cfg = self.config
+        v_kmh = obs["speed"] * 3.6
+        if abs(v_kmh) <= 0.1:
+            return 0.0
+        k_index = 1 if command == int(RoadOption.LEFT) else 2 if command == int(RoadOption.RIGHT) else 0
+        k = cfg.stanley_k[k_index]
+        delta = obs["relative_angle"] + math.atan2(k * obs["lateral_distance"], obs["speed"])
+        steer = -delta / math.radians(cfg.max_steer_deg)
+        magnitude = abs(steer) - cfg.stanley_damping[k_index] * math.exp(-cfg.stanley_lambda * abs(steer))
+        return math.copysign(min(max(magnitude, 0.0), 1.0), steer)
+
+    def act(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        obs = decode_observation(observation)
+        command = int(info.get("command", int(RoadOption.LANEFOLLOW)))
+        throttle, brake, self.state = self.longitudinal(obs, command)
+        steer = self.lateral(obs, command)
+        return _action(steer, throttle if brake <= 0.0 else -brake)
+
+
+# ---------------------------------------------------------------------- SAC
+class SACAgent:
+    """A trained stable-baselines3 SAC policy (deterministic actions)."""
+
+    def __init__(self, path: str | Path, device: str = "cpu") -> None:
+        from stable_baselines3 import SAC
+
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: SAC checkpoint not found")
+        self.path = path
+        self.model = SAC.load(path, device=device)
+        shape = self.model.observation_space.shape
+        if shape != (12,):
+            raise ValueError(f"{path}: SAC policy observes shape {shape}, the DrivingEnv observation is (12,)")
+
+    def reset(self, seed: int) -> None:
+        pass  # deterministic policy, no state
+
+    def act(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        action, _ = self.model.predict(np.asarray(observation, dtype=np.float32), deterministic=True)
+        return np.asarray(action, dtype=np.float32).reshape(2)
+
+
+def load_agent(spec: str, env: DrivingEnv) -> Agent:
+    """``"expert" | "rule" | "random" | "sac:PATH"`` -> an agent for ``env``."""
+    if spec == "expert":
+        return ExpertAgent(env)
+    if spec == "rule":
+        return RuleBasedAgent(CALConfig(dt=env.world.config.control_interval * env.world.dt))
+    if spec == "random":
+        return RandomAgent(env.config.seed)
+    if spec.startswith("sac:"):
+        return SACAgent(spec.removeprefix("sac:"))
+    raise ValueError(f"unknown agent {spec!r}: expected 'expert', 'rule', 'random' or 'sac:PATH'")

@@ -1,0 +1,399 @@
+"""``DrivingEnv``: the World as a gymnasium env at 10 Hz, observing (predicted / noisy / true) affordances.
+
+Observation ``Box(12,)`` float32, in this order (DESIGN.md "Policy"):
+
+- the 9 affordances in the paper's order (= the spec's order, ``data_engine.affordances``), in the
+  spec's normalised units: lateral distance / 2 m and relative angle / (pi/4) clipped to [-1, 1],
+  the four distances min(d, 30 m) / 30 m, the three flags 0/1;
+- the ego speed / 15 m/s clipped to [0, 1] (15 m/s is above every lane limit of Town01-03,
+  13.89 m/s, so the agent can see it is speeding);
+- the previous *executed* steering and longitudinal commands (after the optional safety shield).
+
+Action ``Box(-1, 1, (2,))`` float32 = (steer, long): steer > 0 turns left, long > 0 throttle,
+< 0 brake. One env step holds the action for ``world.config.control_interval`` sim steps (0.1 s);
+events of those sim steps are accumulated; the env step stops early at a terminal event or a destination.
+
+Observation sources: ``ground_truth`` (the world's oracle), ``noisy`` (ground truth through a
+perception error model fitted from a benchmark, :mod:`policy.error_model`), ``predicted`` (the
+sensor rig renders the cameras and LiDAR every control step and the frozen perception
+``Predictor`` in eval mode, no gradients, predicts the affordances: the paper's setting).
+
+Episodes: a random route between two drivable lanes (the world's planner), or ``options["route"]``.
+Reaching the destination gives +100 and plans a new route from there (not terminal) unless
+``replan_at_destination=False``, which ends the episode with ``ROUTE_COMPLETED`` (evaluation).
+Collisions, red-light / stop-sign violations, off-road / off-lane and ``no_progress_steps``
+control steps without progress (the world's counter, which does not count while a stopping
+constraint legitimately holds the car) terminate; ``max_episode_steps`` truncates (``TIME_CAP``).
+The reward is computed from ground truth (:mod:`policy.reward`).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import asdict, dataclass, field, fields
+from enum import StrEnum
+from pathlib import Path
+from typing import Any, Literal
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from data_engine.affordances import AFFORDANCE_NAMES, Affordances, normalise_vector
+from data_engine.sim.planner import Route, RouteError
+from data_engine.sim.traffic import TrafficConfig
+from data_engine.sim.vehicle import EgoControl
+from data_engine.sim.world import EventKind, World, WorldConfig
+from policy.reward import TERM_NAMES, RewardConfig, RewardInputs, compute_reward
+
+logger = logging.getLogger(__name__)
+
+OBSERVATION_SOURCES = ("ground_truth", "noisy", "predicted")
+SPEED_SCALE = 15.0  # m/s: observation speed = clip(v / SPEED_SCALE, 0, 1)
+OBS_DIM = 12
+N_AFF = len(AFFORDANCE_NAMES)
+
+
+class Termination(StrEnum):
+    COLLISION_VEHICLE = "collision_vehicle"
+    COLLISION_PEDESTRIAN = "collision_pedestrian"
+    COLLISION_OTHER = "collision_other"
+    RED_LIGHT = "red_light_violation"
+    STOP_SIGN = "stop_sign_violation"
+    OFF_ROAD = "off_road"
+    OFF_LANE = "off_lane"
+    NO_PROGRESS = "no_progress"
+    ROUTE_COMPLETED = "route_completed"  # only with replan_at_destination=False
+    TIME_CAP = "time_cap"  # truncation (truncated=True)
+
+
+# Terminal world events, most severe first: when several happen in one control step the first one
+# is the termination reason (and its one-time reward is the step's event reward).
+TERMINAL_EVENTS: tuple[tuple[EventKind, Termination], ...] = (
+    (EventKind.COLLISION_PEDESTRIAN, Termination.COLLISION_PEDESTRIAN),
+    (EventKind.COLLISION_VEHICLE, Termination.COLLISION_VEHICLE),
+    (EventKind.RED_LIGHT, Termination.RED_LIGHT),
+    (EventKind.STOP_SIGN, Termination.STOP_SIGN),
+    (EventKind.COLLISION_OTHER, Termination.COLLISION_OTHER),
+    (EventKind.OFF_ROAD, Termination.OFF_ROAD),
+    (EventKind.OFF_LANE, Termination.OFF_LANE),
+)
+_TERMINAL_KINDS = frozenset(kind for kind, _ in TERMINAL_EVENTS)
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Everything that defines a DrivingEnv; saved as JSON next to every training run."""
+
+    town: str = "town03"
+    num_vehicles: int = 60
+    pedestrians: bool = True  # random pedestrian crossings ahead of the ego (and ambient ones)
+    observation: Literal["ground_truth", "noisy", "predicted"] = "ground_truth"
+    perception_checkpoint: str | None = None  # required for "predicted"
+    error_model: str | None = None  # JSON of policy.error_model, required for "noisy"
+    seed: int = 0
+    max_episode_steps: int = 2000  # control steps (200 s) before truncation
+    replan_at_destination: bool = True
+    no_progress_steps: int = 50
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    safety_wrapper: bool = False
+    route_min_length: float = 300.0  # m, random start-goal routes
+    replan_min_length: float = 250.0  # m, routes planned at the destination
+    map_seed: int = 0  # props (buildings, parked cars) of the town
+    perception_device: str = "cpu"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.town, str) or not self.town:
+            raise ValueError(f"EnvConfig.town must be a town name or net path, got {self.town!r}")
+        if self.observation not in OBSERVATION_SOURCES:
+            raise ValueError(f"EnvConfig.observation must be one of {OBSERVATION_SOURCES}, got {self.observation!r}")
+        if self.observation == "predicted" and not self.perception_checkpoint:
+            raise ValueError("EnvConfig.perception_checkpoint is required for observation='predicted'")
+        if self.observation == "noisy" and not self.error_model:
+            raise ValueError("EnvConfig.error_model (a fitted error-model JSON) is required for observation='noisy'")
+        for name in ("num_vehicles", "seed", "map_seed"):
+            if not isinstance(getattr(self, name), int) or getattr(self, name) < 0:
+                raise ValueError(f"EnvConfig.{name} must be an integer >= 0, got {getattr(self, name)!r}")
+        for name in ("max_episode_steps", "no_progress_steps"):
+            if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
+                raise ValueError(f"EnvConfig.{name} must be an integer >= 1, got {getattr(self, name)!r}")
+        for name in ("route_min_length", "replan_min_length"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"EnvConfig.{name} must be > 0 m, got {getattr(self, name)!r}")
+        if not isinstance(self.reward, RewardConfig):
+            raise ValueError(f"EnvConfig.reward must be a RewardConfig, got {type(self.reward).__name__}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> EnvConfig:
+        data = dict(data)
+        unknown = sorted(set(data) - {f.name for f in fields(cls)})
+        if unknown:
+            raise ValueError(f"EnvConfig: unknown field(s) {unknown}")
+        if isinstance(data.get("reward"), dict):
+            data["reward"] = RewardConfig.from_dict(data["reward"])
+        return cls(**data)
+
+    def world_config(self) -> WorldConfig:
+        peds = {} if self.pedestrians else {"pedestrian_crossings_per_minute": 0.0,
+                                            "ambient_pedestrians_per_minute": 0.0}
+        return WorldConfig(town=self.town, map_seed=self.map_seed,
+                           traffic=TrafficConfig(num_vehicles=self.num_vehicles),
+                           route_min_length=self.route_min_length, **peds)
+
+
+def observation_space() -> spaces.Box:
+    low = np.array([-1.0, -1.0] + [0.0] * (N_AFF - 2) + [0.0, -1.0, -1.0], dtype=np.float32)
+    high = np.ones(OBS_DIM, dtype=np.float32)
+    return spaces.Box(low=low, high=high, dtype=np.float32)
+
+
+def build_observation(affordances: np.ndarray, speed: float, prev_action: np.ndarray) -> np.ndarray:
+    """(9 physical affordances, m/s, previous (steer, long)) -> the (12,) float32 observation."""
+    obs = np.empty(OBS_DIM, dtype=np.float32)
+    obs[:N_AFF] = normalise_vector(np.asarray(affordances, dtype=np.float64))
+    obs[N_AFF] = min(max(speed / SPEED_SCALE, 0.0), 1.0)
+    obs[N_AFF + 1:] = prev_action
+    return obs
+
+
+def decode_observation(obs: np.ndarray) -> dict[str, float]:
+    """The observation in physical units: the 9 affordance names, ``speed`` (m/s), ``prev_steer``, ``prev_long``."""
+    from data_engine.affordances import AFFORDANCES
+
+    obs = np.asarray(obs, dtype=np.float64)
+    out = {f.name: float(f.denormalise(obs[k])) for k, f in enumerate(AFFORDANCES)}
+    out.update(speed=float(obs[N_AFF] * SPEED_SCALE), prev_steer=float(obs[N_AFF + 1]),
+               prev_long=float(obs[N_AFF + 2]))
+    return out
+
+
+class DrivingEnv(gym.Env):
+    """See the module docstring. ``env.world`` is the World (privileged agents, trajectory logging)."""
+
+    metadata = {"render_modes": []}  # noqa: RUF012 (gymnasium's convention)
+
+    def __init__(self, config: EnvConfig | None = None) -> None:
+        super().__init__()
+        self.config = config = config or EnvConfig()
+        self.world = World.from_config(config.world_config())
+        self.observation_space = observation_space()
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self._interval = self.world.config.control_interval
+        self._control_dt = self._interval * self.world.dt
+        self._noise = None
+        self._rig = None
+        self._predictor = None
+        if config.observation == "noisy":
+            from policy.error_model import ErrorModel
+
+            self._noise_model = ErrorModel.load(Path(config.error_model))  # type: ignore[arg-type]
+        if config.observation == "predicted":
+            self._predictor, self._rig = _load_perception(self.world, Path(config.perception_checkpoint),
+                                                          config.perception_device)
+        self._shield = None
+        if config.safety_wrapper:
+            from policy.safety import SafetyShield
+
+            self._shield = SafetyShield()
+        self._np_random, _ = gym.utils.seeding.np_random(config.seed)
+        self._ready = False
+
+    # ------------------------------------------------------------------ gymnasium API
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        episode_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**31 - 1))
+        route: Route | None = (options or {}).get("route")
+        self.episode_seed = episode_seed
+        try:
+            self.world.reset(episode_seed, route=route)
+        except RouteError as exc:
+            raise RouteError(f"{self.config.town}: {exc}") from exc
+        self._rng = np.random.default_rng([episode_seed, 0x5EED])
+        if self.config.observation == "noisy":
+            self._noise = self._noise_model.sampler(np.random.default_rng([episode_seed, 0x401]))
+        if self._rig is not None:
+            self._rig.reset(episode_seed)
+        if self._shield is not None:
+            self._shield.reset()
+        self._steps = 0
+        self._routes_completed = 0
+        self._prev_action = np.zeros(2, dtype=np.float32)
+        self._prev_progress = self.world.route_progress
+        self._start_odometer = self.world.odometer
+        aff = self.world.affordances()
+        self._prev_angle = aff.relative_angle
+        self._ready = True
+        obs, observed = self._observe(aff)
+        self._last_obs = obs
+        info = self._info(aff, observed, events=[], termination=None, terms=None, shield=False)
+        return obs, info
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if not self._ready:
+            raise RuntimeError("DrivingEnv.step() called before reset() (or after the episode ended)")
+        world, cfg = self.world, self.config
+        act = np.clip(np.asarray(action, dtype=np.float64).reshape(2), -1.0, 1.0)
+        if not np.all(np.isfinite(act)):
+            raise ValueError(f"DrivingEnv.step: action must be finite, got {action!r}")
+        shielded = False
+        if self._shield is not None:
+            act, shielded = self._shield.filter(act, self._last_obs)
+        control = EgoControl(float(act[0]), float(act[1]))
+        events = []
+        for _ in range(self._interval):
+            result = world.step(control)
+            events.extend(result.events)
+            if any(e.kind in _TERMINAL_KINDS or e.kind == EventKind.DESTINATION for e in result.events):
+                # A terminal event ends the episode (later sim steps would only prolong the crash); at a
+                # destination the route must be replaced before the next sim step: routes end at a lane's
+                # end, i.e. often at a stop line the old route cannot see past.
+                break
+        self._steps += 1
+        kinds = {e.kind for e in events}
+        termination: Termination | None = next((t for kind, t in TERMINAL_EVENTS if kind in kinds), None)
+        if termination is None and world.no_progress_steps >= cfg.no_progress_steps:
+            termination = Termination.NO_PROGRESS
+        destinations = sum(1 for e in events if e.kind == EventKind.DESTINATION)
+        aff = world.affordances()
+        constraint = world.stopping_constraint()
+        progress = world.route_progress
+        inputs = RewardInputs(
+            lateral_distance=aff.lateral_distance, relative_angle=aff.relative_angle,
+            prev_relative_angle=self._prev_angle, speed=world.ego.speed, free_speed=world.desired_speed(),
+            speed_limit=aff.speed_limit, steer=float(act[0]), prev_steer=float(self._prev_action[0]),
+            progress_delta=max(progress - self._prev_progress, 0.0),
+            constraint_distance=None if constraint is None else float(constraint.distance),
+            termination=None if termination is None else str(termination), destinations=destinations)
+        terms = compute_reward(cfg.reward, inputs)
+        self._prev_progress = progress
+        self._prev_angle = aff.relative_angle
+        self._prev_action = act.astype(np.float32)
+        if destinations and termination is None:
+            if cfg.replan_at_destination and self._replan():
+                self._routes_completed += destinations
+                aff = world.affordances()
+            else:
+                self._routes_completed += destinations
+                termination = Termination.ROUTE_COMPLETED
+        truncated = False
+        if termination is None and self._steps >= cfg.max_episode_steps:
+            termination = Termination.TIME_CAP
+            truncated = True
+        terminated = termination is not None and not truncated
+        if termination is not None:
+            self._ready = False
+        obs, observed = self._observe(aff)
+        self._last_obs = obs
+        info = self._info(aff, observed, [e.as_dict() for e in events], termination, terms, shielded)
+        return obs, float(terms.total), terminated, truncated, info
+
+    def close(self) -> None:
+        if self._rig is not None:
+            self._rig.close()
+            self._rig = None
+
+    # ------------------------------------------------------------------ internals
+    def _replan(self) -> bool:
+        """A new route from the end of the finished one; False if none exists (dead end)."""
+        world = self.world
+        lane = int(world.route.lanes[-1])
+        pos = world.network.project_to_lane(lane, world.ego.x, world.ego.y)
+        try:
+            route = world.planner.random_route_from(lane, self._rng, self.config.replan_min_length,
+                                                    start_s=max(pos.s - 2.0, 0.0))
+        except RouteError:
+            logger.info("no route onwards from lane %s: the episode ends at the destination",
+                        world.network.lanes[lane].lane_id)
+            return False
+        world.set_route(route)
+        self._prev_progress = world.route_progress
+        return True
+
+    def _observe(self, aff: Affordances) -> tuple[np.ndarray, np.ndarray]:
+        """(observation, observed affordances in physical units)."""
+        truth = aff.as_array().astype(np.float64)
+        source = self.config.observation
+        if source == "ground_truth":
+            observed = truth
+        elif source == "noisy":
+            observed = self._noise.apply(truth, self.world.ego.speed)
+        else:
+            observed = self._predict(aff)
+        obs = build_observation(observed, self.world.ego.speed, self._prev_action)
+        return np.clip(obs, self.observation_space.low, self.observation_space.high), observed
+
+    def _predict(self, aff: Affordances) -> np.ndarray:
+        frame = self._rig.read()
+        lidar = self._rig.lidar
+        names = self._rig.config.camera.names
+        if frame.lidar is not None:
+            range_image = frame.lidar.range_image
+            elevations, azimuths = lidar.elevations, lidar.azimuths
+        else:  # image-only perception: no LiDAR rendered; the BEV input is empty
+            lc = self._rig.config.lidar_config
+            range_image = np.zeros((lc.channels, lc.azimuth_steps), dtype=np.float32)
+            elevations = np.linspace(-0.5, 0.17, lc.channels)
+            azimuths = np.linspace(-math.pi, math.pi, lc.azimuth_steps, endpoint=False)
+        pred = self._predictor.predict([frame.images[n] for n in names], range_image, elevations, azimuths,
+                                       tuple(self._rig.config.lidar_config.mount), aff.target_point)
+        return np.array([pred[name] for name in AFFORDANCE_NAMES], dtype=np.float64)
+
+    def _info(self, aff: Affordances, observed: np.ndarray, events: list[dict], termination: Termination | None,
+              terms: Any, shield: bool) -> dict[str, Any]:
+        world = self.world
+        info: dict[str, Any] = {
+            "distance_m": float(world.odometer - self._start_odometer),
+            "route_completion": float(world.route_completion),
+            "routes_completed": int(self._routes_completed),
+            "termination": None if termination is None else str(termination),
+            "events": events,
+            "affordances": {name: float(getattr(aff, name)) for name in AFFORDANCE_NAMES},
+            "observed_affordances": {name: float(v) for name, v in zip(AFFORDANCE_NAMES, observed, strict=True)},
+            "command": int(aff.command),
+            "speed_limit": float(aff.speed_limit),
+            "speed_mps": float(world.ego.speed),
+            "position": (float(world.ego.x), float(world.ego.y)),
+            "yaw": float(world.ego.yaw),
+            "step": int(self._steps),
+            "episode_seed": int(self.episode_seed),
+            "safety_override": bool(shield),
+        }
+        for name in TERM_NAMES:
+            info[f"reward_{name}"] = 0.0 if terms is None else float(getattr(terms, name))
+        return info
+
+
+def _load_perception(world: World, checkpoint: Path, device: str):
+    """(Predictor, SensorRig) for ``predicted`` observations; checks the checkpoint against the affordance spec."""
+    import json
+
+    import torch
+
+    from data_engine.affordances import spec_as_dict
+    from data_engine.sensors.rig import SensorConfig, SensorRig
+    from perception.predictor import Predictor
+    from perception.train import load_checkpoint
+
+    if not checkpoint.is_file():
+        raise FileNotFoundError(f"{checkpoint}: perception checkpoint not found")
+    state = load_checkpoint(checkpoint)
+    spec = state.get("affordance_spec")
+    if json.loads(json.dumps(spec)) != json.loads(json.dumps(spec_as_dict())):
+        raise ValueError(f"{checkpoint}: the checkpoint's affordance spec does not match data_engine.affordances "
+                         "(retrain or use a checkpoint of this code version)")
+    from perception.models import build_model
+
+    model = build_model(state["model_config"])
+    model.load_state_dict(state["model"])
+    model.requires_grad_(False)
+    predictor = Predictor(model, state["model_config"], device)
+    if torch.get_num_threads() > 1 and device == "cpu":
+        logger.debug("perception on CPU with %d threads", torch.get_num_threads())
+    image_only = state["model_config"].variant == "image_only"
+    rig = SensorRig(world, SensorConfig(lidar=not image_only))
+    return predictor, rig

@@ -1,0 +1,225 @@
+"""DrivingEnv on a real World (tiny procedural town): API checks, layout, info contract, episode rules, seeding."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+from data_engine.affordances import AFFORDANCE_NAMES, normalise_vector
+from policy.env import DrivingEnv, EnvConfig, Termination, build_observation, decode_observation
+from policy.reward import TERM_NAMES, RewardConfig
+from tests.policy.conftest import TINY
+
+INFO_KEYS = {"distance_m", "route_completion", "routes_completed", "termination", "events", "affordances",
+             "speed_mps", "position", "yaw", "step", *(f"reward_{t}" for t in TERM_NAMES)}
+
+
+def make(**overrides: object) -> DrivingEnv:
+    return DrivingEnv(EnvConfig(**(TINY | {"num_vehicles": 4} | overrides)))  # type: ignore[arg-type]
+
+
+def test_config_validation_and_round_trip() -> None:
+    with pytest.raises(ValueError, match="observation"):
+        EnvConfig(observation="lidar")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="perception_checkpoint"):
+        EnvConfig(observation="predicted")
+    with pytest.raises(ValueError, match="error_model"):
+        EnvConfig(observation="noisy")
+    with pytest.raises(ValueError, match="max_episode_steps"):
+        EnvConfig(max_episode_steps=0)
+    cfg = EnvConfig(town="town01", num_vehicles=20, reward=RewardConfig(shaping="sparse"), safety_wrapper=True)
+    again = EnvConfig.from_dict(json.loads(json.dumps(cfg.to_dict())))
+    assert again == cfg and again.reward.shaping == "sparse"
+    with pytest.raises(ValueError, match="unknown"):
+        EnvConfig.from_dict({"town": "town01", "vehicles": 3})
+
+
+def test_unknown_town_is_a_clear_error() -> None:
+    with pytest.raises(Exception, match="no such built-in town"):
+        DrivingEnv(EnvConfig(town="town99"))
+
+
+def test_gymnasium_and_sb3_check_env() -> None:
+    env = make()
+    check_env(env, skip_render_check=True)
+    sb3_check_env(make(), warn=True)
+
+
+def test_observation_layout_and_info_contract() -> None:
+    env = make()
+    obs, info = env.reset(seed=3)
+    assert obs.shape == (12,) and obs.dtype == np.float32
+    assert INFO_KEYS <= set(info)
+    truth = np.array([info["affordances"][n] for n in AFFORDANCE_NAMES])
+    np.testing.assert_allclose(obs[:9], normalise_vector(truth), atol=1e-6)
+    assert obs[9] == 0.0 and obs[10] == 0.0 and obs[11] == 0.0
+    for _ in range(10):
+        obs, reward, terminated, truncated, info = env.step(np.array([0.05, 0.6], dtype=np.float32))
+    assert not (terminated or truncated)
+    assert obs[10] == pytest.approx(0.05) and obs[11] == pytest.approx(0.6)
+    assert obs[9] == pytest.approx(min(info["speed_mps"] / 15.0, 1.0), abs=1e-6)
+    assert INFO_KEYS <= set(info) and info["step"] == 10 and info["termination"] is None
+    assert reward == pytest.approx(sum(info[f"reward_{t}"] for t in TERM_NAMES))
+    assert info["distance_m"] > 0.5 and 0.0 < info["route_completion"] < 1.0
+    assert info["position"] == (pytest.approx(env.world.ego.x), pytest.approx(env.world.ego.y))
+    decoded = decode_observation(obs)
+    assert decoded["speed"] == pytest.approx(info["speed_mps"], abs=1e-4)
+    assert decoded["lateral_distance"] == pytest.approx(info["affordances"]["lateral_distance"], abs=1e-5)
+
+
+def test_build_observation_clips_and_orders() -> None:
+    aff = np.array([3.0, -1.0, 40.0, 10.0, 30.0, 0.0, 1, 0, 1], dtype=np.float64)
+    obs = build_observation(aff, 20.0, np.array([0.5, -0.25], dtype=np.float32))
+    np.testing.assert_allclose(obs, [1.0, -1.0, 1.0, 1 / 3, 1.0, 0.0, 1, 0, 1, 1.0, 0.5, -0.25], atol=1e-6)
+
+
+def _trajectory(env: DrivingEnv, seed: int, steps: int = 40) -> list[tuple]:
+    obs, _ = env.reset(seed=seed)
+    rng = np.random.default_rng(7)
+    out = [(obs.tobytes(), 0.0)]
+    for _ in range(steps):
+        obs, reward, terminated, truncated, _ = env.step(rng.uniform([-0.1, 0.0], [0.1, 1.0]).astype(np.float32))
+        out.append((obs.tobytes(), reward))
+        if terminated or truncated:
+            break
+    return out
+
+
+def test_same_seed_same_trajectory() -> None:
+    a, b = make(), make()
+    assert _trajectory(a, 11) == _trajectory(b, 11)
+    assert _trajectory(a, 11) != _trajectory(a, 12)
+    # Unseeded resets draw episode seeds from EnvConfig.seed: reproducible across instances.
+    c, d = make(seed=5), make(seed=5)
+    c.reset(), d.reset()
+    assert c.episode_seed == d.episode_seed
+    c.reset(), d.reset()
+    assert c.episode_seed == d.episode_seed
+
+
+def test_time_cap_truncates() -> None:
+    env = make(max_episode_steps=3)
+    env.reset(seed=0)
+    flags = [env.step(np.array([0.0, 0.2], dtype=np.float32))[2:4] for _ in range(3)]
+    assert flags[:2] == [(False, False), (False, False)] and flags[2] == (False, True)
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.zeros(2, dtype=np.float32))
+
+
+def _free_start(env: DrivingEnv) -> int:
+    for seed in range(50):
+        env.reset(seed=seed)
+        if env.world.stopping_constraint() is None and env.world.affordances().traffic_light_distance >= 30:
+            return seed
+    raise AssertionError("no free start found")
+
+
+def test_no_progress_terminates_on_a_free_road() -> None:
+    env = make(num_vehicles=0, pedestrians=False, no_progress_steps=12)
+    _free_start(env)
+    counts = []
+    for k in range(1, 30):  # noqa: B007 (k is checked after the loop)
+        _, _reward, terminated, _truncated, info = env.step(np.array([0.0, -1.0], dtype=np.float32))
+        counts.append(env.world.no_progress_steps)
+        if terminated:
+            break
+    # The env ends the episode the first control step the world's counter reaches the limit.
+    assert info["termination"] == Termination.NO_PROGRESS and counts[-1] == 12 and counts[-2] == 11
+    assert k in (12, 13)
+    assert info["reward_event"] == -50.0 and info["reward_prog"] == pytest.approx(-0.4)
+
+
+def test_collision_with_a_parked_car_terminates() -> None:
+    env = make(num_vehicles=0, pedestrians=False)
+    _free_start(env)
+    world = env.world
+    x, y, heading = world.route.point_at(world.route_progress + 12.0)
+    world.add_parked_vehicle(x, y, heading)
+    for _ in range(80):
+        _, _reward, terminated, truncated, info = env.step(np.array([0.0, 1.0], dtype=np.float32))
+        if terminated or truncated:
+            break
+    assert terminated and info["termination"] == Termination.COLLISION_VEHICLE
+    assert info["reward_event"] == -100.0
+    assert "collision_vehicle" in [e["kind"] for e in info["events"]]
+
+
+def _drive_to_destination(env: DrivingEnv) -> dict:
+    from policy.agents import ExpertAgent
+
+    obs, info = env.reset(seed=2)
+    world = env.world
+    world.place_ego(world.route.length - 25.0, speed=5.0)
+    agent = ExpertAgent(env)
+    agent.reset(2)
+    for _ in range(200):
+        obs, _reward, terminated, truncated, info = env.step(agent.act(obs, info))
+        if info["reward_event"] != 0.0 or terminated or truncated:
+            return info | {"terminated": terminated, "truncated": truncated}
+    raise AssertionError("destination not reached")
+
+
+def test_destination_replans_or_ends() -> None:
+    env = make(num_vehicles=0, pedestrians=False)
+    info = _drive_to_destination(env)
+    assert info["reward_event"] == 100.0 and not info["terminated"] and info["routes_completed"] == 1
+    assert info["route_completion"] < 0.2  # a fresh route from here
+    assert "destination_reached" in [e["kind"] for e in info["events"]]
+    env = make(num_vehicles=0, pedestrians=False, replan_at_destination=False)
+    info = _drive_to_destination(env)
+    assert info["terminated"] and info["termination"] == Termination.ROUTE_COMPLETED
+    assert info["reward_event"] == 100.0 and info["route_completion"] == pytest.approx(1.0, abs=0.02)
+
+
+def test_options_route_is_used() -> None:
+    env = make()
+    env.reset(seed=1)
+    route = env.world.route
+    env.reset(seed=9, options={"route": route})
+    assert env.world.route is route
+
+
+def test_predicted_observations_from_a_frozen_checkpoint(tiny_checkpoint) -> None:
+    env = make(observation="predicted", perception_checkpoint=str(tiny_checkpoint))
+    obs, info = env.reset(seed=0)
+    assert env.observation_space.contains(obs)
+    observed = np.array([info["observed_affordances"][n] for n in AFFORDANCE_NAMES])
+    np.testing.assert_allclose(obs[:9], normalise_vector(observed), atol=1e-5)
+    assert set(np.unique(observed[6:])) <= {0.0, 1.0}
+    obs2, *_ = env.step(np.array([0.0, 0.5], dtype=np.float32))
+    assert env.observation_space.contains(obs2)
+    params = env._predictor.model.parameters()
+    assert not env._predictor.model.training and not any(p.requires_grad for p in params)
+    env.close()
+
+
+def test_predicted_rejects_missing_and_foreign_checkpoints(tmp_path, tiny_checkpoint) -> None:
+    import torch
+
+    with pytest.raises(FileNotFoundError, match="not found"):
+        make(observation="predicted", perception_checkpoint=str(tmp_path / "none.pt"))
+    state = torch.load(tiny_checkpoint, weights_only=True)
+    spec = json.loads(state["affordance_spec"])
+    spec["fields"][2]["scale"] = 50.0
+    state["affordance_spec"] = json.dumps(spec)
+    foreign = tmp_path / "foreign.pt"
+    torch.save(state, foreign)
+    with pytest.raises(ValueError, match="affordance spec"):
+        make(observation="predicted", perception_checkpoint=str(foreign))
+
+
+def test_reward_terms_track_the_ground_truth() -> None:
+    """Driving straight from rest on a free road: lane ~1.2, progress positive once moving, no rule term."""
+    env = make(num_vehicles=0, pedestrians=False)
+    _free_start(env)
+    for _ in range(10):
+        _, _, _, _, info = env.step(np.array([0.0, 0.5], dtype=np.float32))
+    aff = info["affordances"]
+    expected_lane = math.exp(-2.5 * abs(aff["lateral_distance"])) + 0.2 / (1 + 3 * abs(aff["relative_angle"]))
+    assert info["reward_lane"] == pytest.approx(expected_lane)
+    assert info["reward_prog"] > 0.0 and info["reward_rule"] == 0.0 and info["reward_event"] == 0.0
