@@ -12,9 +12,18 @@ from pathlib import Path
 def _cmd_train(args: argparse.Namespace) -> int:
     from perception.train import TrainConfig, train
 
+    # Without a split file the historical default is town03 only; with one, every town of its train subset.
+    towns = tuple(args.towns) if args.towns else (None if args.split else ("town03",))
+    overrides = {}
+    if args.image_size:
+        overrides["image_height"], overrides["image_width"] = args.image_size
+    if args.signal_view_height:
+        overrides["signal_view_height"] = args.signal_view_height
+        overrides["signal_view_rows"] = tuple(args.signal_view_rows)
     try:
         config = TrainConfig(data=tuple(args.data), out=args.out, preset=args.preset, variant=args.variant,
-                             train_towns=tuple(args.towns), val_fraction=args.val_fraction, epochs=args.epochs,
+                             train_towns=towns, val_fraction=args.val_fraction, epochs=args.epochs, split=args.split,
+                             model_overrides=overrides,
                              max_steps=args.max_steps, batch_size=args.batch_size, lr=args.lr, seed=args.seed,
                              num_workers=args.num_workers, cache_dir=args.cache_dir, resume=args.resume,
                              weight_decay=args.weight_decay, warmup_steps=args.warmup_steps,
@@ -44,7 +53,8 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
         towns = tuple(args.towns) if args.towns else None
         metrics = benchmark(Path(args.checkpoint), args.data, Path(args.out), towns=towns,
                             cache_dir=Path(args.cache_dir) if args.cache_dir else None,
-                            workers=args.num_workers)
+                            workers=args.num_workers, split=Path(args.split) if args.split else None,
+                            subset=args.subset, gallery=args.gallery)
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -75,6 +85,29 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_split(args: argparse.Namespace) -> int:
+    from perception.split import SplitConfig, make_split, write_split
+
+    try:
+        manifest = make_split(args.data, SplitConfig(val_fraction=args.val_fraction, test_fraction=args.test_fraction,
+                                                     zero_shot_towns=tuple(args.zero_shot_towns)))
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    write_split(manifest, Path(args.out))
+    totals = ", ".join(f"{k} {v['episodes']} episodes / {v['frames']} frames" for k, v in manifest["totals"].items())
+    print(f"{args.out}: {totals}")
+    return 0
+
+
+def _image_size(text: str) -> tuple[int, int]:
+    try:
+        height, width = (int(v) for v in text.lower().split("x"))
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"expected HEIGHTxWIDTH, e.g. 96x448, got {text!r}") from exc
+    return height, width
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mtarl-perception", description="mta-rl perception")
     parser.add_argument("-v", "--verbose", action="store_true")
@@ -84,8 +117,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="run directory (last.pt, best.pt, config.json, logs)")
     p.add_argument("--preset", choices=["paper", "cpu"], default="cpu")
     p.add_argument("--variant", choices=["transfuser", "latent", "geometric", "image_only"], default="transfuser")
-    p.add_argument("--towns", nargs="+", default=["town03"], help="training towns")
-    p.add_argument("--val-fraction", type=float, default=0.1)
+    p.add_argument("--towns", nargs="+", default=None,
+                   help="training towns (default: town03, or every town of the --split train subset)")
+    p.add_argument("--split", default=None, help="split manifest: train on its 'train', validate on its 'val' subset")
+    p.add_argument("--val-fraction", type=float, default=0.1, help="without --split: share of episodes validated on")
+    p.add_argument("--image-size", type=_image_size, default=None,
+                   help="network input HEIGHTxWIDTH of the composite (default: the preset's; cpu 64x352)")
+    p.add_argument("--signal-view-height", type=int, default=0,
+                   help="rows of a front-camera signal-head strip stacked under the composite (multiple of 32; 0 off)")
+    p.add_argument("--signal-view-rows", type=float, nargs=2, default=(0.0, 0.4), metavar=("TOP", "BOTTOM"),
+                   help="the strip's rows as fractions of the front camera height")
     p.add_argument("--epochs", type=int, default=10)
     p.add_argument("--max-steps", type=int, default=None)
     p.add_argument("--batch-size", type=int, default=16)
@@ -113,7 +154,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cache-dir", default=None)
     p.add_argument("--num-workers", type=int, default=0, help="processes that build a missing cache")
     p.add_argument("--compare", nargs="+", default=None, help="benchmark report dirs to put in one ablation table")
+    p.add_argument("--split", default=None, help="split manifest (with --subset): benchmark one of its subsets")
+    p.add_argument("--subset", choices=["train", "val", "test", "zero_shot"], default=None)
+    p.add_argument("--gallery", type=int, default=6, help="frames per error gallery sheet (0: none)")
     p.set_defaults(func=_cmd_benchmark)
+    p = sub.add_parser("split", help="write the train/val/test split manifest (by episode, stratified by town)")
+    p.add_argument("--data", nargs="+", required=True, help="generation directories and/or shard roots")
+    p.add_argument("--out", required=True, help="split manifest to write (JSON)")
+    p.add_argument("--val-fraction", type=float, default=0.1)
+    p.add_argument("--test-fraction", type=float, default=0.1)
+    p.add_argument("--zero-shot-towns", nargs="*", default=[],
+                   help="towns held out whole (subset zero_shot), never trained on")
+    p.set_defaults(func=_cmd_split)
     p = sub.add_parser("demo", help="make demo: generate, train the cpu preset on town03 for a few minutes, "
                                     "benchmark zero-shot on town01")
     p.add_argument("--out", default="out/demo/perception")

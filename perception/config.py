@@ -59,6 +59,13 @@ class ModelConfig:
     latent_dim: int = 512
     head_hidden: int = 128
     pretrained_weights: str | None = None  # optional local torchvision state dict path (no downloads)
+    # Signal view (off by default): a strip of the front camera's upper rows, where signal heads 10-40 m ahead
+    # are, cropped at (about) native resolution and stacked under the composite. The resized composite makes a
+    # lamp at 30 m about one pixel (cpu preset); in this strip it keeps its 3 px. ``signal_view_rows``: the
+    # crop as fractions of the front camera height (top, bottom); ``signal_view_height``: the strip's rows in the
+    # network input (its width is image_width), 0 = no strip.
+    signal_view_height: int = 0
+    signal_view_rows: tuple[float, float] = (0.0, 0.4)
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
@@ -70,6 +77,27 @@ class ModelConfig:
                              f"{self.image_width}")
         if self.bev.size % 32:
             raise ValueError(f"ModelConfig.bev.size must be a multiple of 32, got {self.bev.size}")
+        if self.signal_view_height < 0 or self.signal_view_height % 32:
+            raise ValueError(f"ModelConfig.signal_view_height must be 0 (off) or a multiple of 32, got "
+                             f"{self.signal_view_height}")
+        top, bottom = self.signal_view_rows
+        if not 0.0 <= top < bottom <= 1.0:
+            raise ValueError(f"ModelConfig.signal_view_rows must be (top, bottom) fractions with 0 <= top < bottom "
+                             f"<= 1, got {self.signal_view_rows}")
+        if self.signal_view_height and self.variant == "geometric":
+            # Its fixed camera-to-BEV correspondences describe the composite only, not a stacked strip.
+            raise ValueError("ModelConfig.signal_view_height: the geometric variant takes the composite only")
+
+    @property
+    def input_height(self) -> int:
+        """Rows of the network's image input: the composite plus the optional signal view strip."""
+        return self.image_height + self.signal_view_height
+
+    def preprocessing_dict(self) -> dict[str, Any]:
+        """What the cached tensors depend on (image sizes, signal view, BEV), not the network."""
+        return {"image_height": self.image_height, "image_width": self.image_width,
+                "signal_view_height": self.signal_view_height, "signal_view_rows": list(self.signal_view_rows),
+                "bev": asdict(self.bev)}
 
     @staticmethod
     def from_preset(preset: str, variant: str = "transfuser", **overrides: Any) -> ModelConfig:
@@ -98,7 +126,7 @@ class ModelConfig:
         data = dict(data)
         if isinstance(data.get("bev"), dict):
             data["bev"] = BEVConfig(**data["bev"])
-        for key in ("img_anchors", "lidar_anchors"):
+        for key in ("img_anchors", "lidar_anchors", "signal_view_rows"):
             if isinstance(data.get(key), list):
                 data[key] = tuple(data[key])
         return ModelConfig(**data)

@@ -11,10 +11,12 @@ arrays stay in RAM). ``__getitem__`` is then two uint8 slices and a float conver
 
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import os
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -23,12 +25,14 @@ from torch.utils.data import Dataset
 from tqdm import tqdm
 
 from data_engine.affordances import AFFORDANCE_NAMES, normalise_vector
-from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, SIDECAR, find_shards
+from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, SIDECAR, STATE_NAMES, find_shards
 from perception.config import ModelConfig
+from perception.episodes import EpisodeInfo, shard_episodes, shard_fingerprint
 
 logger = logging.getLogger(__name__)
-CACHE_VERSION = 1
+CACHE_VERSION = 2  # 2: content-keyed entries, frame_index and speed arrays
 __all__ = ["AffordanceDataset", "build_cache", "episode_split", "find_shards", "load_shard", "preprocess_shard"]
+EpisodeFilter = Callable[[EpisodeInfo], bool]
 
 
 def _read_column(files: list[Path], name: str) -> np.ndarray:
@@ -78,9 +82,9 @@ def _decode_videos(root: Path, key: str, episodes: list[dict], fps: int) -> list
 
 
 def preprocess_shard(root: Path, cfg: ModelConfig) -> dict[str, np.ndarray]:
-    """Decode and preprocess one shard: uint8 images (N,3,H,W), uint8 BEV counts (N,3,S,S), targets."""
+    """Decode and preprocess one shard: uint8 images (N,3,H,W), uint8 BEV counts (N,3,S,S), targets, and per
+    frame its shard-local ``episode``, ``frame_index`` (order within the episode), ``town`` and ``speed`` (m/s)."""
     import pyarrow.parquet as pq
-
 
     side = json.loads((root / SIDECAR).read_text())
     info = json.loads((root / "meta" / "info.json").read_text())
@@ -92,6 +96,7 @@ def preprocess_shard(root: Path, cfg: ModelConfig) -> dict[str, np.ndarray]:
     sort = np.argsort(order, kind="stable")
     affordances = _read_column(data_files, "observation.affordances").astype(np.float32)[sort]
     route = _read_column(data_files, "observation.route").astype(np.float32)[sort]
+    state = _read_column(data_files, "observation.state").astype(np.float32)[sort]
     episode_index = _read_column(data_files, "episode_index").astype(np.int64).ravel()[sort]
     shape = info["features"][LIDAR_KEY]["shape"]
     ranges = _read_column(data_files, LIDAR_KEY).astype(np.float32).reshape(-1, *shape)[sort]
@@ -103,11 +108,17 @@ def preprocess_shard(root: Path, cfg: ModelConfig) -> dict[str, np.ndarray]:
                     for k in range(len(ranges))])
     cams = [np.concatenate(_decode_videos(root, key, episodes, fps)) for key in CAMERA_KEYS]
     width = side["generate_config"]["camera"]["composite_width"]
-    images = np.stack([composite_uint8([cam[k] for cam in cams], width, (cfg.image_height, cfg.image_width))
-                       for k in range(len(affordances))])
+    images = np.stack([network_image_uint8([cam[k] for cam in cams], width, cfg) for k in range(len(affordances))])
     towns = {e["episode_index"]: e["town"] for e in side["episodes"]}
+    # Frames are in global index order, so the k-th frame of an episode is its k-th occurrence.
+    frame_index = np.zeros(len(episode_index), dtype=np.int64)
+    for ep in np.unique(episode_index):
+        mask = episode_index == ep
+        frame_index[mask] = np.arange(int(mask.sum()))
+    speed_column = STATE_NAMES.index("speed")
     return {"images": images, "bev": bev, "affordances": affordances,
             "targets": normalise_vector(affordances).astype(np.float32), "episode": episode_index,
+            "frame_index": frame_index, "speed": state.reshape(len(state), -1)[:, speed_column].astype(np.float32),
             "town": np.array([towns.get(int(e), "?") for e in episode_index])}
 
 
@@ -129,18 +140,29 @@ def composite_uint8(images: list[np.ndarray], width: int, out_hw: tuple[int, int
     return np.rint(composite_tensor(images, width, out_hw) * 255.0).astype(np.uint8)
 
 
+def network_image_uint8(images: list[np.ndarray], width: int, cfg: ModelConfig) -> np.ndarray:
+    """The network's image input (composite + optional signal view) as uint8 (3, input_height, W)."""
+    from perception.preprocess import network_image
+
+    return np.rint(network_image(images, width, cfg) * 255.0).astype(np.uint8)
+
+
 def _cache_key(cfg: ModelConfig) -> str:
-    bev = cfg.bev
-    return (f"v{CACHE_VERSION}-img{cfg.image_height}x{cfg.image_width}-bev{bev.size}-{bev.extent:g}m-"
-            f"g{bev.ground_height:g}-t{bev.target_radius_px}-h{bev.hist_max_per_pixel}")
+    """Readable prefix + a hash of every preprocessing setting (a new option can never alias an old entry)."""
+    digest = hashlib.sha256(json.dumps([CACHE_VERSION, cfg.preprocessing_dict()], sort_keys=True).encode())
+    return (f"v{CACHE_VERSION}-img{cfg.input_height}x{cfg.image_width}-bev{cfg.bev.size}-"
+            f"{digest.hexdigest()[:12]}")
 
 
-def _cache_target(root: Path, cfg: ModelConfig, cache_dir: Path) -> Path:
-    import hashlib
+def _cache_target(root: Path, cfg: ModelConfig, cache_dir: Path, fingerprint: str | None = None) -> Path:
+    """``<cache>/<shard>-<content fingerprint>/<preprocessing key>``.
 
-    # Shard names repeat across generations (shard-000-0000 ...): key the cache by the resolved path.
-    digest = hashlib.sha256(str(root.resolve()).encode()).hexdigest()[:12]
-    return cache_dir / f"{root.parent.name}-{root.name}-{digest}" / _cache_key(cfg)
+    Keyed by the shard's content (``perception.episodes.shard_fingerprint``: seeds, frame counts, code
+    version, file sizes), not its path: a dataset regenerated in place gets a new entry, and copies of
+    one dataset share one.
+    """
+    fingerprint = fingerprint or shard_fingerprint(root)["sha256"]
+    return cache_dir / f"{root.name}-{fingerprint[:16]}" / _cache_key(cfg)
 
 
 def _build_one(root: Path, cfg: ModelConfig, cache_dir: Path) -> int:
@@ -173,10 +195,11 @@ def load_shard(root: Path, cfg: ModelConfig, cache_dir: Path | None) -> dict[str
     if cache_dir is None:
         return preprocess_shard(root, cfg)
     source = str(root.resolve())
-    target = _cache_target(root, cfg, cache_dir)
+    fingerprint = shard_fingerprint(root)["sha256"]
+    target = _cache_target(root, cfg, cache_dir, fingerprint)
     done = target / "done.json"
-    if done.exists() and json.loads(done.read_text()).get("source") != source:
-        shutil.rmtree(target)  # a different dataset at the same place: rebuild
+    if done.exists() and json.loads(done.read_text()).get("fingerprint") != fingerprint:
+        shutil.rmtree(target)  # a prefix collision or an entry of an older cache format: rebuild
     if not done.exists():
         arrays = preprocess_shard(root, cfg)
         tmp = target.with_name(target.name + ".partial")
@@ -185,7 +208,9 @@ def load_shard(root: Path, cfg: ModelConfig, cache_dir: Path | None) -> dict[str
         tmp.mkdir(parents=True)
         for name, arr in arrays.items():
             np.save(tmp / f"{name}.npy", arr)
-        (tmp / "done.json").write_text(json.dumps({"source": source, "frames": len(arrays["targets"])}))
+        (tmp / "done.json").write_text(json.dumps({"fingerprint": fingerprint, "source": source,
+                                                   "preprocessing": cfg.preprocessing_dict(),
+                                                   "frames": len(arrays["targets"])}))
         if target.exists():
             shutil.rmtree(target)
         os.replace(tmp, target)
@@ -193,23 +218,33 @@ def load_shard(root: Path, cfg: ModelConfig, cache_dir: Path | None) -> dict[str
 
 
 class AffordanceDataset(Dataset):
-    """Frames of one or many shards as (image, bev, target) tensors, filtered by town and episode."""
+    """Frames of one or many shards as (image, bev, target) tensors, filtered by town and episode.
+
+    ``episode_filter`` gets each episode's :class:`~perception.episodes.EpisodeInfo` (global identity,
+    town, seed, ...), never a shard-local index. ``episodes[i]`` is the EpisodeInfo of sample ``i``'s
+    episode; :meth:`frame_table` lists the kept samples with their metadata.
+    """
 
     def __init__(self, roots: list[Path], cfg: ModelConfig, towns: tuple[str, ...] | None = None,
-                 episode_filter=None, cache_dir: Path | None = None) -> None:
+                 episode_filter: EpisodeFilter | None = None, cache_dir: Path | None = None) -> None:
         from perception.preprocess import IMAGENET_MEAN, IMAGENET_STD
 
         self.cfg = cfg
+        self.roots = [Path(r) for r in roots]
         self.parts: list[dict[str, np.ndarray]] = []
+        self.part_episodes: list[dict[int, EpisodeInfo]] = []
         index: list[tuple[int, int]] = []
-        for part_id, root in enumerate(roots):
+        for part_id, root in enumerate(self.roots):
             arrays = load_shard(root, cfg, cache_dir)
+            episodes = {e.local_index: e for e in shard_episodes(root)}
             keep = np.ones(len(arrays["targets"]), dtype=bool)
             if towns is not None:
                 keep &= np.isin(arrays["town"], list(towns))
             if episode_filter is not None:
-                keep &= np.array([episode_filter(root.name, int(e)) for e in arrays["episode"]], dtype=bool)
+                chosen = {k for k, e in episodes.items() if episode_filter(e)}
+                keep &= np.isin(np.asarray(arrays["episode"]), sorted(chosen))
             self.parts.append(arrays)
+            self.part_episodes.append(episodes)
             index.extend((part_id, int(k)) for k in np.nonzero(keep)[0])
         self.index = index
         self._mean = torch.tensor(IMAGENET_MEAN, dtype=torch.float32).view(3, 1, 1)
@@ -232,13 +267,64 @@ class AffordanceDataset(Dataset):
         return np.stack([np.asarray(self.parts[p]["targets"][k]) for p, k in self.index]) if self.index else \
             np.zeros((0, len(AFFORDANCE_NAMES)), np.float32)
 
+    def episode_of(self, i: int) -> EpisodeInfo:
+        part_id, k = self.index[i]
+        return self.part_episodes[part_id][int(self.parts[part_id]["episode"][k])]
 
-def episode_split(val_fraction: float, seed: int):
-    """Deterministic split by episode: a hash of (shard, episode, seed) puts an episode in val or train."""
-    import hashlib
+    def episode_ids(self) -> set[str]:
+        return {self.episode_of(i).episode_id for i in range(len(self.index))}
 
-    def is_val(shard: str, episode: int) -> bool:
-        digest = hashlib.sha256(f"{shard}/{episode}/{seed}".encode()).digest()
-        return int.from_bytes(digest[:4], "little") / 2**32 < val_fraction
+    def raw_frame(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """Sample ``i`` as stored: image uint8 (3, H, W) and BEV counts uint8 (3, S, S) (galleries)."""
+        part_id, k = self.index[i]
+        return np.asarray(self.parts[part_id]["images"][k]), np.asarray(self.parts[part_id]["bev"][k])
 
-    return (lambda shard, ep: not is_val(shard, ep)), is_val
+    def frame_table(self) -> dict[str, np.ndarray]:
+        """Per kept sample, in dataset order: ``episode_id``, ``frame_index``, ``town``, ``vehicles``, ``speed``
+        (m/s), ``fps`` (recorded frames per second), the episode's weather (``weather.<field>`` for its scalar
+        fields) and ``affordances`` (N, 9, physical units as recorded)."""
+        cols: dict[str, list] = {"episode_id": [], "frame_index": [], "town": [], "vehicles": [], "speed": [],
+                                 "fps": []}
+        weather: dict[str, list] = {}
+        affordances = []
+        for i, (part_id, k) in enumerate(self.index):
+            part = self.parts[part_id]
+            ep = self.episode_of(i)
+            cols["episode_id"].append(ep.episode_id)
+            cols["frame_index"].append(int(part["frame_index"][k]))
+            cols["town"].append(ep.town)
+            cols["vehicles"].append(ep.vehicles)
+            cols["speed"].append(float(part["speed"][k]))
+            cols["fps"].append(ep.fps)
+            for name, value in ep.weather.items():
+                if isinstance(value, int | float):
+                    weather.setdefault(f"weather.{name}", []).append(float(value))
+            affordances.append(np.asarray(part["affordances"][k]))
+        out = {k: np.asarray(v) for k, v in cols.items()}
+        out |= {k: np.asarray(v, dtype=np.float64) for k, v in weather.items() if len(v) == len(self.index)}
+        out["affordances"] = np.stack(affordances) if affordances else np.zeros((0, len(AFFORDANCE_NAMES)))
+        return out
+
+
+SPLIT_SALT = "mtarl-split/1"
+
+
+def scene_hash(scene_key: str, salt: str = SPLIT_SALT) -> float:
+    """Uniform in [0, 1): the first 8 bytes of ``sha256("<salt>|<scene key>")``, big-endian, / 2**64.
+
+    The one hash every split of this package uses (``episode_split`` and ``perception/split.py``).
+    """
+    digest = hashlib.sha256(f"{salt}|{scene_key}".encode()).digest()
+    return int.from_bytes(digest[:8], "big") / 2**64
+
+
+def episode_split(val_fraction: float) -> tuple[EpisodeFilter, EpisodeFilter]:
+    """(train, val) filters without a split file: an episode is in val iff ``scene_hash(scene_key) <
+    val_fraction``. It depends on the episode's global identity only (town, density, episode seed), never on
+    shard names, positions or the training seed, so re-recordings of a scene stay on one side. Prefer a split
+    manifest (``mtarl-perception split``), which is also stratified by town."""
+
+    def is_val(episode: EpisodeInfo) -> bool:
+        return scene_hash(episode.scene_key) < val_fraction
+
+    return (lambda episode: not is_val(episode)), is_val

@@ -224,6 +224,36 @@ def composite_tensor(images: Sequence[np.ndarray], composite_width: int, out_hw:
     return out
 
 
+def signal_view(front: np.ndarray, rows: tuple[float, float], out_hw: tuple[int, int]) -> np.ndarray:
+    """The signal view strip: rows ``rows`` (fractions of the height, top to bottom) of the front camera
+    image (H, W, 3) uint8, resized to ``out_hw`` (INTER_AREA, as the composite); uint8 (out_h, out_w, 3).
+
+    Signal heads stand 4-5.5 m high, 2-3 m above the camera: from 10 m to 40 m ahead they are in the top
+    40 % of the front image, where the composite's 2.5x down-scaling leaves a lamp one pixel tall.
+    """
+    height = front.shape[0]
+    top, bottom = round(rows[0] * height), round(rows[1] * height)
+    if not 0 <= top < bottom <= height:
+        raise ValueError(f"signal view rows {rows} select no rows of a {height}-row image")
+    return _resize(np.ascontiguousarray(front[top:bottom]), out_hw)
+
+
+def network_image(images: Sequence[np.ndarray], composite_width: int, cfg) -> np.ndarray:
+    """The image input a ``ModelConfig`` expects: (3, cfg.input_height, cfg.image_width) float32 in [0, 1].
+
+    The composite (``composite_tensor``) and, when ``cfg.signal_view_height`` > 0, the ``signal_view`` of the
+    middle (front) camera stacked below it. Training cache and online prediction both call this.
+    """
+    wide = composite_tensor(images, composite_width, (cfg.image_height, cfg.image_width))
+    if not cfg.signal_view_height:
+        return wide
+    strip = signal_view(images[len(images) // 2], tuple(cfg.signal_view_rows),
+                        (cfg.signal_view_height, cfg.image_width))
+    strip_chw = np.ascontiguousarray(strip.transpose(2, 0, 1), dtype=np.float32)
+    np.divide(strip_chw, 255.0, out=strip_chw)
+    return np.concatenate([wide, strip_chw], axis=1)
+
+
 def composite_from_chw(chw_list: Sequence[np.ndarray | torch.Tensor], composite_width: int,
                        out_hw: tuple[int, int]) -> np.ndarray:
     """``composite_tensor`` for frames that LeRobot decodes as (3, H, W) float in [0, 1] (numpy or CPU torch).
@@ -263,4 +293,4 @@ def normalize_image[ArrayT: (np.ndarray, torch.Tensor)](x: ArrayT) -> ArrayT:
 
 
 __all__ = ["IMAGENET_MEAN", "IMAGENET_STD", "RANSAC_DISTANCE", "bev_from_range_image", "composite_from_chw",
-           "composite_tensor", "latent_bev", "lidar_bev", "normalize_image"]
+           "composite_tensor", "latent_bev", "lidar_bev", "network_image", "normalize_image", "signal_view"]

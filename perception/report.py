@@ -20,7 +20,7 @@ import dataclasses
 import json
 import math
 import shutil
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from datetime import UTC, datetime
 from pathlib import Path
@@ -311,7 +311,9 @@ def _within_d(metrics: Mapping[str, Any], name: str) -> str:
 
 
 def write_report(out_dir: Path, metrics: Mapping[str, Any], predictions: Mapping[str, Mapping[str, Any]] | None,
-                 meta: Mapping[str, Any], *, overwrite: bool = True) -> Path:
+                 meta: Mapping[str, Any], *, overwrite: bool = True, provenance: Mapping[str, Any] | None = None,
+                 breakdown: Mapping[str, Any] | None = None,
+                 write_extra: Callable[[Path], Mapping[str, Any]] | None = None) -> Path:
     """Write ``metrics.json``, ``report.md`` and the plots of one evaluation into ``out_dir``; return ``out_dir``.
 
     ``metrics``: from :func:`~perception.metrics.compute_metrics`. ``predictions``: the arrays
@@ -321,6 +323,13 @@ def write_report(out_dir: Path, metrics: Mapping[str, Any], predictions: Mapping
     (checkpoint, data, split, towns, ...), with the run's config under ``"config"`` (or
     ``"model_config"``; a config object with ``to_dict``, a dataclass or a dict), saved resolved as
     the top-level ``config`` of ``metrics.json``.
+
+    ``provenance``: what produced the figures (``train_config``, ``checkpoint_sha256``,
+    ``data_fingerprint``, ``git_sha``, ``split``), stored as top-level keys of ``metrics.json``.
+    ``breakdown``: :func:`perception.breakdown.compute_breakdown`'s result (JSON and report sections).
+    ``write_extra(stage_dir)`` writes further files into the staged report (galleries,
+    ``predictions.parquet``) and returns ``{file name: details}``; they are listed in the report and
+    are as atomic as the rest.
     """
     out_dir = Path(out_dir)
     metrics = dict(metrics)
@@ -353,7 +362,9 @@ def write_report(out_dir: Path, metrics: Mapping[str, Any], predictions: Mapping
             _plot_scatter(stage / f"scatter_{name}.png", pred, true, name)
             plots.append(f"scatter_{name}.png")
 
+        extra = dict(write_extra(stage)) if write_extra is not None else {}
         payload = {
+            **{k: v for k, v in (provenance or {}).items()},
             "metrics": metrics,
             "meta": meta,
             "config": config,
@@ -363,19 +374,31 @@ def write_report(out_dir: Path, metrics: Mapping[str, Any], predictions: Mapping
             "mae_by_distance_m": {n: [{"lo": lo, "hi": hi, "mae_m": mae, "count": count}
                                       for lo, hi, mae, count in bins] for n, bins in by_bin.items()},
             "plots": plots,
+            "breakdown": breakdown,
+            "files": extra,
             "affordance_spec": spec_as_dict(),
             "created_utc": datetime.now(UTC).isoformat(timespec="seconds"),
         }
         (stage / "metrics.json").write_text(_dump_json(payload))
-        (stage / "report.md").write_text(_report_markdown(metrics, meta, config, confusions, by_bin, plots))
+        (stage / "report.md").write_text(_report_markdown(metrics, meta, config, confusions, by_bin, plots,
+                                                          provenance or {}, breakdown, extra))
     return out_dir
 
 
 def _report_markdown(metrics: Mapping[str, Any], meta: Mapping[str, Any], config: Any,
                      confusions: Mapping[str, np.ndarray], by_bin: Mapping[str, list[tuple[float, float, float, int]]],
-                     plots: list[str]) -> str:
+                     plots: list[str], provenance: Mapping[str, Any] | None = None,
+                     breakdown: Mapping[str, Any] | None = None, extra: Mapping[str, Any] | None = None) -> str:
     lines = ["# Perception report", ""]
     about = [[str(k), _meta_cell(v)] for k, v in meta.items()]
+    provenance = provenance or {}
+    for key in ("checkpoint_sha256", "git_sha"):
+        if key in provenance:
+            about.append([key, str(provenance[key])])
+    if isinstance(provenance.get("data_fingerprint"), Mapping):
+        fp = provenance["data_fingerprint"]
+        about.append(["data_fingerprint", f"{fp.get('sha256', '')[:16]} ({fp.get('shards')} shards, "
+                                          f"{fp.get('frames')} frames)"])
     if isinstance(config, Mapping):
         about += [[f"config.{k}", str(config[k])] for k in ("variant", "preset") if k in config]
     about.append(["samples (n)", str(metrics.get("n", "n/a"))])
@@ -415,6 +438,19 @@ def _report_markdown(metrics: Mapping[str, Any], meta: Mapping[str, Any], config
                 for name, bins in by_bin.items()]
         lines += _table(header, ["l"] + ["r"] * (len(header) - 1), rows)
 
+    if breakdown:
+        from perception.breakdown import breakdown_markdown
+
+        lines += breakdown_markdown(breakdown)
+    galleries = [f for f in (extra or {}) if f.startswith("gallery_")]
+    if galleries:
+        lines += ["## Error gallery", "", "The most confident misses (false negatives, lowest positive probability "
+                  "first) and false alarms (false positives, highest first) of each categorical head: the network's "
+                  "input image with truth and prediction written on it, and the LiDAR BEV.", ""]
+        lines += [f"![{f}]({f})" for f in galleries] + [""]
+    others = [f for f in (extra or {}) if not f.startswith("gallery_")]
+    if others:
+        lines += ["## Files", ""] + [f"- [`{f}`]({f})" for f in others] + [""]
     lines += ["## Plots", ""]
     lines += [f"- [`{p}`]({p})" for p in plots] or ["- none (no per-sample predictions were given)"]
     lines += ["", "## How computed", "",

@@ -37,8 +37,9 @@ class TrainConfig:
     out: str
     preset: str = "cpu"
     variant: str = "transfuser"
-    train_towns: tuple[str, ...] = ("town03",)
-    val_fraction: float = 0.1
+    train_towns: tuple[str, ...] | None = ("town03",)  # None: every town (of the split's train subset)
+    val_fraction: float = 0.1  # without a split file: scene_hash(episode) < val_fraction is validation
+    split: str | None = None  # a split manifest (mtarl-perception split): train on "train", validate on "val"
     epochs: int = 10
     max_steps: int | None = None
     batch_size: int = 16
@@ -71,6 +72,8 @@ class TrainConfig:
             raise ValueError(f"TrainConfig.val_fraction must be in [0, 1), got {self.val_fraction}")
         if self.epochs < 1:
             raise ValueError(f"TrainConfig.epochs must be >= 1, got {self.epochs}")
+        if self.train_towns is not None and not self.train_towns:
+            raise ValueError("TrainConfig.train_towns must name at least one town (or be None for all)")
         if not 0.0 <= self.augment_strength < 1.0:
             raise ValueError(f"TrainConfig.augment_strength must be in [0, 1), got {self.augment_strength}")
 
@@ -172,12 +175,23 @@ def build_datasets(cfg: TrainConfig, model_cfg: ModelConfig):
         build_cache(roots, model_cfg, cache, workers=max(cfg.num_workers, 1))
     if cache is not None and _dist()[2] and torch.distributed.is_initialized():
         torch.distributed.barrier()  # other ranks read the cache rank 0 just wrote
-    train_filter, val_filter = episode_split(cfg.val_fraction, cfg.seed)
-    train = AffordanceDataset(roots, model_cfg, towns=cfg.train_towns, episode_filter=train_filter, cache_dir=cache)
-    val = AffordanceDataset(roots, model_cfg, towns=cfg.train_towns, episode_filter=val_filter, cache_dir=cache) \
-        if cfg.val_fraction > 0 else None
+    if cfg.split is not None:
+        from perception.split import load_split
+
+        split = load_split(cfg.split)
+        train_filter, val_filter = split.filter("train"), split.filter("val")
+        has_val = True
+    else:
+        # The split hashes each episode's global identity; --seed only seeds the model and the sampler.
+        train_filter, val_filter = episode_split(cfg.val_fraction)
+        has_val = cfg.val_fraction > 0
+    towns = tuple(cfg.train_towns) if cfg.train_towns is not None else None
+    train = AffordanceDataset(roots, model_cfg, towns=towns, episode_filter=train_filter, cache_dir=cache)
+    val = AffordanceDataset(roots, model_cfg, towns=towns, episode_filter=val_filter, cache_dir=cache) \
+        if has_val else None
     if len(train) == 0:
-        raise ValueError(f"{list(cfg.data)}: no training frames for towns {cfg.train_towns}")
+        raise ValueError(f"{list(cfg.data)}: no training frames for towns {cfg.train_towns}"
+                         + (f" in the train subset of {cfg.split}" if cfg.split else ""))
     return train, val
 
 
@@ -219,8 +233,13 @@ def train(cfg: TrainConfig) -> dict:
     model_cfg = cfg.model_config()
     if rank == 0:
         out.mkdir(parents=True, exist_ok=True)
+        split = None
+        if cfg.split is not None:
+            from perception.split import load_split
+
+            split = load_split(cfg.split).describe()  # its sha256: which split file exactly
         (out / "config.json").write_text(json.dumps({"train": cfg.to_dict(), "model": model_cfg.to_dict(),
-                                                     "affordance_spec": spec_as_dict()}, indent=2))
+                                                     "split": split, "affordance_spec": spec_as_dict()}, indent=2))
     train_set, val_set = build_datasets(cfg, model_cfg)
     class_weights = class_weights_from_targets(train_set.targets(), cfg.positive_class_weight)
     model = build_model(model_cfg).to(device)

@@ -1,0 +1,182 @@
+"""Where the perception errors are: metrics broken down by true distance, light state, weather and town.
+
+Every group is scored with the same pooled metrics as Table I (:func:`group_scores`): the
+positive-class IoU of the three categorical heads, the rate at which they predict the positive
+class (the false-positive rate in a group without positives, e.g. green lights), and the MAE in
+metres of the four distances over the samples with the object within D.
+
+Light state. The dataset records ``observation.affordances`` only, whose ``red_light`` is 1 for
+red *and* yellow, so the recorded data cannot tell them apart. :func:`light_states` derives what
+it can: every signal programme of the built-in and procedural towns has 3 s yellow phases
+(``data_engine.sim.procedural.YELLOW_TIME``, the CARLA nets' ``tlLogic``), so when ``red_light``
+switches 0 -> 1 while the same light stays within D (its distance continuous from the previous
+frame), the light turned yellow at that moment and the first ``yellow_time * fps`` frames of the
+run are ``yellow`` (derived), the rest ``red``. A run that starts with the light entering D or
+at the episode start has an unseen onset: ``red_or_yellow``. For the exact state the data engine
+must record it per frame (``World.next_light_is_yellow()`` exists; e.g. an
+``observation.light_state`` feature: 0 none within D, 1 green, 2 yellow, 3 red).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from functools import lru_cache
+from itertools import pairwise
+from typing import Any
+
+import numpy as np
+
+from data_engine.affordances import AFFORDANCE_INDEX, CATEGORICAL_NAMES, LOOKAHEAD_DISTANCE
+from perception.metrics import DISTANCE_NAMES, confusion, iou_from_confusion
+
+CATEGORICAL_DISTANCE: dict[str, tuple[str, ...]] = {
+    "red_light": ("traffic_light_distance",),
+    "stop_sign": ("stop_sign_distance",),
+    "hazard_stop": ("vehicle_distance", "pedestrian_distance"),  # the nearer of the two
+}
+"""The true distance a categorical affordance is binned by."""
+IOU_DISTANCE_BINS: tuple[float, ...] = (0.0, 10.0, 20.0, LOOKAHEAD_DISTANCE, LOOKAHEAD_DISTANCE)
+"""Edges in metres; the repeated D makes a last group holding exactly D (nothing within D)."""
+AMBIENT_BINS: tuple[float, ...] = (0.0, 0.55, 0.65, math.inf)  # WeatherConfig.ambient is U(0.45, 0.75): thirds
+NOISE_BINS: tuple[float, ...] = (0.0, 1.0, 2.0, math.inf)  # WeatherConfig.noise_std is U(0, 3) 8-bit levels
+LIGHT_STATES: tuple[str, ...] = ("none", "green", "yellow", "red", "red_or_yellow")
+CONTINUITY_M: tuple[float, float] = (-1.0, 8.0)  # d(prev) - d(now) of one light over one frame at <= 12 m/s, 2 Hz
+
+
+@lru_cache(maxsize=64)
+def yellow_time(town: str) -> float:
+    """Shortest yellow phase (s) of the town's signal programmes; 0.0 when it has none (or cannot be loaded)."""
+    try:
+        from data_engine.sim.towns import load_town
+
+        network = load_town(town)
+    except Exception:  # an unknown town only loses the yellow / red distinction
+        return 0.0
+    times = [d for program in network.traffic_lights.values() for d, state in program.phases if "y" in state.lower()]
+    return float(min(times)) if times else 0.0
+
+
+def light_states(episode_id: np.ndarray, frame_index: np.ndarray, red_light: np.ndarray, light_distance: np.ndarray,
+                 fps: np.ndarray, yellow_s: np.ndarray) -> np.ndarray:
+    """Per frame one of :data:`LIGHT_STATES` (module docstring); inputs are per-frame arrays of equal length."""
+    n = len(episode_id)
+    out = np.full(n, "none", dtype=object)
+    within = np.asarray(light_distance, dtype=np.float64) < LOOKAHEAD_DISTANCE
+    red = np.asarray(red_light).astype(bool)
+    out[within & ~red] = "green"
+    order = np.lexsort((np.asarray(frame_index), np.asarray(episode_id)))
+    prev = None
+    run_state, run_left = "red_or_yellow", 0
+    for i in order:
+        same_episode = prev is not None and episode_id[prev] == episode_id[i] and \
+            frame_index[i] == frame_index[prev] + 1
+        if red[i] and within[i]:
+            starts = not (same_episode and red[prev] and within[prev])
+            if starts:
+                continuous = same_episode and within[prev] and not red[prev] and \
+                    CONTINUITY_M[0] <= light_distance[prev] - light_distance[i] <= CONTINUITY_M[1]
+                run_left = math.ceil(float(yellow_s[i]) * float(fps[i])) if continuous and yellow_s[i] > 0 else 0
+                run_state = "red" if continuous else "red_or_yellow"
+            if run_left > 0:
+                out[i] = "yellow"
+                run_left -= 1
+            else:
+                out[i] = run_state
+        prev = i
+    return out.astype(str)
+
+
+def group_scores(mask: np.ndarray, true: np.ndarray, pred: np.ndarray) -> dict[str, Any]:
+    """Table I metrics over the samples in ``mask``; ``true`` / ``pred`` are (N, 9) in physical units."""
+    out: dict[str, Any] = {"n": int(mask.sum())}
+    for name in CATEGORICAL_NAMES:
+        k = AFFORDANCE_INDEX[name]
+        t, p = true[mask, k].round().astype(int), pred[mask, k].round().astype(int)
+        cm = confusion(p, t) if len(t) else np.zeros((2, 2), dtype=np.int64)
+        out[f"iou.{name}"] = iou_from_confusion(cm)[1]
+        out[f"positives.{name}"] = int(cm[1].sum())
+        out[f"predicted_positive_pct.{name}"] = 100.0 * float(p.mean()) if len(p) else math.nan
+    for name in DISTANCE_NAMES:
+        k = AFFORDANCE_INDEX[name]
+        t, p = true[mask, k], pred[mask, k]
+        near = t < LOOKAHEAD_DISTANCE
+        out[f"mae_m_within_d.{name}"] = float(np.mean(np.abs(np.minimum(p[near], LOOKAHEAD_DISTANCE) - t[near]))) \
+            if near.any() else math.nan
+        out[f"count_within_d.{name}"] = int(near.sum())
+    return out
+
+
+def _binned(values: np.ndarray, edges: tuple[float, ...]) -> list[tuple[str, np.ndarray]]:
+    groups, last = [], len(edges) - 2
+    for i, (lo, hi) in enumerate(pairwise(edges)):
+        mask = (values >= lo) & ((values <= hi) if i == last else (values < hi))
+        label = f"= {lo:g} (none within D)" if lo == hi else f"{lo:g}–{hi:g}" if math.isfinite(hi) else f">= {lo:g}"
+        groups.append((label, mask))
+    return groups
+
+
+def compute_breakdown(frames: Mapping[str, np.ndarray], true: np.ndarray, pred: np.ndarray) -> dict[str, Any]:
+    """All breakdowns of one benchmark. ``frames``: ``AffordanceDataset.frame_table()`` (+ ``light_state``);
+    ``true`` / ``pred``: (N, 9) physical units (categoricals 0/1). Predicted distances are clipped to D first,
+    as the truth is."""
+    true = np.asarray(true, dtype=np.float64)
+    pred = np.asarray(pred, dtype=np.float64)
+    out: dict[str, Any] = {"by_distance": {}, "by_light_state": [], "by_weather": {}, "by_town": []}
+    for name, distances in CATEGORICAL_DISTANCE.items():
+        d = np.min(true[:, [AFFORDANCE_INDEX[n] for n in distances]], axis=1)
+        out["by_distance"][name] = [{"group": label} | group_scores(mask, true, pred)
+                                    for label, mask in _binned(d, IOU_DISTANCE_BINS)]
+    states = np.asarray(frames["light_state"]) if "light_state" in frames else None
+    if states is not None:
+        out["by_light_state"] = [{"group": s} | group_scores(states == s, true, pred) for s in LIGHT_STATES]
+    for key, edges in (("weather.ambient", AMBIENT_BINS), ("weather.noise_std", NOISE_BINS)):
+        if key in frames:
+            out["by_weather"][key.split(".", 1)[1]] = [{"group": label} | group_scores(mask, true, pred)
+                                                       for label, mask in _binned(np.asarray(frames[key]), edges)]
+    towns = np.asarray(frames["town"])
+    out["by_town"] = [{"group": str(t)} | group_scores(towns == t, true, pred) for t in sorted(set(towns.tolist()))]
+    return out
+
+
+def breakdown_markdown(breakdown: Mapping[str, Any], digits: int = 2) -> list[str]:
+    """Report sections (markdown lines) of :func:`compute_breakdown`'s result."""
+
+    def cell(value: Any, n: int | None = None) -> str:
+        text = "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
+        return text if n is None else f"{text} (n={n})"
+
+    def table(rows: list[dict[str, Any]], title: str, cats: tuple[str, ...] = CATEGORICAL_NAMES,
+              dists: tuple[str, ...] = DISTANCE_NAMES) -> list[str]:
+        header = ["Group", "n"] + [f"{n} IoU %" for n in cats] + [f"{n} pred. + %" for n in cats] + \
+            [f"{n} MAE m" for n in dists]
+        lines = [f"### {title}", "", "| " + " | ".join(header) + " |", "|---|" + "---:|" * (len(header) - 1)]
+        for row in rows:
+            cells = [str(row["group"]), str(row["n"])]
+            cells += [cell(row[f"iou.{n}"], row[f"positives.{n}"]) for n in cats]
+            cells += [cell(row[f"predicted_positive_pct.{n}"]) for n in cats]
+            cells += [cell(row[f"mae_m_within_d.{n}"], row[f"count_within_d.{n}"]) for n in dists]
+            lines.append("| " + " | ".join(cells) + " |")
+        return [*lines, ""]
+
+    lines = ["## Breakdowns", "",
+             "Each row pools the samples of one group. IoU %: positive-class IoU (in brackets the number of true "
+             "positives); pred. + %: how often the head predicts the positive class (in a group without positives, "
+             "e.g. green lights, that is its false-positive rate); MAE m: distance error in metres over the "
+             "samples whose object is within D (their number in brackets).", ""]
+    for name, rows in breakdown.get("by_distance", {}).items():
+        basis = CATEGORICAL_DISTANCE[name]
+        what = basis[0] if len(basis) == 1 else "nearer of " + " / ".join(basis)
+        lines += table(rows, f"`{name}` by the true {what} (m)", (name,), basis)
+    if breakdown.get("by_light_state"):
+        lines += table(breakdown["by_light_state"], "`red_light` by light state (`yellow` derived, see below)",
+                       ("red_light",), ("traffic_light_distance",))
+        lines += ["The dataset records `red_light` = red or yellow only. `yellow`: the first 3 s (the towns' yellow "
+                  "phase) of a red_light run that began while the same light was already within D; `red`: the rest "
+                  "of such a run; `red_or_yellow`: runs whose onset was not seen (light entered D already red, or "
+                  "episode start). For the exact state the data engine must record the light state per frame.", ""]
+    for key, rows in breakdown.get("by_weather", {}).items():
+        lines += table(rows, f"By weather: {key}")
+    if breakdown.get("by_town"):
+        lines += table(breakdown["by_town"], "By town")
+    return lines
