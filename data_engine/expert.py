@@ -87,7 +87,7 @@ class ExpertDriver:
         world, cfg = self.world, self.config
         ego = world.ego
         route = world.route
-        s_centre = world.route_progress
+        s_centre = world.route_frame().s
         lookahead = max(4.0, 2.0 + cfg.lookahead_time * ego.speed)
         # Pure pursuit from the rear axle toward the route point ``lookahead`` ahead.
         rear = ego.cfg.wheelbase / 2.0
@@ -142,7 +142,7 @@ class ExpertDriver:
         if not cfg.replan:
             # Fixed route: a virtual standing obstacle placed so the car's centre stops ~1 m before the end.
             half = ego.cfg.length / 2.0
-            to_end = world.route.length - world.route_progress - half
+            to_end = world.route.length - world.route_frame().s - half
             if to_end < D:
                 obstacles.append((max(to_end + half + cfg.min_gap - 1.0, 0.0), 0.0))
         accel = cfg.max_accel * (1.0 - (v / v0) ** 4)
@@ -203,7 +203,7 @@ class ExpertDriver:
             return
         world = self.world
         route = world.route
-        if route.length - world.route_progress > 15.0:
+        if route.length - world.route_frame().s > 15.0:
             return
         lane = int(route.lanes[-1])
         pos = world.network.project_to_lane(lane, world.ego.x, world.ego.y)

@@ -224,8 +224,8 @@ class EventDetector:
                                     f"stop:{world.network.lanes[lane].lane_id}"))
 
     def movement_connector(self, lane: int) -> int | None:
-        """The connector the ego takes out of ``lane``: the route's, else None."""
-        route_lanes = self.world.route.lanes
+        """The connector the ego takes out of ``lane``: the (extended) route's, else None."""
+        route_lanes = self.world.extended_route.lanes
         net = self.world.network
         for a, b in itertools.pairwise(route_lanes):
             if a == lane and net.lanes[b].is_connector:
@@ -247,9 +247,12 @@ class EventDetector:
         world = self.world
         ego = world.ego
         net = world.network
-        _s, lateral, heading, _ = world.route_frame()
-        route_lane = net.lanes[int(world.route.lane[world.route_index])]
-        on_route_lane = abs(lateral) <= route_lane.width / 2.0
+        frame = world.route_frame()
+        heading = frame.heading
+        route_lane = net.lanes[int(world.extended_route.lane[world.track_index])]
+        # Shortcut: the centre is on the (extended) route's lane surface. The Euclidean distance, not the
+        # signed offset: past the end of the polyline the offset from its extended last segment stays small.
+        on_route_lane = frame.distance <= route_lane.width / 2.0
         off_road = False
         off_lane = False
         if not on_route_lane:

@@ -97,9 +97,9 @@ class Oracle:
         world = self.world
         ego = world.ego
         net = world.network
-        route = world.route
+        route = world.extended_route
         D = LOOKAHEAD_DISTANCE
-        s_centre, lateral, heading, seg = world.route_frame()
+        s_centre, lateral, heading, seg, _ = world.route_frame()
         half = ego.cfg.length / 2.0
         s_front = s_centre + half
         relative_angle = float(wrap_angle(ego.yaw - heading))
@@ -183,7 +183,7 @@ class Oracle:
         hazard_range = braking_distance(ego.speed)
         hazard_stop = int(min(vehicle_distance, pedestrian_distance) <= hazard_range and
                           min(vehicle_distance, pedestrian_distance) < D)
-        idx = world.route_index
+        idx = world.track_index
         lane_now = net.lanes[int(route.lane[idx])]
         target_k = route.index_at(s_centre + max(8.0, 2.0 * ego.speed))
         tx, ty = route.xy[target_k] - (ego.x, ego.y)
@@ -207,8 +207,8 @@ class Oracle:
 
     def _compute_curve_speed(self, lateral_accel: float, comfort_decel: float, max_speed: float) -> float:
         world = self.world
-        route = world.route
-        s0 = world.route_progress
+        route = world.extended_route
+        s0 = world.route_frame().s
         speeds = [max_speed]
         for ahead in (5.0, 10.0, 15.0, 20.0):
             a = route.index_at(s0 + ahead)
@@ -243,8 +243,8 @@ class Oracle:
 
     def _find_next_connector(self, max_distance: float) -> tuple[int, float] | None:
         world = self.world
-        route = world.route
-        s_front = world.route_progress + world.ego.cfg.length / 2.0
+        route = world.extended_route
+        s_front = world.route_frame().s + world.ego.cfg.length / 2.0
         for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
             if entry < s_front - 0.3:
                 continue
@@ -284,9 +284,9 @@ class Oracle:
         peds = world.pedestrians.positions()
         if len(peds) == 0:
             return math.inf
-        route = world.route
-        s_front = world.route_progress + world.ego.cfg.length / 2.0
-        lo = world.route_index
+        route = world.extended_route
+        s_front = world.route_frame().s + world.ego.cfg.length / 2.0
+        lo = world.track_index
         hi = route.index_at(s_front + max_distance) + 2
         pts = route.xy[lo:hi]
         d = np.sqrt(((peds[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2))

@@ -73,6 +73,14 @@ def turn_option(network: RoadNetwork, connector: int) -> RoadOption:
     return RoadOption.LEFT if dh > 0 else RoadOption.RIGHT
 
 
+def _turn_angle(network: RoadNetwork, lane_index: int) -> float:
+    """Heading change along a lane (0 for plain lanes in practice: they are near straight)."""
+    lane = network.lanes[lane_index]
+    h0 = network.wp_heading[lane.wp_start]
+    h1 = network.wp_heading[lane.wp_start + lane.wp_count - 1]
+    return float(wrap_angle(h1 - h0))
+
+
 class RoutePlanner:
     """Plans lane-level routes and turns them into dense waypoints with commands."""
 
@@ -195,6 +203,50 @@ class RoutePlanner:
             pb = np.array(net.lane_point(lane_b, sv * length_b / max(length_a, 1e-6))[:2])
             out.append((1 - w) * pa + w * pb)
         return np.array(out)
+
+    def continuation_lanes(self, lane_index: int, min_length: float) -> list[int]:
+        """Lanes that follow ``lane_index`` for at least ``min_length`` m: the only successor, or
+        at a junction the straightest movement (smallest heading change through the connector,
+        lowest lane index on ties). Stops at dead ends and before revisiting a lane."""
+        net = self.network
+        lanes = [lane_index]
+        total = 0.0
+        seen = {lane_index}
+        current = lane_index
+        while total < min_length:
+            options = [s for s in net.lanes[current].successors if net.lanes[s].routable and s not in seen]
+            if not options:
+                break
+            current = min(options, key=lambda c: (abs(_turn_angle(net, c)), c))
+            seen.add(current)
+            lanes.append(current)
+            total += net.lanes[current].length
+        return lanes
+
+    def extend_route(self, route: Route, min_length: float) -> Route:
+        """``route`` followed by its continuation (:meth:`continuation_lanes`) for >= ``min_length`` m.
+
+        The route's own arrays are kept as they are (same waypoints, s, commands); the continuation
+        is appended, so everything the world measures along the route is unchanged before its end
+        and well defined after it. A dead end gives the route unchanged.
+        """
+        net = self.network
+        last = int(route.lanes[-1])
+        end = route.xy[-1]
+        s_end = net.project_to_lane(last, float(end[0]), float(end[1])).s
+        lanes = self.continuation_lanes(last, min_length)
+        if len(lanes) == 1 and net.lanes[last].length - s_end < 1.0:
+            return route
+        ext = self.build_route(lanes, start_s=s_end)
+        if len(ext.xy) < 2:
+            return route
+        offset = route.length
+        return Route(lanes=[*route.lanes, *lanes[1:]], xy=np.concatenate([route.xy, ext.xy[1:]]),
+                     heading=np.concatenate([route.heading, ext.heading[1:]]),
+                     s=np.concatenate([route.s, offset + ext.s[1:]]),
+                     lane=np.concatenate([route.lane, ext.lane[1:]]),
+                     command=np.concatenate([route.command, ext.command[1:]]),
+                     lane_entry_s=np.concatenate([route.lane_entry_s, offset + ext.lane_entry_s[1:]]))
 
     def random_route_from(self, start_lane: int, rng: np.random.Generator, min_length: float = 200.0,
                           start_s: float = 0.0, max_tries: int = 50) -> Route:

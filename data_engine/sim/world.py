@@ -12,7 +12,7 @@ import logging
 import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -33,6 +33,7 @@ logger = logging.getLogger(__name__)
 
 _NO_MARKS = np.zeros(0, dtype=np.int64)
 NO_PROGRESS_MIN_GAIN = 0.5  # m of route progress that resets the no-progress counter
+ROUTE_CONTINUATION = 2.0 * LOOKAHEAD_DISTANCE  # m of lane graph followed past the route end (see extended_route)
 
 # Re-exported: event records and the corridor widths used to live here.
 __all__ = ["PEDESTRIAN_CORRIDOR", "VEHICLE_CORRIDOR", "Event", "EventKind", "Snapshot", "StepResult", "World",
@@ -85,6 +86,16 @@ class WorldConfig:
         return cls(**data)
 
 
+class RouteFrame(NamedTuple):
+    """The ego centre in the frame of the extended route (see ``World.extended_route``)."""
+
+    s: float  # arc length of the projection (may exceed the route length: the continuation)
+    lateral: float  # signed offset from the route centre line, + left
+    heading: float  # route heading at the projection
+    segment: int  # index of the route segment projected on
+    distance: float  # Euclidean distance to the route polyline (> |lateral| only past its ends)
+
+
 @dataclass(frozen=True)
 class Snapshot:
     """All actor poses at one step (what a renderer needs)."""
@@ -126,7 +137,8 @@ class World:
         self._prop_grid_dirty = True
         self._static_near_key: tuple[float, float] | None = None
         self.route: Route | None = None
-        self._frame_cache: tuple[float, float, float, int] | None = None
+        self._track: Route | None = None  # the route plus its continuation
+        self._frame_cache: RouteFrame | None = None
         self._version = 0
         self._track_progress = False  # switched on by the first read of no_progress_steps
         self.step_count = 0
@@ -210,6 +222,7 @@ class World:
         self.time = 0.0
         self.route = route if route is not None else self.planner.random_route(self.rng_route,
                                                                                self.config.route_min_length)
+        self._track = self.planner.extend_route(self.route, ROUTE_CONTINUATION)
         x, y = self.route.xy[0]
         yaw = float(self.route.heading[0])
         self.ego.reset(x, y, yaw, 0.0)
@@ -228,11 +241,14 @@ class World:
         self._version += 1
         self._update_route_index()
         self._reset_progress()
-        return StepResult(0, 0.0, (), self._route_index, self.route_progress, self.route.length, False, False, 0.0)
+        return StepResult(0, 0.0, (), self.route_index, self.route_progress, self.route.length, False, False, 0.0)
 
     def place_ego(self, route_s: float, lateral: float = 0.0, heading_offset: float = 0.0, speed: float = 0.0) -> None:
-        """Put the ego at route arc length ``route_s`` (centre), offset left by ``lateral`` metres."""
-        route = self.route
+        """Put the ego at route arc length ``route_s`` (centre), offset left by ``lateral`` metres.
+
+        ``route_s`` beyond the route's end places the ego on the route's continuation.
+        """
+        route = self._track
         x, y, heading = route.point_at(route_s)
         x, y = x - math.sin(heading) * lateral, y + math.cos(heading) * lateral
         self.ego.reset(x, y, heading + heading_offset, speed)
@@ -250,11 +266,12 @@ class World:
         route reached fires its own ``destination_reached``.
         """
         self.route = route
+        self._track = self.planner.extend_route(route, ROUTE_CONTINUATION)
         self._destination_done = False
         self._route_index = 0
         self._frame_cache = None
         self._last_stop_route_s = -1e9  # route coordinates changed
-        self._update_route_index(window=len(route.xy))
+        self._update_route_index(window=len(self._track.xy))
         self._version += 1
         self._reset_progress()
 
@@ -287,7 +304,7 @@ class World:
         self.traffic.step(self.rng_traffic, ped_marks, ego_marks, ego.speed)
         if ego.speed < 0.1:
             self._last_stop_odometer = self._odometer
-            self._last_stop_route_s = self.route_progress + ego.cfg.length / 2.0
+            self._last_stop_route_s = self.route_frame().s + ego.cfg.length / 2.0
         events: list[Event] = []
         detector = self.events
         detector.collisions(events, prev_speed)
@@ -302,7 +319,7 @@ class World:
             events.append(Event(EventKind.DESTINATION, self.step_count))
         if self._track_progress and self.step_count % self.config.control_interval == 0:
             self._count_progress()
-        return StepResult(self.step_count, self.time, tuple(events), self._route_index, self.route_progress,
+        return StepResult(self.step_count, self.time, tuple(events), self.route_index, self.route_progress,
                           self.route.length, detector.off_road, detector.off_lane, distance)
 
     def _count_progress(self) -> None:
@@ -331,14 +348,31 @@ class World:
         return self._last_stop_route_s
 
     @property
-    def route_index(self) -> int:
-        """Index of the route waypoint nearest the ego."""
+    def extended_route(self) -> Route:
+        """The current route followed by its continuation on the lane graph for ``ROUTE_CONTINUATION`` m.
+
+        The continuation (:meth:`RoutePlanner.continuation_lanes`: the only successor, at junctions
+        the straightest movement) is where a car that drives on past the route's end goes: the
+        affordances (lights, stop signs, vehicles, walkers, lane offsets), the stop-line events and the
+        surface checks look along it, so none of them depends on where the current route ends.
+        Its first ``len(route.xy)`` waypoints are exactly the route's.
+        """
+        return self._track
+
+    @property
+    def track_index(self) -> int:
+        """Index of the extended-route waypoint nearest the ego (may lie past the route's end)."""
         return self._route_index
 
     @property
+    def route_index(self) -> int:
+        """Index of the route waypoint nearest the ego (the last one once past the route's end)."""
+        return min(self._route_index, len(self.route.xy) - 1)
+
+    @property
     def route_progress(self) -> float:
-        """Metres along the current route (the ego centre projected on it)."""
-        return self._route_frame()[0]
+        """Metres along the current route (the ego centre projected on it, clipped to the route)."""
+        return min(max(self.route_frame().s, 0.0), self.route.length)
 
     @property
     def route_completion(self) -> float:
@@ -394,7 +428,7 @@ class World:
         marks = gids[(off * off).sum(axis=1) <= 1.8 * 1.8]
         # Only lanes roughly aligned with the ego, or crossing it inside junctions.
         claim = -1
-        route = self.route
+        route = self._track
         if route is not None:
             idx = self._route_index
             lane_now = int(route.lane[idx])
@@ -408,15 +442,15 @@ class World:
         return marks, claim
 
     def _update_route_index(self, window: int = 25) -> None:
-        route = self.route
+        route = self._track
         lo = max(self._route_index - 3, 0)
         hi = min(self._route_index + window, len(route.xy))
         d2 = ((route.xy[lo:hi] - (self.ego.x, self.ego.y)) ** 2).sum(axis=1)
         self._route_index = lo + int(np.argmin(d2))
         self._frame_cache = None
 
-    def route_frame(self) -> tuple[float, float, float, int]:
-        """(route s, lateral offset + left, route heading, segment index) of the ego centre."""
+    def route_frame(self) -> RouteFrame:
+        """The ego centre in the extended route's frame (s, lateral + left, heading, segment, distance)."""
         if self._frame_cache is not None:
             return self._frame_cache
         self._frame_cache = self._compute_route_frame()
@@ -424,8 +458,8 @@ class World:
 
     _route_frame = route_frame
 
-    def _compute_route_frame(self) -> tuple[float, float, float, int]:
-        route = self.route
+    def _compute_route_frame(self) -> RouteFrame:
+        route = self._track
         i = self._route_index
         x, y = self.ego.x, self.ego.y
         best = None
@@ -445,8 +479,8 @@ class World:
                 lateral = -math.sin(heading) * (x - px) + math.cos(heading) * (y - py)
                 best = (dist, float(route.s[k]) + t * math.sqrt(ab2), lateral, heading, k)
         if best is None:
-            return float(route.s[-1]), 0.0, float(route.heading[-1]), n - 1
-        return best[1], best[2], best[3], best[4]
+            return RouteFrame(float(route.s[-1]), 0.0, float(route.heading[-1]), n - 1, 0.0)
+        return RouteFrame(best[1], best[2], best[3], best[4], best[0])
 
     # ------------------------------------------------------------------ pedestrians
     def _maybe_spawn_pedestrians(self) -> None:
@@ -483,7 +517,7 @@ class World:
                              wait: float = 0.0, ego_triggered: bool = True) -> bool:
         """Start a pedestrian crossing the ego's route ``distance_ahead`` metres ahead of the ego front."""
         route = self.route
-        s_target = self.route_progress + self.ego.cfg.length / 2.0 + distance_ahead
+        s_target = self.route_frame().s + self.ego.cfg.length / 2.0 + distance_ahead
         if s_target >= route.length:
             return False
         if self.network.lanes[int(route.lane[route.index_at(s_target)])].is_connector:

@@ -1,6 +1,7 @@
 """Regression tests for the world semantics the reward, the episode ends and the metrics rely on (issue 9)."""
 
 import numpy as np
+import pytest
 
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import EventKind
@@ -33,3 +34,50 @@ def test_every_route_reached_fires_destination_after_set_route():
     assert world.no_progress_steps == 0
     world.place_ego(world.route.length - 8.0, speed=4.0)
     assert _kinds(world, 80, 4.0).count(EventKind.DESTINATION) == 1
+
+
+def _red(world, conn):
+    lane = world.network.lanes[conn]
+    program = world.network.traffic_lights[lane.tl_id]
+    world.signals.set_phase(lane.tl_id, next(i for i, (_, st) in enumerate(program.phases)
+                                             if st[lane.link_index] == "r"))
+    world.invalidate()
+
+
+def test_light_past_the_route_end_is_in_the_affordances():
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = find_connector(net, light=True, direction="s")
+    approach = net.lanes[conn].from_lane
+    # The route ends 20 m before the stop line; the ego stands 6 m before the line, past the end.
+    route = world.planner.build_route([approach], goal_s=net.lanes[approach].length - 20.0)
+    world.reset(0, route=route)
+    half = world.ego.cfg.length / 2
+    world.place_ego(route.length + 14.0 - half)
+    _red(world, conn)
+    aff = world.affordances()
+    assert aff.traffic_light_distance == pytest.approx(6.0, abs=0.1)
+    assert aff.red_light == 1
+    c = world.stopping_constraint()
+    assert c is not None and c.kind == "red_light"
+    # Running it past the route end is a violation, as the affordances said.
+    assert EventKind.RED_LIGHT in _kinds(world, 40, 6.0)
+
+
+def test_off_road_is_seen_past_the_route_end():
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = find_connector(net, light=False, direction="r")
+    lane = net.lanes[conn]
+    # The route ends in the middle of a right turn: its last segment points diagonally off the road.
+    route = world.planner.build_route([lane.from_lane, conn], goal_s=lane.length / 2)
+    world.reset(0, route=route)
+    heading = float(route.heading[-1])
+    x, y = route.xy[-1]
+    world.place_ego(route.length - 0.5)  # the world tracks the ego near the route end ...
+    world.ego.reset(x + 14.0 * np.cos(heading), y + 14.0 * np.sin(heading), heading, 0.0)
+    world.invalidate()  # ... which then drives on 14 m straight past it
+    ex, ey = world.ego.x, world.ego.y
+    assert len(net.surface_lanes_at(ex, ey, margin=0.25)) == 0  # no road under the car there
+    assert not world.events.in_junction_area(ex, ey)
+    assert world.step(HOLD).off_road
