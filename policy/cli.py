@@ -1,0 +1,172 @@
+"""``mtarl-policy``: train | evaluate-quick | fit-error-model | plot (thin; the work is in the library)."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+
+from data_engine.sim.planner import RouteError
+from policy.env import OBSERVATION_SOURCES, EnvConfig
+from policy.error_model import ErrorModelError
+from policy.reward import RewardConfig
+
+BAD_INPUT = (ValueError, FileNotFoundError, RouteError, ErrorModelError)
+
+
+def _env_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--town", default="town03", help="town01|town02|town03|procedural[:seed]|path to a .net.xml")
+    p.add_argument("--vehicles", type=int, default=60, help="background vehicles")
+    p.add_argument("--no-pedestrians", action="store_true", help="no random pedestrian crossings")
+    p.add_argument("--observation", choices=OBSERVATION_SOURCES, default="ground_truth")
+    p.add_argument("--perception-checkpoint", help="perception checkpoint (.pt) for --observation predicted")
+    p.add_argument("--error-model", help="error-model JSON (fit-error-model) for --observation noisy")
+    p.add_argument("--reward", choices=("dense", "sparse"), default="dense", help="sparse drops R_rule (Table VII)")
+    p.add_argument("--safety-wrapper", action="store_true", help="brake for observed red lights / stops / hazards")
+    p.add_argument("--max-episode-steps", type=int, default=2000, help="control steps (10 Hz) before truncation")
+    p.add_argument("--route-min-length", type=float, default=300.0, help="m, random routes")
+    p.add_argument("--env-seed", type=int, default=0, help="EnvConfig.seed (episode seeds are drawn from it)")
+
+
+def _env_config(args: argparse.Namespace, **overrides: object) -> EnvConfig:
+    from data_engine.sim.towns import load_town
+
+    load_town(args.town)  # unknown town / unreadable net -> one clear error before anything starts
+    return EnvConfig(town=args.town, num_vehicles=args.vehicles, pedestrians=not args.no_pedestrians,
+                     observation=args.observation, perception_checkpoint=args.perception_checkpoint,
+                     error_model=args.error_model, seed=args.env_seed, max_episode_steps=args.max_episode_steps,
+                     reward=RewardConfig(shaping=args.reward), safety_wrapper=args.safety_wrapper,
+                     route_min_length=args.route_min_length,
+                     replan_min_length=min(250.0, args.route_min_length), **overrides)  # type: ignore[arg-type]
+
+
+def _check_sources(cfg: EnvConfig) -> None:
+    """Fail before training starts (and before workers fork) on a bad checkpoint or error model."""
+    if cfg.observation == "noisy":
+        from policy.error_model import ErrorModel
+
+        ErrorModel.load(Path(cfg.error_model))  # type: ignore[arg-type]
+    if cfg.observation == "predicted":
+        path = Path(cfg.perception_checkpoint)  # type: ignore[arg-type]
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: perception checkpoint not found")
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from policy.train import TrainConfig, train
+
+    env_cfg = _env_config(args)
+    _check_sources(env_cfg)
+    cfg = TrainConfig(env=env_cfg, out=args.out, steps=args.steps, workers=args.workers, seed=args.seed,
+                      learning_rate=args.lr, buffer_size=args.buffer_size, learning_starts=args.learning_starts,
+                      batch_size=args.batch_size, gamma=args.gamma, tau=args.tau,
+                      net_arch=tuple(int(x) for x in args.net_arch.split(",")),
+                      checkpoint_every=args.checkpoint_every, device=args.device,
+                      progress_bar=not args.no_progress)
+    final = train(cfg, resume=args.resume)
+    print(f"{final}: trained to {args.steps} steps; curves in {Path(args.out) / 'reward_curve.png'}")
+    return 0
+
+
+def _cmd_evaluate_quick(args: argparse.Namespace) -> int:
+    from policy.quick_eval import evaluate_quick
+
+    env_cfg = _env_config(args, replan_at_destination=not args.no_replan)
+    result = evaluate_quick(env_cfg, args.agent, args.episodes, args.seed, args.max_steps,
+                            Path(args.out) if args.out else None)
+    s = result["summary"]
+    print(f"{args.agent} on {args.town} ({args.observation}, {args.vehicles} vehicles), {s['episodes']} episodes: "
+          f"reward {s['mean_reward']:.1f}, distance {s['mean_distance_m']:.0f} m, progress "
+          f"{s['mean_progress']:.2f} routes, speed {s['mean_speed_kmh']:.1f} km/h, ends {s['terminations']}")
+    return 0
+
+
+def _cmd_fit_error_model(args: argparse.Namespace) -> int:
+    from policy.error_model import ErrorModel
+
+    model = ErrorModel.fit_parquet(Path(args.predictions), fps=args.fps)
+    path = model.save(Path(args.out))
+    summary = ", ".join(f"{k} {v:.3f}" for k, v in model.summary().items() if "rate" in k)
+    print(f"{path}: fitted on {model.meta['frames']} frames / {model.meta['episodes']} episodes; {summary}")
+    return 0
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from policy.train import plot_reward_curves
+
+    runs = {}
+    for item in args.run:
+        label, sep, path = item.partition("=")
+        if not sep:
+            raise ValueError(f"--run {item!r}: expected LABEL=DIR")
+        csv_path = Path(path) / "progress.csv"
+        if not csv_path.is_file():
+            raise FileNotFoundError(f"{csv_path}: no progress.csv in that run directory")
+        runs[label] = csv_path
+    out = plot_reward_curves(runs, Path(args.out), window=args.window)
+    print(f"{out}: reward curves of {', '.join(runs)}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="mtarl-policy", description=__doc__)
+    parser.add_argument("-v", "--verbose", action="store_true")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("train", help="SAC on DrivingEnv (paper Table II defaults), resumable")
+    _env_args(p)
+    p.add_argument("--steps", type=int, default=1_000_000, help="total env steps (all workers)")
+    p.add_argument("--out", required=True, help="run directory")
+    p.add_argument("--resume", action="store_true", help="continue the run in --out from its latest checkpoint")
+    p.add_argument("--workers", type=int, default=1, help="env processes (SubprocVecEnv); N updates per vector step")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--lr", type=float, default=3e-4)
+    p.add_argument("--buffer-size", type=int, default=400_000)
+    p.add_argument("--learning-starts", type=int, default=50_000)
+    p.add_argument("--batch-size", type=int, default=256)
+    p.add_argument("--gamma", type=float, default=0.99)
+    p.add_argument("--tau", type=float, default=0.005)
+    p.add_argument("--net-arch", default="256,256", help="hidden layer widths, comma separated")
+    p.add_argument("--checkpoint-every", type=int, default=50_000, help="env steps between checkpoints")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_train)
+
+    p = sub.add_parser("evaluate-quick", help="a few seeded episodes of one agent (sanity check, not mtarl-eval)")
+    _env_args(p)
+    p.add_argument("--agent", required=True, help="expert | rule | random | sac:PATH")
+    p.add_argument("--episodes", type=int, default=5)
+    p.add_argument("--seed", type=int, default=0, help="first episode seed")
+    p.add_argument("--max-steps", type=int, default=None, help="stop each episode after this many steps")
+    p.add_argument("--no-replan", action="store_true", help="end at the destination (ROUTE_COMPLETED)")
+    p.add_argument("--out", help="JSON with the per-episode records and the summary")
+    p.set_defaults(func=_cmd_evaluate_quick)
+
+    p = sub.add_parser("fit-error-model", help="fit the noisy-observation error model from predictions.parquet")
+    p.add_argument("--predictions", required=True, help="<report_dir>/predictions.parquet of a perception benchmark")
+    p.add_argument("--out", required=True, help="error-model JSON (put it next to the checkpoint)")
+    p.add_argument("--fps", type=float, default=10.0, help="frame rate of the benchmarked sequences")
+    p.set_defaults(func=_cmd_fit_error_model)
+
+    p = sub.add_parser("plot", help="reward curves of several runs in one figure (Fig. 4 style)")
+    p.add_argument("--run", action="append", required=True, help="LABEL=RUN_DIR (repeatable)")
+    p.add_argument("--out", required=True, help="PNG path")
+    p.add_argument("--window", type=int, default=20, help="rolling-mean window (episodes)")
+    p.set_defaults(func=_cmd_plot)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                        format="%(asctime)s %(name)s %(levelname)s %(message)s")
+    try:
+        return args.func(args)
+    except BAD_INPUT as exc:
+        print(f"mtarl-policy {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

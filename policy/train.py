@@ -1,0 +1,437 @@
+"""SAC training on DrivingEnv (stable-baselines3), resumable, with the paper's Table II as the defaults.
+
+Run directory ``DIR``:
+
+- ``config.json``: the resolved :class:`TrainConfig` (env config included) and library versions;
+- ``progress.csv``: one row per finished episode (timesteps, reward, each reward term summed over
+  the episode, length, distance, route completion, routes completed, termination reason);
+- ``tb/``: TensorBoard (SB3's ``train/*`` losses plus ``episode/*``, ``reward/*``, ``termination/*``);
+- ``checkpoints/step_<N>/``: ``model.zip``, ``replay_buffer.pkl``, ``state.json`` (RNG states and
+  counters), written to a temporary folder and renamed, so an interrupted run leaves its last
+  complete checkpoint loadable; ``checkpoints/latest`` names it (the last ``keep_checkpoints`` are kept);
+- ``reward_curve.png`` (like the paper's Fig. 4) and ``final.zip``.
+
+``--resume`` loads the latest checkpoint (model, replay buffer, step count, torch / numpy /
+python RNG states) and continues to ``steps``; only ``steps`` and ``checkpoint_every`` may differ
+from the saved config, anything else is an error naming the fields. Episodes running at the
+checkpoint are not part of it: the envs start fresh episodes, seeded from (seed, step), on resume.
+
+N workers run the env in ``SubprocVecEnv`` processes; SAC then takes N gradient steps per vector
+step (``train_freq=1, gradient_steps=N``), keeping one update per env step as in the paper.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import logging
+import os
+import pickle
+import random
+import shutil
+import time
+from collections import Counter, deque
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from policy.env import DrivingEnv, EnvConfig, Termination
+from policy.reward import TERM_NAMES
+
+logger = logging.getLogger(__name__)
+
+RESUMABLE_FIELDS = frozenset({"steps", "checkpoint_every", "progress_bar"})
+CSV_COLUMNS = ("timesteps", "episode", "env", "reward", *(f"reward_{t}" for t in TERM_NAMES), "length",
+               "distance_m", "route_completion", "routes_completed", "termination", "wall_s")
+
+
+class ResumeError(ValueError):
+    """``--resume`` against a run that cannot be continued with this config."""
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """SAC hyper-parameters (paper Table II defaults; the rest SB3's defaults) and run settings."""
+
+    env: EnvConfig = field(default_factory=EnvConfig)
+    out: str = "runs/policy/sac"
+    steps: int = 1_000_000
+    workers: int = 1
+    seed: int = 0
+    learning_rate: float = 3e-4
+    buffer_size: int = 400_000
+    learning_starts: int = 50_000
+    batch_size: int = 256
+    gamma: float = 0.99
+    tau: float = 0.005
+    net_arch: tuple[int, ...] = (256, 256)
+    ent_coef: str = "auto"
+    checkpoint_every: int = 50_000
+    keep_checkpoints: int = 2
+    device: str = "cpu"
+    torch_threads: int = 1  # small MLPs on CPU: more intra-op threads only add synchronisation
+    backend: Literal["sb3"] = "sb3"
+    progress_bar: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("steps", "workers", "buffer_size", "batch_size", "checkpoint_every", "keep_checkpoints",
+                     "torch_threads"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or value < 1:
+                raise ValueError(f"TrainConfig.{name} must be an integer >= 1, got {value!r}")
+        if not isinstance(self.learning_starts, int) or self.learning_starts < 0:
+            raise ValueError(f"TrainConfig.learning_starts must be an integer >= 0, got {self.learning_starts!r}")
+        if not 0 < self.learning_rate < 1:
+            raise ValueError(f"TrainConfig.learning_rate must be in (0, 1), got {self.learning_rate}")
+        if not 0 < self.gamma <= 1 or not 0 < self.tau <= 1:
+            raise ValueError(f"TrainConfig.gamma and tau must be in (0, 1], got {self.gamma}, {self.tau}")
+        if not self.net_arch or any(not isinstance(n, int) or n < 1 for n in self.net_arch):
+            raise ValueError(f"TrainConfig.net_arch must be positive layer widths, got {self.net_arch!r}")
+        if self.backend != "sb3":
+            raise ValueError(f"TrainConfig.backend must be 'sb3' (sbx is not installed here), got {self.backend!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        data = asdict(self)
+        data["net_arch"] = list(self.net_arch)
+        return data
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
+        data = dict(data)
+        unknown = sorted(set(data) - {f.name for f in fields(cls)})
+        if unknown:
+            raise ValueError(f"TrainConfig: unknown field(s) {unknown}")
+        if isinstance(data.get("env"), dict):
+            data["env"] = EnvConfig.from_dict(data["env"])
+        if "net_arch" in data:
+            data["net_arch"] = tuple(data["net_arch"])
+        return cls(**data)
+
+
+def config_differences(saved: dict[str, Any], current: dict[str, Any], prefix: str = "") -> list[str]:
+    """Dotted names of the fields whose values differ (nested dicts compared field by field)."""
+    out = []
+    for key in sorted(set(saved) | set(current)):
+        a, b = saved.get(key), current.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out += config_differences(a, b, f"{prefix}{key}.")
+        elif a != b:
+            out.append(f"{prefix}{key} ({a!r} in the run, {b!r} now)")
+    return out
+
+
+# ---------------------------------------------------------------------- envs
+def _make_env(cfg: EnvConfig):
+    def thunk():
+        import torch
+
+        torch.set_num_threads(1)
+        return DrivingEnv(cfg)
+
+    return thunk
+
+
+def make_vec_env(cfg: TrainConfig, reset_seed: int):
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    # Worker k gets EnvConfig.seed = base + k, so every worker draws its own episode seeds.
+    envs = [_make_env(_with_seed(cfg.env, reset_seed + 7919 * k)) for k in range(cfg.workers)]
+    vec = SubprocVecEnv(envs, start_method="fork") if cfg.workers > 1 else DummyVecEnv(envs)
+    vec.seed(reset_seed)
+    return vec
+
+
+def _with_seed(env_cfg: EnvConfig, seed: int) -> EnvConfig:
+    data = env_cfg.to_dict()
+    data["seed"] = int(seed) % (2**31 - 1)
+    return EnvConfig.from_dict(data)
+
+
+# ---------------------------------------------------------------------- checkpoints
+def _rng_state() -> dict[str, Any]:
+    import torch
+
+    # SB3 samples its replay buffer from numpy's global generator, hence the legacy state.
+    return {"torch": torch.get_rng_state(), "numpy": np.random.get_state(),  # noqa: NPY002
+            "python": random.getstate()}
+
+
+def _restore_rng(state: dict[str, Any]) -> None:
+    import torch
+
+    torch.set_rng_state(state["torch"])
+    np.random.set_state(state["numpy"])  # noqa: NPY002
+    random.setstate(state["python"])
+
+
+def save_checkpoint(model, out: Path, episodes: int, keep: int) -> Path:
+    """Atomic: everything goes to ``step_<N>.tmp`` first, then one rename, then the ``latest`` pointer."""
+    ckpt_dir = out / "checkpoints"
+    ckpt_dir.mkdir(parents=True, exist_ok=True)
+    name = f"step_{model.num_timesteps:09d}"
+    tmp = ckpt_dir / f"{name}.tmp"
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir()
+    model.save(tmp / "model.zip")
+    model.save_replay_buffer(tmp / "replay_buffer.pkl")
+    with open(tmp / "rng.pkl", "wb") as fh:
+        pickle.dump(_rng_state(), fh)
+    (tmp / "state.json").write_text(json.dumps({"num_timesteps": model.num_timesteps, "episodes": episodes,
+                                                "n_updates": int(model._n_updates)}))
+    final = ckpt_dir / name
+    if final.exists():
+        shutil.rmtree(final)
+    os.replace(tmp, final)
+    pointer = ckpt_dir / "latest.tmp"
+    pointer.write_text(name)
+    os.replace(pointer, ckpt_dir / "latest")
+    for old in sorted(p for p in ckpt_dir.glob("step_*") if p.is_dir() and not p.name.endswith(".tmp"))[:-keep]:
+        shutil.rmtree(old, ignore_errors=True)
+    return final
+
+
+def latest_checkpoint(out: Path) -> Path | None:
+    pointer = out / "checkpoints" / "latest"
+    if not pointer.is_file():
+        return None
+    path = out / "checkpoints" / pointer.read_text().strip()
+    return path if (path / "model.zip").is_file() and (path / "state.json").is_file() else None
+
+
+# ---------------------------------------------------------------------- logging callback
+def _callback_class():
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class EpisodeLogger(BaseCallback):
+        """Per-episode CSV + TensorBoard rows, periodic checkpoints, the progress bar."""
+
+        def __init__(self, cfg: TrainConfig, out: Path, episodes: int, start_wall: float) -> None:
+            super().__init__()
+            self.cfg = cfg
+            self.out = out
+            self.episodes = episodes
+            self.start_wall = start_wall
+            self.recent: deque[str] = deque(maxlen=100)
+            self._next_ckpt = 0
+            self._bar = None
+            self._writer = None
+
+        def _on_training_start(self) -> None:
+            from torch.utils.tensorboard import SummaryWriter
+            from tqdm import tqdm
+
+            n = self.training_env.num_envs
+            self.sums = np.zeros((n, len(TERM_NAMES) + 1))
+            self.lengths = np.zeros(n, dtype=np.int64)
+            every = self.cfg.checkpoint_every
+            self._next_ckpt = (self.num_timesteps // every + 1) * every
+            self._csv_new = not (self.out / "progress.csv").exists()
+            self._csv = open(self.out / "progress.csv", "a", newline="")  # closed at training end
+            self._rows = csv.DictWriter(self._csv, fieldnames=CSV_COLUMNS)
+            if self._csv_new:
+                self._rows.writeheader()
+            self._writer = SummaryWriter(str(self.out / "tb"))
+            if self.cfg.progress_bar:
+                self._bar = tqdm(total=self.cfg.steps, initial=self.num_timesteps, unit="step", desc="SAC",
+                                 dynamic_ncols=True)
+
+        def _on_step(self) -> bool:
+            infos = self.locals["infos"]
+            dones = self.locals["dones"]
+            rewards = self.locals["rewards"]
+            for i, info in enumerate(infos):
+                self.sums[i, 0] += float(rewards[i])
+                for k, term in enumerate(TERM_NAMES):
+                    self.sums[i, k + 1] += float(info.get(f"reward_{term}", 0.0))
+                self.lengths[i] += 1
+                if dones[i]:
+                    self._episode_end(i, info)
+            if self._bar is not None and self.n_calls % 20 == 0:
+                self._bar.n = min(self.num_timesteps, self.cfg.steps)
+                self._bar.refresh()
+            if self.num_timesteps >= self._next_ckpt:
+                save_checkpoint(self.model, self.out, self.episodes, self.cfg.keep_checkpoints)
+                self._next_ckpt += self.cfg.checkpoint_every
+                self._csv.flush()
+                plot_reward_curves({"SAC": self.out / "progress.csv"}, self.out / "reward_curve.png")
+            return True
+
+        def _episode_end(self, i: int, info: dict[str, Any]) -> None:
+            self.episodes += 1
+            reason = info.get("termination") or (Termination.TIME_CAP.value if info.get("TimeLimit.truncated")
+                                                 else "unknown")
+            row = {"timesteps": self.num_timesteps, "episode": self.episodes, "env": i,
+                   "reward": round(float(self.sums[i, 0]), 4), "length": int(self.lengths[i]),
+                   "distance_m": round(float(info.get("distance_m", 0.0)), 3),
+                   "route_completion": round(float(info.get("route_completion", 0.0)), 4),
+                   "routes_completed": int(info.get("routes_completed", 0)), "termination": reason,
+                   "wall_s": round(time.time() - self.start_wall, 1)}
+            for k, term in enumerate(TERM_NAMES):
+                row[f"reward_{term}"] = round(float(self.sums[i, k + 1]), 4)
+            self._rows.writerow(row)
+            self.recent.append(reason)
+            step = self.num_timesteps
+            w = self._writer
+            w.add_scalar("episode/reward", row["reward"], step)
+            w.add_scalar("episode/length", row["length"], step)
+            w.add_scalar("episode/distance_m", row["distance_m"], step)
+            w.add_scalar("episode/route_completion", row["route_completion"], step)
+            w.add_scalar("episode/routes_completed", row["routes_completed"], step)
+            for term in TERM_NAMES:
+                w.add_scalar(f"reward/{term}", row[f"reward_{term}"], step)
+            counts = Counter(self.recent)
+            for t in Termination:
+                w.add_scalar(f"termination/{t.value}", counts.get(t.value, 0) / len(self.recent), step)
+            self.sums[i] = 0.0
+            self.lengths[i] = 0
+
+        def _on_training_end(self) -> None:
+            if self._bar is not None:
+                self._bar.n = self.num_timesteps
+                self._bar.close()
+            if self._writer is not None:
+                self._writer.close()
+            self._csv.close()
+
+    return EpisodeLogger
+
+
+# ---------------------------------------------------------------------- training
+def _versions() -> dict[str, str]:
+    import gymnasium
+    import stable_baselines3
+    import torch
+
+    return {"stable_baselines3": stable_baselines3.__version__, "gymnasium": gymnasium.__version__,
+            "torch": torch.__version__, "numpy": np.__version__}
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=1, default=str))
+    os.replace(tmp, path)
+
+
+def _truncate_progress(path: Path, max_timesteps: int) -> None:
+    """Drop CSV rows logged after the checkpoint we resume from (they are replayed, not continued)."""
+    if not path.is_file():
+        return
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    kept = [r for r in rows if int(r["timesteps"]) <= max_timesteps]
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=CSV_COLUMNS)
+        writer.writeheader()
+        writer.writerows(kept)
+    os.replace(tmp, path)
+
+
+def check_resume(cfg: TrainConfig) -> tuple[Path, dict[str, Any]]:
+    """(checkpoint dir, saved state) of the run in ``cfg.out``; ResumeError if it cannot be continued."""
+    out = Path(cfg.out)
+    saved_path = out / "config.json"
+    if not saved_path.is_file():
+        raise ResumeError(f"{out}: nothing to resume (no config.json)")
+    saved = json.loads(saved_path.read_text())["config"]
+    current = cfg.to_dict()
+    diffs = [d for d in config_differences(saved, current) if d.split(" ")[0] not in RESUMABLE_FIELDS]
+    if diffs:
+        raise ResumeError(f"{out}: --resume with a different config: {'; '.join(diffs)}")
+    ckpt = latest_checkpoint(out)
+    if ckpt is None:
+        raise ResumeError(f"{out}: no complete checkpoint to resume from (checkpoints/latest missing)")
+    return ckpt, json.loads((ckpt / "state.json").read_text())
+
+
+def train(cfg: TrainConfig, resume: bool = False) -> Path:
+    """Train (or continue) a SAC run; returns ``DIR/final.zip``."""
+    import torch
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.logger import configure
+    from stable_baselines3.common.utils import set_random_seed
+
+    out = Path(cfg.out)
+    torch.set_num_threads(cfg.torch_threads)
+    if resume:
+        ckpt, state = check_resume(cfg)
+        done = int(state["num_timesteps"])
+        episodes = int(state["episodes"])
+        _truncate_progress(out / "progress.csv", done)
+        vec = make_vec_env(cfg, cfg.seed + done)
+        model = SAC.load(ckpt / "model.zip", env=vec, device=cfg.device)
+        model.load_replay_buffer(ckpt / "replay_buffer.pkl")
+        with open(ckpt / "rng.pkl", "rb") as fh:
+            _restore_rng(pickle.load(fh))
+        logger.info("resuming %s at step %d (%d episodes)", out, done, episodes)
+    else:
+        if (out / "config.json").exists() and latest_checkpoint(out) is not None:
+            raise ResumeError(f"{out}: a run exists here; pass --resume to continue it or choose another --out")
+        out.mkdir(parents=True, exist_ok=True)
+        for stale in ("progress.csv",):
+            (out / stale).unlink(missing_ok=True)
+        set_random_seed(cfg.seed)
+        vec = make_vec_env(cfg, cfg.seed)
+        model = SAC("MlpPolicy", vec, learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size,
+                    learning_starts=cfg.learning_starts, batch_size=cfg.batch_size, gamma=cfg.gamma, tau=cfg.tau,
+                    train_freq=1, gradient_steps=cfg.workers, ent_coef=cfg.ent_coef,
+                    policy_kwargs={"net_arch": list(cfg.net_arch)}, seed=cfg.seed, device=cfg.device, verbose=0)
+        done, episodes = 0, 0
+    _write_json(out / "config.json", {"config": cfg.to_dict(), "versions": _versions(),
+                                      "resumed_at": done if resume else None})
+    model.set_logger(configure(str(out / "tb"), ["tensorboard"]))
+    callback = _callback_class()(cfg, out, episodes, time.time())
+    try:
+        remaining = max(cfg.steps - done, 0)
+        if remaining:
+            model.learn(total_timesteps=remaining, callback=callback, reset_num_timesteps=not resume,
+                        log_interval=10**9, progress_bar=False)
+        save_checkpoint(model, out, callback.episodes, cfg.keep_checkpoints)
+        tmp = out / "final.tmp.zip"
+        model.save(tmp)
+        os.replace(tmp, out / "final.zip")
+        plot_reward_curves({"SAC": out / "progress.csv"}, out / "reward_curve.png")
+    finally:
+        vec.close()
+    return out / "final.zip"
+
+
+# ---------------------------------------------------------------------- plots
+def plot_reward_curves(runs: dict[str, Path], path: Path, window: int = 20) -> Path | None:
+    """Episode reward vs env steps (rolling mean and band), one line per run, like the paper's Fig. 4."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=120)
+    drawn = 0
+    for label, csv_path in runs.items():
+        csv_path = Path(csv_path)
+        if not csv_path.is_file():
+            continue
+        df = pd.read_csv(csv_path)
+        if df.empty:
+            continue
+        roll = df["reward"].rolling(window, min_periods=1)
+        mean, std = roll.mean(), roll.std().fillna(0.0)
+        ax.plot(df["timesteps"], mean, label=label, lw=1.5)
+        ax.fill_between(df["timesteps"], mean - std, mean + std, alpha=0.2)
+        drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel(f"episode reward (rolling mean of {window})")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    os.replace(tmp, path)
+    return path

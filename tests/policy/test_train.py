@@ -1,0 +1,133 @@
+"""SAC training end to end on a tiny procedural town: it learns, it checkpoints atomically, it resumes exactly."""
+
+from __future__ import annotations
+
+import csv
+import json
+import pickle
+
+import numpy as np
+import pytest
+
+from policy.cli import main
+from policy.env import EnvConfig
+from policy.quick_eval import run_episodes, summarise
+from policy.train import CSV_COLUMNS, ResumeError, TrainConfig, latest_checkpoint, train
+from tests.policy.conftest import TINY
+
+TINY_ENV = EnvConfig(**TINY, num_vehicles=0, pedestrians=False, max_episode_steps=200)
+
+
+def tiny_train(out, steps: int, **overrides: object) -> TrainConfig:
+    base = dict(env=TINY_ENV, out=str(out), steps=steps, learning_starts=300, buffer_size=5000, batch_size=64,
+                net_arch=(64, 64), learning_rate=1e-3, checkpoint_every=1000, progress_bar=False)
+    return TrainConfig(**(base | overrides))  # type: ignore[arg-type]
+
+
+def test_config_round_trip_and_validation() -> None:
+    cfg = TrainConfig()
+    assert (cfg.learning_rate, cfg.buffer_size, cfg.learning_starts, cfg.batch_size, cfg.gamma, cfg.tau,
+            cfg.net_arch) == (3e-4, 400_000, 50_000, 256, 0.99, 0.005, (256, 256))  # paper Table II
+    assert TrainConfig.from_dict(json.loads(json.dumps(cfg.to_dict()))) == cfg
+    with pytest.raises(ValueError, match="workers"):
+        TrainConfig(workers=0)
+    with pytest.raises(ValueError, match="backend"):
+        TrainConfig(backend="jax")  # type: ignore[arg-type]
+
+
+@pytest.mark.slow
+def test_tiny_training_learns_to_drive(tmp_path) -> None:
+    out = tmp_path / "run"
+    final = train(tiny_train(out, 2600))
+    assert final.is_file() and (out / "reward_curve.png").is_file() and list((out / "tb").glob("events.*"))
+    saved = json.loads((out / "config.json").read_text())
+    assert saved["config"]["steps"] == 2600 and saved["config"]["env"]["town"] == TINY["town"]
+    with open(out / "progress.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert tuple(rows[0]) == CSV_COLUMNS and len(rows) >= 5
+    assert {r["termination"] for r in rows} <= {"no_progress", "off_lane", "off_road", "time_cap", "collision_other",
+                                               "collision_vehicle", "red_light_violation", "stop_sign_violation"}
+    for r in rows:  # the logged terms add up to the logged episode reward
+        assert float(r["reward"]) == pytest.approx(sum(float(r[f"reward_{t}"]) for t in
+                                                       ("lane", "speed", "smooth", "prog", "rule", "event")), abs=0.01)
+    from policy.env import DrivingEnv
+
+    env = DrivingEnv(TINY_ENV)
+    seeds = [1000, 1001, 1002]
+    trained = summarise(run_episodes(env, f"sac:{final}", seeds, max_steps=150))
+    random_ = summarise(run_episodes(env, "random", seeds, max_steps=150))
+    # Random actions barely roll; the trained policy drives along its route.
+    assert trained["mean_distance_m"] > max(3.0 * random_["mean_distance_m"], 30.0), (trained, random_)
+    assert trained["mean_progress"] > random_["mean_progress"]
+
+
+def test_checkpoint_resume_continues_the_run(tmp_path) -> None:
+    out = tmp_path / "run"
+    train(tiny_train(out, 400, learning_starts=100, checkpoint_every=200))
+    ckpt = latest_checkpoint(out)
+    assert ckpt is not None and ckpt.name == "step_000000400"
+    assert not list((out / "checkpoints").glob("*.tmp"))
+    with pytest.raises(ResumeError, match="--resume"):
+        train(tiny_train(out, 400, learning_starts=100, checkpoint_every=200))  # would overwrite the run
+    with pytest.raises(ResumeError, match=r"learning_rate .*env\.num_vehicles|env\.num_vehicles.*learning_rate"):
+        bad_env = EnvConfig(**TINY, num_vehicles=3, pedestrians=False, max_episode_steps=200)
+        train(tiny_train(out, 600, learning_starts=100, checkpoint_every=200, learning_rate=5e-4, env=bad_env),
+              resume=True)
+    with open(ckpt / "rng.pkl", "rb") as fh:
+        saved_rng = pickle.load(fh)
+    train(tiny_train(out, 600, learning_starts=100, checkpoint_every=200), resume=True)
+    state = json.loads((latest_checkpoint(out) / "state.json").read_text())
+    assert state["num_timesteps"] == 600 and state["n_updates"] == 500  # one update per step after 100
+    from stable_baselines3 import SAC
+
+    model = SAC.load(out / "final.zip")
+    model.load_replay_buffer(latest_checkpoint(out) / "replay_buffer.pkl")
+    assert model.replay_buffer.size() == 600  # the 400 saved transitions + 200 new ones
+    with open(out / "progress.csv", newline="") as fh:
+        steps = [int(r["timesteps"]) for r in csv.DictReader(fh)]
+    assert steps == sorted(steps) and steps[-1] <= 600
+    assert isinstance(saved_rng["numpy"], tuple) and saved_rng["torch"].numel() > 0
+    saved = json.loads((out / "config.json").read_text())
+    assert saved["resumed_at"] == 400 and saved["config"]["steps"] == 600
+
+
+def _cli(*args: str) -> int:
+    return main(list(args))
+
+
+def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys) -> None:
+    common = ["--steps", "10", "--out", str(tmp_path / "x"), "--no-progress"]
+    cases = [
+        (["train", "--town", "town09", *common], "no such built-in town"),
+        (["train", "--town", "procedural", "--observation", "noisy", "--error-model", str(tmp_path / "e.json"),
+          *common], "error model file not found"),
+        (["train", "--town", "procedural", "--observation", "predicted", "--perception-checkpoint",
+          str(tmp_path / "p.pt"), *common], "perception checkpoint not found"),
+        (["train", "--town", "procedural", "--resume", *common], "nothing to resume"),
+        (["fit-error-model", "--predictions", str(tmp_path / "p.parquet"), "--out", str(tmp_path / "e.json")],
+         "predictions file not found"),
+        (["evaluate-quick", "--town", "procedural", "--agent", "sac:" + str(tmp_path / "m.zip")], "not found"),
+    ]
+    for argv, message in cases:
+        assert _cli(*argv) == 2, argv
+        err = capsys.readouterr().err.strip()
+        assert message in err and len(err.splitlines()) == 1, err
+
+
+def test_cli_fit_error_model_and_evaluate_quick(tmp_path, capsys) -> None:
+    from tests.policy.conftest import predictions_table
+
+    parquet = tmp_path / "predictions.parquet"
+    predictions_table().to_parquet(parquet)
+    em = tmp_path / "error_model.json"
+    assert _cli("fit-error-model", "--predictions", str(parquet), "--out", str(em)) == 0
+    assert json.loads(em.read_text())["meta"]["episodes"] == 6
+    out = tmp_path / "quick.json"
+    assert _cli("evaluate-quick", "--town", "procedural", "--vehicles", "2", "--route-min-length", "150",
+                "--observation", "noisy", "--error-model", str(em), "--agent", "rule", "--episodes", "2",
+                "--max-steps", "60", "--out", str(out)) == 0
+    result = json.loads(out.read_text())
+    assert result["summary"]["episodes"] == 2 and len(result["episodes"]) == 2
+    assert all(0 < r["steps"] <= 60 for r in result["episodes"])
+    assert np.isfinite(result["summary"]["mean_reward"])
+    assert "rule on procedural" in capsys.readouterr().out
