@@ -177,23 +177,45 @@ class ExpertDriver:
         return self._noise_left > 0.0
 
     def plan_route(self, start_lane: int | None = None, start_s: float = 0.0):
-        """A route following the scenario mix (through a stop sign / light with some probability)."""
+        """A route following the scenario mix, with explicit probability bands per town.
+
+        One uniform draw ``u`` picks the scenario from fixed bands: ``[0, p_stop)`` a stop-sign
+        approach, ``[p_stop, p_stop + p_light)`` a signalised approach, the rest a random route. A band
+        whose feature the town lacks gives a random route; it does not shift the other band, so a town
+        without stop signs (CARLA Town01/02) gets p_light (20 %) light routes, not p_stop + p_light.
+        What happened is recorded for the episode metadata: ``last_scenario`` = ``{"scenario"
+        (drawn: stop_sign / traffic_light / random), "route" (what was built), "fallback" (None or why
+        the forced route could not be built), "u"}``, and since the last plan without ``start_lane``
+        (an episode's first route) ``scenario_log`` (every plan) and ``scenario_fallbacks`` (count).
+        """
         world, cfg = self.world, self.config
         net = world.network
         stop_lanes = sorted(net.stop_sign_lanes)
         light_lanes = sorted({ln.from_lane for ln in net.lanes if ln.is_connector and ln.tl_id is not None})
-        u = self.rng.random()
-        via = None
-        if stop_lanes and u < cfg.via_stop_sign_probability:
-            via = stop_lanes
-        elif light_lanes and u < cfg.via_stop_sign_probability + cfg.via_traffic_light_probability:
-            via = light_lanes
+        if start_lane is None or not hasattr(self, "scenario_log"):  # an episode's first route
+            self.scenario_log: list[dict] = []
+            self.scenario_fallbacks = 0
+        u = float(self.rng.random())
+        p_stop, p_light = cfg.via_stop_sign_probability, cfg.via_traffic_light_probability
+        scenario, via = "random", None
+        if u < p_stop:
+            if stop_lanes:
+                scenario, via = "stop_sign", stop_lanes
+        elif u < p_stop + p_light:
+            if light_lanes:
+                scenario, via = "traffic_light", light_lanes
+        record = {"scenario": scenario, "route": "random", "fallback": None, "u": round(u, 6)}
+        self.last_scenario = record
+        self.scenario_log.append(record)
         if via is not None:
             try:
-                return world.planner.route_via(self.rng, via, cfg.replan_min_length, start_lane=start_lane,
-                                               start_s=start_s)
-            except RouteError:
-                pass
+                route = world.planner.route_via(self.rng, via, cfg.replan_min_length, start_lane=start_lane,
+                                                start_s=start_s)
+                record["route"] = scenario
+                return route
+            except RouteError as exc:  # counted and recorded, then a random route as before
+                record["fallback"] = f"RouteError: {exc}"
+                self.scenario_fallbacks += 1
         if start_lane is None:
             return world.planner.random_route(self.rng, cfg.replan_min_length)
         return world.planner.random_route_from(start_lane, self.rng, cfg.replan_min_length, start_s=start_s)
