@@ -1,0 +1,225 @@
+"""DrivingEnv throughput per observation source and SAC training throughput, each against its reference.
+
+Measured in one run, interleaved in rounds so a change of machine load hits both sides alike:
+
+1. Env control steps/s (one core, fixed action ``(0, 0.3)``, only ``env.step`` timed) for
+   ``ground_truth`` and ``noisy`` against ``World.step`` alone (two sim steps = one control step,
+   same town, same traffic): the ratio is what the env (affordances, reward, observation, noise)
+   costs on top of the world.
+2. ``predicted``: env steps/s against the sensor rig + ``Predictor`` alone (``rig.read()`` and
+   ``predictor.predict()`` on the same world, no env); the ratio is the env's overhead around
+   perception. Without ``--perception-checkpoint`` a randomly initialised model of the ``--preset``
+   is used: same architecture, same cost.
+3. SAC training: env steps/s including one gradient update per env step (paper Table II settings,
+   ``learning_starts`` lowered so every timed step trains) on DrivingEnv against the same SAC on
+   a trivial 12-dim env (random observations, zero reward): the ratio is the share of training
+   time the env does not take.
+
+    .venv/bin/python benchmarks/policy_speed.py --town town03 --vehicles 60
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from _common import write_result  # benchmarks/ is on sys.path when run as a script
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from data_engine.sim.vehicle import EgoControl  # noqa: E402
+from policy.env import DrivingEnv, EnvConfig  # noqa: E402
+
+ACTION = np.array([0.0, 0.3], dtype=np.float32)
+
+
+def time_world(env: DrivingEnv, steps: int, seed: int) -> float:
+    world = env.world
+    world.reset(seed)
+    control = EgoControl(float(ACTION[0]), float(ACTION[1]))
+    interval = world.config.control_interval
+    elapsed = 0.0
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        for _ in range(interval):
+            world.step(control)
+        elapsed += time.perf_counter() - t0
+    return steps / elapsed
+
+
+def time_env(env: DrivingEnv, steps: int, seed: int) -> float:
+    env.reset(seed=seed)
+    elapsed = 0.0
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(ACTION)
+        elapsed += time.perf_counter() - t0
+        if terminated or truncated:
+            env.reset()
+    return steps / elapsed
+
+
+def time_perception_alone(env: DrivingEnv, steps: int, seed: int) -> float:
+    """rig.read() + predictor on the env's own world (stepped outside the timer), no env bookkeeping."""
+    env.reset(seed=seed)
+    world = env.world
+    elapsed = 0.0
+    control = EgoControl(float(ACTION[0]), float(ACTION[1]))
+    for _ in range(steps):
+        for _ in range(world.config.control_interval):
+            world.step(control)
+        t0 = time.perf_counter()
+        env._predict(world.affordances())
+        elapsed += time.perf_counter() - t0
+    return steps / elapsed
+
+
+def tiny_checkpoint(path: Path, preset: str) -> Path:
+    import torch
+
+    from perception.config import ModelConfig
+    from perception.models import build_model
+    from perception.train import TrainConfig, save_checkpoint
+
+    torch.manual_seed(0)
+    cfg = ModelConfig.from_preset(preset, "transfuser")
+    model = build_model(cfg)
+    opt = torch.optim.SGD(model.parameters(), lr=0.0)
+    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda _: 1.0)
+    save_checkpoint(path, model, opt, sched, 0, 0, TrainConfig(data=("none",), out=str(path.parent)), cfg, 0.0, {})
+    return path
+
+
+def synthetic_error_model(path: Path) -> Path:
+    sys.path.insert(0, str(ROOT))
+    from policy.error_model import ErrorModel
+    from tests.policy.conftest import predictions_table
+
+    return ErrorModel.fit(predictions_table(), source="synthetic (speed only)").save(path)
+
+
+def sac_throughput(env, steps: int, learning_starts: int) -> float:
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Timer(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.t0: float | None = None
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps == learning_starts + 1:
+                self.t0 = time.perf_counter()
+            return True
+
+    model = SAC("MlpPolicy", env, buffer_size=50_000, learning_starts=learning_starts, batch_size=256,
+                learning_rate=3e-4, gamma=0.99, tau=0.005, policy_kwargs={"net_arch": [256, 256]}, seed=0,
+                device="cpu", verbose=0)
+    timer = Timer()
+    model.learn(learning_starts + steps, callback=timer)
+    return (steps - 1) / (time.perf_counter() - timer.t0)
+
+
+def trivial_env():
+    import gymnasium as gym
+    from gymnasium import spaces
+
+    class Trivial(gym.Env):
+        observation_space = spaces.Box(-1.0, 1.0, (12,), np.float32)
+        action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
+
+        def reset(self, *, seed=None, options=None):
+            super().reset(seed=seed)
+            self.t = 0
+            return self.observation_space.sample(), {}
+
+        def step(self, action):
+            self.t += 1
+            return self.observation_space.sample(), 0.0, False, self.t >= 1000, {}
+
+    return Trivial()
+
+
+def git_sha() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True,
+                              check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return ""
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--town", default="town03")
+    parser.add_argument("--vehicles", type=int, default=60)
+    parser.add_argument("--steps", type=int, default=400, help="control steps per round (ground_truth / noisy)")
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--predicted-steps", type=int, default=15)
+    parser.add_argument("--perception-checkpoint", help="default: a random model of --preset")
+    parser.add_argument("--preset", default="cpu", choices=("cpu", "paper"))
+    parser.add_argument("--error-model", help="default: fitted on a synthetic predictions table")
+    parser.add_argument("--sac-steps", type=int, default=300)
+    parser.add_argument("--skip-predicted", action="store_true")
+    parser.add_argument("--skip-sac", action="store_true")
+    parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "policy_speed.json"))
+    args = parser.parse_args()
+
+    import torch
+
+    torch.set_num_threads(1)
+    tmp = Path(tempfile.mkdtemp(prefix="policy_speed_"))
+    error_model = args.error_model or str(synthetic_error_model(tmp / "error_model.json"))
+    base = dict(town=args.town, num_vehicles=args.vehicles)
+    envs = {"ground_truth": DrivingEnv(EnvConfig(**base)),
+            "noisy": DrivingEnv(EnvConfig(**base, observation="noisy", error_model=error_model))}
+    world_rates: list[float] = []
+    env_rates: dict[str, list[float]] = {k: [] for k in envs}
+    load_before = os.getloadavg()
+    for r in range(args.rounds):
+        world_rates.append(time_world(envs["ground_truth"], args.steps, 100 + r))
+        for name, env in envs.items():
+            env_rates[name].append(time_env(env, args.steps, 100 + r))
+    figures: dict[str, object] = {"world_control_steps_per_s": max(world_rates)}
+    for name, rates in env_rates.items():
+        figures[f"{name}_env_steps_per_s"] = max(rates)
+        figures[f"{name}_vs_world"] = max(rates) / max(world_rates)
+        print(f"{name}: {max(rates):.0f} env steps/s vs world {max(world_rates):.0f} control steps/s "
+              f"-> {max(rates) / max(world_rates):.2f}x")
+    if not args.skip_predicted:
+        ckpt = args.perception_checkpoint or str(tiny_checkpoint(tmp / "perception.pt", args.preset))
+        env = DrivingEnv(EnvConfig(**base, observation="predicted", perception_checkpoint=ckpt))
+        alone, full = [], []
+        for r in range(2):
+            alone.append(time_perception_alone(env, args.predicted_steps, 200 + r))
+            full.append(time_env(env, args.predicted_steps, 200 + r))
+        env.close()
+        figures.update(predicted_env_steps_per_s=max(full), rig_plus_predictor_per_s=max(alone),
+                       predicted_vs_rig_plus_predictor=max(full) / max(alone),
+                       predicted_checkpoint="given" if args.perception_checkpoint else f"random {args.preset} preset")
+        print(f"predicted: {max(full):.2f} env steps/s vs rig + predictor {max(alone):.2f}/s "
+              f"-> {max(full) / max(alone):.2f}x")
+    if not args.skip_sac:
+        on_env = sac_throughput(DrivingEnv(EnvConfig(**base)), args.sac_steps, 100)
+        on_trivial = sac_throughput(trivial_env(), args.sac_steps, 100)
+        figures.update(sac_env_steps_per_s=on_env, sac_trivial_env_steps_per_s=on_trivial,
+                       sac_env_vs_trivial=on_env / on_trivial)
+        print(f"SAC training: {on_env:.1f} env steps/s on DrivingEnv vs {on_trivial:.1f} on a trivial 12-dim env "
+              f"-> {on_env / on_trivial:.2f}x")
+    write_result(args.out, {
+        "benchmark": "policy_speed", "git_sha": git_sha(),
+        "settings": {**base, "steps": args.steps, "rounds": args.rounds, "predicted_steps": args.predicted_steps,
+                     "sac_steps": args.sac_steps, "torch_threads": 1, "sac": "SB3, Table II (learning_starts 100)"},
+        "load_average_before": load_before, "load_average_after": os.getloadavg(),
+        "note": "best of rounds; the CPU is shared with other jobs, see the load averages",
+        "figures": figures, "sbx": "not measured (sbx-rl / JAX not installed in this environment)"})
+
+
+if __name__ == "__main__":
+    main()
