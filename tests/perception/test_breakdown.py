@@ -1,0 +1,104 @@
+"""Breakdowns: the derived light state, group scores, and the signal view input option."""
+
+import cv2
+import numpy as np
+import pytest
+import torch
+
+from data_engine.affordances import AFFORDANCE_INDEX, AFFORDANCE_NAMES
+from perception.breakdown import compute_breakdown, group_scores, light_states, yellow_time
+from perception.config import BEVConfig, ModelConfig
+from perception.preprocess import composite_tensor, network_image
+
+
+def test_light_state_derives_yellow_from_an_onset_seen_within_d():
+    # Episode a: a light approached from 27 m, turns at frame 2 (red_light 0 -> 1 while within D).
+    dist_a = [27.0, 24.0, 21.0, 18.0, 15.0, 12.0, 9.0, 6.0, 4.0, 3.0]
+    red_a = [0, 0, 1, 1, 1, 1, 1, 1, 1, 1]
+    # Episode b: starts already red (onset unseen), then nothing within D, then a green light.
+    dist_b = [10.0, 8.0, 30.0, 20.0]
+    red_b = [1, 1, 0, 0]
+    episode = np.array(["a"] * 10 + ["b"] * 4)
+    frame = np.array(list(range(10)) + list(range(4)))
+    states = light_states(episode, frame, np.array(red_a + red_b), np.array(dist_a + dist_b), np.full(14, 2.0),
+                          np.full(14, 3.0))
+    assert states.tolist() == ["green", "green"] + ["yellow"] * 6 + ["red"] * 2 + \
+        ["red_or_yellow", "red_or_yellow", "none", "green"]
+    # Shuffled input order gives the same per-frame answer (it follows frame_index, not row order).
+    perm = np.random.default_rng(0).permutation(14)
+    again = light_states(episode[perm], frame[perm], np.array(red_a + red_b)[perm], np.array(dist_a + dist_b)[perm],
+                         np.full(14, 2.0), np.full(14, 3.0))
+    assert again.tolist() == states[perm].tolist()
+    # A jump in distance (another light) is not a seen onset.
+    jump = light_states(np.array(["c", "c"]), np.array([0, 1]), np.array([0, 1]), np.array([5.0, 25.0]),
+                        np.full(2, 2.0), np.full(2, 3.0))
+    assert jump.tolist() == ["green", "red_or_yellow"]
+
+
+def test_the_towns_signal_programmes_have_3_s_yellow():
+    assert yellow_time("town01") == 3.0 and yellow_time("procedural:1") == 3.0
+    assert yellow_time("no-such-town") == 0.0
+
+
+def _vectors(rows):
+    out = np.zeros((len(rows), len(AFFORDANCE_NAMES)))
+    out[:, AFFORDANCE_INDEX["vehicle_distance"]] = 30.0
+    out[:, AFFORDANCE_INDEX["pedestrian_distance"]] = 30.0
+    out[:, AFFORDANCE_INDEX["stop_sign_distance"]] = 30.0
+    for k, (red, dist) in enumerate(rows):
+        out[k, AFFORDANCE_INDEX["red_light"]] = red
+        out[k, AFFORDANCE_INDEX["traffic_light_distance"]] = dist
+    return out
+
+
+def test_group_scores_and_distance_bins_pool_the_right_samples():
+    true = _vectors([(1, 5.0), (1, 15.0), (1, 25.0), (0, 25.0), (0, 30.0)])
+    pred = _vectors([(1, 6.0), (0, 15.0), (1, 27.0), (1, 25.0), (0, 30.0)])
+    scores = group_scores(np.ones(5, bool), true, pred)
+    assert scores["iou.red_light"] == pytest.approx(100 * 2 / 4)  # TP 2, FN 1, FP 1
+    assert scores["mae_m_within_d.traffic_light_distance"] == pytest.approx((1 + 0 + 2 + 0) / 4)
+    frames = {"town": np.array(["t1", "t1", "t2", "t2", "t2"]), "light_state": np.array(["red"] * 3 + ["green"] * 2),
+              "weather.ambient": np.array([0.5, 0.5, 0.6, 0.7, 0.7])}
+    breakdown = compute_breakdown(frames, true, pred)
+    bins = {row["group"]: row for row in breakdown["by_distance"]["red_light"]}
+    assert bins["0–10"]["n"] == 1 and bins["0–10"]["iou.red_light"] == 100.0
+    assert bins["10–20"]["iou.red_light"] == 0.0
+    assert bins["20–30"]["n"] == 2 and bins["20–30"]["iou.red_light"] == 50.0
+    assert bins["= 30 (none within D)"]["n"] == 1
+    towns = {row["group"]: row for row in breakdown["by_town"]}
+    assert towns["t1"]["iou.red_light"] == 50.0 and towns["t2"]["iou.red_light"] == 50.0
+    green = next(row for row in breakdown["by_light_state"] if row["group"] == "green")
+    assert green["predicted_positive_pct.red_light"] == 50.0  # the false-positive rate on green
+    assert [row["n"] for row in breakdown["by_weather"]["ambient"]] == [2, 1, 2]
+
+
+def test_signal_view_stacks_the_front_cameras_upper_rows_at_native_resolution():
+    rng = np.random.default_rng(0)
+    cams = [rng.integers(0, 256, (160, 320, 3), dtype=np.uint8) for _ in range(3)]
+    cfg = ModelConfig.from_preset("cpu", signal_view_height=64, signal_view_rows=(0.0, 0.4))
+    assert cfg.input_height == 128
+    image = network_image(cams, 704, cfg)
+    assert image.shape == (3, 128, 352)
+    assert np.array_equal(image[:, :64], composite_tensor(cams, 704, (64, 352)))
+    strip = cv2.resize(cams[1][:64], (352, 64), interpolation=cv2.INTER_AREA)
+    assert np.allclose(image[:, 64:], strip.transpose(2, 0, 1) / 255.0)
+    plain = ModelConfig.from_preset("cpu")
+    assert plain.input_height == 64 and network_image(cams, 704, plain).shape == (3, 64, 352)  # default unchanged
+
+
+def test_signal_view_config_is_validated_and_the_model_takes_the_taller_input():
+    from perception.models import build_model
+
+    with pytest.raises(ValueError, match="signal_view_height"):
+        ModelConfig.from_preset("cpu", signal_view_height=40)
+    with pytest.raises(ValueError, match="signal_view_rows"):
+        ModelConfig.from_preset("cpu", signal_view_height=32, signal_view_rows=(0.5, 0.2))
+    with pytest.raises(ValueError, match="geometric"):
+        ModelConfig.from_preset("cpu", "geometric", signal_view_height=32)
+    cfg = ModelConfig.from_preset("cpu", image_height=32, image_width=128, bev=BEVConfig(size=64),
+                                  img_anchors=(1, 4), lidar_anchors=(2, 2), signal_view_height=32)
+    assert ModelConfig.from_dict(cfg.to_dict()) == cfg
+    model = build_model(cfg).eval()
+    with torch.no_grad():
+        out = model(torch.zeros(2, 3, cfg.input_height, 128), torch.zeros(2, 3, 64, 64))
+    assert out["logits"]["red_light"].shape == (2, 2)
