@@ -100,6 +100,31 @@ def _cmd_split(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_plan(args: argparse.Namespace) -> int:
+    import subprocess
+
+    from perception.plan import load_plan, run_plan, shell_lines
+
+    try:
+        plan = load_plan(args.plan)
+        commands = run_plan(plan, Path(args.data), binary=args.mtarl_data, dry_run=not args.run)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except subprocess.CalledProcessError as exc:
+        print(f"error: generation failed (exit {exc.returncode}): {' '.join(exc.cmd)}", file=sys.stderr)
+        return 1
+    if not args.run:
+        print("\n".join(shell_lines(commands)) if commands else f"# {args.data}: every generation is complete")
+        dirs = " ".join(str(Path(args.data) / g.name) for g in plan.generations)
+        print(f"# then: mtarl-perception split --data {dirs} --out {Path(args.data) / 'split.json'} "
+              f"--zero-shot-towns {' '.join(plan.zero_shot_towns)}")
+    else:
+        print(f"{args.data}: plan {plan.name} complete ({plan.pool_frames} pool frames); split: "
+              f"{Path(args.data) / 'split.json'}")
+    return 0
+
+
 def _image_size(text: str) -> tuple[int, int]:
     try:
         height, width = (int(v) for v in text.lower().split("x"))
@@ -166,6 +191,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--zero-shot-towns", nargs="*", default=[],
                    help="towns held out whole (subset zero_shot), never trained on")
     p.set_defaults(func=_cmd_split)
+    p = sub.add_parser("plan", help="the generations of a data plan (perception/plans/*.json): print or --run them")
+    p.add_argument("plan", help="plan file, e.g. perception/plans/paper.json")
+    p.add_argument("--data", required=True, help="data root; generation i goes to DATA/<name>")
+    p.add_argument("--run", action="store_true", help="run the missing generations (resumable), then write split.json")
+    p.add_argument("--mtarl-data", default="mtarl-data", help="the data engine CLI to call")
+    p.set_defaults(func=_cmd_plan)
     p = sub.add_parser("demo", help="make demo: generate, train the cpu preset on town03 for a few minutes, "
                                     "benchmark zero-shot on town01")
     p.add_argument("--out", default="out/demo/perception")

@@ -1,0 +1,165 @@
+"""Data plans: the generations a perception experiment needs, as a file (``perception/plans/*.json``).
+
+A plan lists generations (towns, episodes, seed, densities, frames per episode) in two roles:
+``pool`` generations are split by episode into train / val / test (stratified by town, see
+``perception/split.py``); ``zero_shot`` generations are towns never trained on. ``mtarl-perception
+plan PLAN --data DIR`` prints the ``mtarl-data generate`` commands; with ``--run`` it runs them
+one after another (each with ``--resume``: an interrupted plan continues where it stopped, across
+sessions; a finished generation is skipped) and then writes ``DIR/split.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import shlex
+import subprocess
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from perception.split import SplitConfig
+
+logger = logging.getLogger(__name__)
+PLAN_FORMAT = "mtarl-perception-plan/1"
+ROLES = ("pool", "zero_shot")
+
+
+@dataclass(frozen=True)
+class Generation:
+    name: str  # output directory under the data root
+    towns: tuple[str, ...]
+    episodes: int
+    seed: int
+    role: str = "pool"
+    vehicles: tuple[int, ...] = (20, 40, 60)
+    frames_per_episode: int = 100
+    pedestrian_rate: float = 2.0
+    weather: str = "random"
+    episodes_per_shard: int = 10
+    workers: int = 2
+
+    def __post_init__(self) -> None:
+        if not self.name or "/" in self.name:
+            raise ValueError(f"Generation.name must be a plain directory name, got {self.name!r}")
+        if self.role not in ROLES:
+            raise ValueError(f"Generation {self.name}: role must be one of {ROLES}, got {self.role!r}")
+        if not self.towns:
+            raise ValueError(f"Generation {self.name}: towns must not be empty")
+        for key in ("episodes", "frames_per_episode", "episodes_per_shard", "workers"):
+            if getattr(self, key) < 1:
+                raise ValueError(f"Generation {self.name}: {key} must be >= 1, got {getattr(self, key)}")
+
+    @property
+    def frames(self) -> int:
+        return self.episodes * self.frames_per_episode
+
+    def command(self, data_root: Path, binary: str = "mtarl-data", extra: tuple[str, ...] = ()) -> list[str]:
+        """The ``mtarl-data generate`` call (``binary`` may be several words, e.g. ``python -m data_engine.cli``)."""
+        return [*shlex.split(binary), "generate", "--town", *self.towns,
+                "--episodes", str(self.episodes), "--frames-per-episode", str(self.frames_per_episode),
+                "--vehicles", *map(str, self.vehicles), "--pedestrian-rate", f"{self.pedestrian_rate:g}",
+                "--weather", self.weather, "--workers", str(self.workers),
+                "--episodes-per-shard", str(self.episodes_per_shard), "--seed", str(self.seed),
+                "--out", str(Path(data_root) / self.name), "--resume", *extra]
+
+    def is_complete(self, data_root: Path) -> bool:
+        """manifest.json lists every planned frame (the data engine rewrites it after each shard)."""
+        manifest = Path(data_root) / self.name / "manifest.json"
+        if not manifest.is_file():
+            return False
+        try:
+            return int(json.loads(manifest.read_text()).get("frames", -1)) == self.frames
+        except (ValueError, json.JSONDecodeError):
+            return False
+
+
+@dataclass(frozen=True)
+class DataPlan:
+    name: str
+    description: str
+    generations: tuple[Generation, ...]
+    split: SplitConfig = field(default_factory=SplitConfig)
+    min_frames: int = 0
+
+    def __post_init__(self) -> None:
+        names = [g.name for g in self.generations]
+        if len(set(names)) != len(names):
+            raise ValueError(f"DataPlan {self.name}: generation names must be unique, got {names}")
+        seeds = [g.seed for g in self.generations]
+        if len(set(seeds)) != len(seeds):
+            raise ValueError(f"DataPlan {self.name}: generation seeds must be unique (else episodes repeat)")
+        overlap = set(self.pool_towns) & set(self.zero_shot_towns)
+        if overlap:
+            raise ValueError(f"DataPlan {self.name}: zero-shot towns {sorted(overlap)} are also in the pool")
+        if self.pool_frames < self.min_frames:
+            raise ValueError(f"DataPlan {self.name}: {self.pool_frames} pool frames, min_frames is {self.min_frames}")
+
+    @property
+    def pool_towns(self) -> list[str]:
+        return sorted({t for g in self.generations if g.role == "pool" for t in g.towns})
+
+    @property
+    def zero_shot_towns(self) -> list[str]:
+        return sorted({t for g in self.generations if g.role == "zero_shot" for t in g.towns})
+
+    @property
+    def pool_frames(self) -> int:
+        return sum(g.frames for g in self.generations if g.role == "pool")
+
+    def split_config(self) -> SplitConfig:
+        return SplitConfig(val_fraction=self.split.val_fraction, test_fraction=self.split.test_fraction,
+                           zero_shot_towns=tuple(self.zero_shot_towns), salt=self.split.salt)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"format": PLAN_FORMAT} | asdict(self)
+
+    @staticmethod
+    def from_dict(data: dict[str, Any], source: str = "plan") -> DataPlan:
+        if data.get("format") != PLAN_FORMAT:
+            raise ValueError(f"{source}: field 'format' must be {PLAN_FORMAT!r}")
+        try:
+            generations = tuple(Generation(**(g | {"towns": tuple(g["towns"]),
+                                                   "vehicles": tuple(g.get("vehicles", (20, 40, 60)))}))
+                                for g in data["generations"])
+            split = SplitConfig.from_dict(data.get("split", {}))
+            return DataPlan(name=data["name"], description=data.get("description", ""), generations=generations,
+                            split=split, min_frames=int(data.get("min_frames", 0)))
+        except (KeyError, TypeError) as exc:
+            raise ValueError(f"{source}: bad plan ({exc})") from exc
+
+
+def load_plan(path: str | Path) -> DataPlan:
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError as exc:
+        raise FileNotFoundError(f"{path}: plan not found") from exc
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc})") from exc
+    return DataPlan.from_dict(data, str(path))
+
+
+def run_plan(plan: DataPlan, data_root: Path, binary: str = "mtarl-data", dry_run: bool = False,
+             extra: tuple[str, ...] = ()) -> list[list[str]]:
+    """Run (or with ``dry_run`` only list) the generations not yet complete, then write ``split.json``.
+
+    ``extra``: further ``generate`` flags (``--tiny`` for smoke tests). Returns the commands run / to run.
+    """
+    data_root = Path(data_root)
+    todo = [g for g in plan.generations if not g.is_complete(data_root)]
+    commands = [g.command(data_root, binary, extra) for g in todo]
+    if dry_run:
+        return commands
+    for generation, command in zip(todo, commands, strict=True):
+        logger.info("plan %s: %s (%d frames)", plan.name, generation.name, generation.frames)
+        subprocess.run(command, check=True)
+    from perception.split import make_split, write_split
+
+    split = make_split([data_root / g.name for g in plan.generations], plan.split_config())
+    write_split(split | {"plan": plan.to_dict()}, data_root / "split.json")
+    return commands
+
+
+def shell_lines(commands: list[list[str]]) -> list[str]:
+    return [" ".join(shlex.quote(c) for c in command) for command in commands]

@@ -1,0 +1,62 @@
+"""Data plans: the paper plan is valid and big enough; a tiny plan runs, resumes and writes the split."""
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+from perception.cli import main
+from perception.plan import DataPlan, load_plan, run_plan
+from perception.split import load_split
+
+PAPER = Path(__file__).resolve().parents[2] / "perception" / "plans" / "paper.json"
+
+
+def test_the_paper_plan_covers_the_issue():
+    plan = load_plan(PAPER)
+    assert plan.pool_frames >= 60_000
+    assert {"town01", "town02", "town03"} <= set(plan.pool_towns)
+    assert sum(t.startswith("procedural:") for t in plan.pool_towns) >= 4
+    assert plan.zero_shot_towns and not set(plan.zero_shot_towns) & set(plan.pool_towns)
+    for g in plan.generations:
+        assert g.vehicles == (20, 40, 60) and g.weather == "random" and g.pedestrian_rate > 0
+    assert plan.split_config().zero_shot_towns == tuple(plan.zero_shot_towns)
+
+
+def _tiny_plan() -> dict:
+    return {"format": "mtarl-perception-plan/1", "name": "tiny", "split": {"val_fraction": 0.25,
+                                                                              "test_fraction": 0.25},
+            "generations": [
+                {"name": "pool", "towns": ["procedural:1"], "episodes": 4, "seed": 1, "frames_per_episode": 2,
+                 "vehicles": [2], "episodes_per_shard": 4, "workers": 1},
+                {"name": "held-out", "towns": ["procedural:2"], "episodes": 1, "seed": 2, "frames_per_episode": 2,
+                 "vehicles": [2], "workers": 1, "role": "zero_shot"}]}
+
+
+def test_plan_validation_names_the_problem():
+    bad = _tiny_plan()
+    bad["generations"][1]["seed"] = 1
+    with pytest.raises(ValueError, match="seeds must be unique"):
+        DataPlan.from_dict(bad)
+    bad = _tiny_plan()
+    bad["generations"][1]["towns"] = ["procedural:1"]
+    with pytest.raises(ValueError, match="also in the pool"):
+        DataPlan.from_dict(bad)
+    with pytest.raises(ValueError, match="min_frames"):
+        DataPlan.from_dict(_tiny_plan() | {"min_frames": 100})
+
+
+def test_a_tiny_plan_runs_resumes_and_writes_its_split(tmp_path, capsys):
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(_tiny_plan()))
+    assert main(["plan", str(path), "--data", str(tmp_path / "data")]) == 0  # dry run: commands only
+    printed = capsys.readouterr().out
+    assert printed.count("generate --town") == 2 and not (tmp_path / "data").exists()
+    binary = f"{sys.executable} -m data_engine.cli"
+    plan = load_plan(path)
+    assert len(run_plan(plan, tmp_path / "data", binary=binary, extra=("--tiny",))) == 2
+    split = load_split(tmp_path / "data" / "split.json")
+    assert sorted(split.subsets.values()) == ["test", "train", "train", "val", "zero_shot"]
+    assert split.towns("zero_shot") == ["procedural:2"]
+    assert run_plan(plan, tmp_path / "data", binary=binary, extra=("--tiny",)) == []  # complete: nothing to redo
