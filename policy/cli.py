@@ -1,4 +1,4 @@
-"""``mtarl-policy``: train | evaluate-quick | fit-error-model | plot (thin; the work is in the library)."""
+"""``mtarl-policy``: train | evaluate-quick | compare-sources | fit-error-model | plot (thin CLI over the library)."""
 
 from __future__ import annotations
 
@@ -82,6 +82,23 @@ def _cmd_evaluate_quick(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compare_sources(args: argparse.Namespace) -> int:
+    from policy.quick_eval import compare_sources
+
+    configs = {}
+    for source in args.sources:
+        args.observation = source
+        configs[source] = _env_config(args, replan_at_destination=not args.no_replan)
+        _check_sources(configs[source])
+    result = compare_sources(configs, args.agent, args.episodes, args.seed, args.max_steps, Path(args.out))
+    for name, entry in result["sources"].items():
+        d = entry["driving"]
+        print(f"{name}: reward {d['mean_reward']:.1f}, distance {d['mean_distance_m']:.0f} m, progress "
+              f"{d['mean_progress']:.2f}, ends {d['terminations']}")
+    print(f"details: {args.out}")
+    return 0
+
+
 def _cmd_fit_error_model(args: argparse.Namespace) -> int:
     from policy.error_model import ErrorModel
 
@@ -142,6 +159,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-replan", action="store_true", help="end at the destination (ROUTE_COMPLETED)")
     p.add_argument("--out", help="JSON with the per-episode records and the summary")
     p.set_defaults(func=_cmd_evaluate_quick)
+
+    p = sub.add_parser("compare-sources", help="one agent, same seeds, several sources (noisy vs predicted)")
+    _env_args(p)
+    p.add_argument("--sources", nargs="+", choices=OBSERVATION_SOURCES, default=["noisy", "predicted"])
+    p.add_argument("--agent", required=True, help="expert | rule | random | sac:PATH")
+    p.add_argument("--episodes", type=int, default=5)
+    p.add_argument("--seed", type=int, default=0, help="first episode seed")
+    p.add_argument("--max-steps", type=int, default=None)
+    p.add_argument("--no-replan", action="store_true")
+    p.add_argument("--out", required=True, help="JSON with driving summaries and observation errors per source")
+    p.set_defaults(func=_cmd_compare_sources)
 
     p = sub.add_parser("fit-error-model", help="fit the noisy-observation error model from predictions.parquet")
     p.add_argument("--predictions", required=True, help="<report_dir>/predictions.parquet of a perception benchmark")

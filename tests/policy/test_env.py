@@ -223,3 +223,26 @@ def test_reward_terms_track_the_ground_truth() -> None:
     expected_lane = math.exp(-2.5 * abs(aff["lateral_distance"])) + 0.2 / (1 + 3 * abs(aff["relative_angle"]))
     assert info["reward_lane"] == pytest.approx(expected_lane)
     assert info["reward_prog"] > 0.0 and info["reward_rule"] == 0.0 and info["reward_event"] == 0.0
+
+
+def test_image_only_perception_runs_without_lidar(tmp_path) -> None:
+    import torch
+
+    from perception.config import BEVConfig, ModelConfig
+    from perception.models import build_model
+    from perception.train import TrainConfig, save_checkpoint
+
+    torch.manual_seed(0)
+    cfg = ModelConfig.from_preset("cpu", "image_only", image_height=64, image_width=128, bev=BEVConfig(size=64),
+                                  n_layer=1)
+    model = build_model(cfg)
+    opt = torch.optim.SGD(model.parameters(), lr=0.0)
+    path = tmp_path / "image_only.pt"
+    save_checkpoint(path, model, opt, torch.optim.lr_scheduler.LambdaLR(opt, lambda _: 1.0), 0, 0,
+                    TrainConfig(data=("none",), out=str(tmp_path)), cfg, 0.0, {})
+    env = make(observation="predicted", perception_checkpoint=str(path))
+    assert env._rig.lidar is None  # the image-only ablation renders no LiDAR
+    obs, _ = env.reset(seed=0)
+    obs, *_ = env.step(np.array([0.0, 0.5], dtype=np.float32))
+    assert env.observation_space.contains(obs)
+    env.close()

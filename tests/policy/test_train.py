@@ -131,3 +131,23 @@ def test_cli_fit_error_model_and_evaluate_quick(tmp_path, capsys) -> None:
     assert all(0 < r["steps"] <= 60 for r in result["episodes"])
     assert np.isfinite(result["summary"]["mean_reward"])
     assert "rule on procedural" in capsys.readouterr().out
+
+
+def test_cli_compare_sources_noisy_vs_predicted(tmp_path, tiny_checkpoint) -> None:
+    from tests.policy.conftest import predictions_table
+
+    parquet = tmp_path / "predictions.parquet"
+    predictions_table().to_parquet(parquet)
+    em = tmp_path / "error_model.json"
+    assert _cli("fit-error-model", "--predictions", str(parquet), "--out", str(em)) == 0
+    out = tmp_path / "compare.json"
+    assert _cli("compare-sources", "--town", "procedural", "--vehicles", "2", "--route-min-length", "150",
+                "--error-model", str(em), "--perception-checkpoint", str(tiny_checkpoint),
+                "--sources", "ground_truth", "noisy", "predicted", "--agent", "rule", "--episodes", "1",
+                "--max-steps", "4", "--out", str(out)) == 0
+    result = json.loads(out.read_text())
+    gt, noisy, predicted = (result["sources"][s] for s in ("ground_truth", "noisy", "predicted"))
+    assert all(v in (0.0, None) for v in gt["observation_errors"].values())  # the oracle has no error
+    assert noisy["observation_errors"]["mae.lateral_distance"] > 0.0
+    assert predicted["observation_errors"]["mae.lateral_distance"] > 0.0
+    assert predicted["driving"]["episodes"] == 1 and predicted["episodes"][0]["steps"] <= 4
