@@ -13,13 +13,20 @@ def _fail(message: str) -> int:
     return 2
 
 
+def _towns(args: argparse.Namespace) -> tuple[str, ...]:
+    """--towns as given; without --towns and --routes, the paper's three towns."""
+    if args.towns is not None:
+        return tuple(args.towns)
+    return () if args.routes else ("town01", "town02", "town03")
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from evaluation.config import EvalConfig
     from evaluation.runner import EvalInputError, run
 
     try:
         config = EvalConfig(out=args.out, agent=args.agent, observation=args.observation, perception=args.perception,
-                            towns=tuple(args.towns or ()), routes=tuple(args.routes or ()),
+                            towns=_towns(args), routes=tuple(args.routes or ()),
                             densities=tuple(args.densities), repeats=args.repeats, max_routes=args.max_routes,
                             pedestrians=not args.no_pedestrians, seed=args.seed, time_cap_base_s=args.time_cap_base,
                             time_cap_min_speed_mps=args.time_cap_min_speed, workers=args.workers,
@@ -90,7 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--agent", default="expert", help="expert | rule | random | sac:PATH")
     p.add_argument("--observation", default="ground_truth", help="ground_truth | noisy | predicted")
     p.add_argument("--perception", help="perception checkpoint (with --observation predicted)")
-    p.add_argument("--towns", nargs="*", help="built-in towns (shipped routes) or route files (.json)")
+    p.add_argument("--towns", nargs="*", help="built-in towns (shipped routes) or route files (.json); default town01 town02 town03")
     p.add_argument("--routes", nargs="*", help="route files made by make-routes")
     p.add_argument("--densities", nargs="+", type=int, default=[20, 40, 60], help="background vehicles")
     p.add_argument("--repeats", type=int, default=3)
