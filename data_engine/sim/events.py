@@ -22,7 +22,14 @@ from data_engine.sim.props import PropKind
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 
 if TYPE_CHECKING:
+    from data_engine.sim.world import RouteFrame as RouteFrameLike
     from data_engine.sim.world import World
+
+ONCOMING_ANGLE = math.radians(120.0)  # a lane this far off the car's heading runs against it
+WITH_ANGLE = math.radians(60.0)  # ... and one closer than this runs with it
+# Off-lane probe points in the car's frame, as fractions of (length, width) from its centre.
+OFF_LANE_PROBES: tuple[tuple[float, float], ...] = ((0.0, 0.0),)
+PROBE_CURVE_MARGIN = 0.25  # m: the shortcut's allowance for the route bending under the body
 
 
 class EventKind(StrEnum):
@@ -244,40 +251,65 @@ class EventDetector:
 
     # ------------------------------------------------------------------ surface
     def surface(self, events: list[Event]) -> None:
+        """Off-road: no lane surface under the car's centre (0.25 m margin) outside junction areas.
+
+        Off-lane (wrong way or in the oncoming lane, DESIGN.md): a probe point of the car's body
+        lies on a driving lane or connector that runs against the car's heading (more than 120 deg
+        off) and on none that runs with it (less than 60 deg off); parking and bidirectional
+        surfaces count for neither. See ``OFF_LANE_PROBES`` for where the probes sit.
+        Nothing here depends on the route except a shortcut: when the probes all lie on the
+        (extended) route's lane and the car heads within 60 deg of it, neither can fire.
+        """
         world = self.world
         ego = world.ego
         net = world.network
         frame = world.route_frame()
-        heading = frame.heading
         route_lane = net.lanes[int(world.extended_route.lane[world.track_index])]
-        # Shortcut: the centre is on the (extended) route's lane surface. The Euclidean distance, not the
-        # signed offset: past the end of the polyline the offset from its extended last segment stays small.
-        on_route_lane = frame.distance <= route_lane.width / 2.0
         off_road = False
         off_lane = False
-        if not on_route_lane:
-            lanes = net.surface_lanes_at(ego.x, ego.y, margin=0.25)
-            if len(lanes) == 0:
+        if not self._footprint_on_route_lane(frame, route_lane.width / 2.0):
+            if len(net.surface_lanes_at(ego.x, ego.y, margin=0.25)) == 0:
                 off_road = not self.in_junction_area(ego.x, ego.y)
             else:
-                aligned = False
-                opposite = False
-                for ln in lanes:
-                    lane = net.lanes[int(ln)]
-                    if lane.kind == LaneKind.CONNECTOR:
-                        aligned = True
-                        continue
-                    loc = net.project_to_lane(int(ln), ego.x, ego.y)
-                    if abs(wrap_angle(loc.heading - heading)) > math.radians(120):
-                        opposite = True
-                    else:
-                        aligned = True
-                off_lane = opposite and not aligned
+                off_lane = self._in_oncoming_lane()
         if off_road and not self.off_road:
             events.append(Event(EventKind.OFF_ROAD, world.step_count, ego.speed))
         if off_lane and not self.off_lane:
             events.append(Event(EventKind.OFF_LANE, world.step_count, ego.speed))
         self.off_road, self.off_lane = off_road, off_lane
+
+    def _probe_points(self) -> np.ndarray:
+        ego = self.world.ego
+        c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+        length, width = ego.cfg.length, ego.cfg.width
+        return np.array([(ego.x + c * a * length - s * b * width, ego.y + s * a * length + c * b * width)
+                         for a, b in OFF_LANE_PROBES])
+
+    def _footprint_on_route_lane(self, frame: RouteFrameLike, half_width: float) -> bool:
+        ego = self.world.ego
+        rel = math.remainder(ego.yaw - frame.heading, 2.0 * math.pi)
+        if frame.distance > half_width or abs(rel) >= WITH_ANGLE:
+            return False
+        sin_rel, cos_rel = math.sin(rel), math.cos(rel)
+        limit = half_width - PROBE_CURVE_MARGIN
+        length, width = ego.cfg.length, ego.cfg.width
+        return all(abs(frame.lateral + a * length * sin_rel + b * width * cos_rel) <= limit for a, b in OFF_LANE_PROBES)
+
+    def _in_oncoming_lane(self) -> bool:
+        net = self.world.network
+        points = self._probe_points()
+        owner, lanes, headings = net.surface_segments_at(points)
+        if len(lanes) == 0:
+            return False
+        kinds = net.lane_kind[lanes]
+        lanes_ok = (kinds == LaneKind.DRIVING) | (kinds == LaneKind.CONNECTOR)
+        diff = np.abs(wrap_angle(headings - self.world.ego.yaw))
+        against = lanes_ok & (diff > ONCOMING_ANGLE)
+        along = lanes_ok & (diff < WITH_ANGLE)
+        n = len(points)
+        against_at = np.bincount(owner, weights=against, minlength=n) > 0
+        along_at = np.bincount(owner, weights=along, minlength=n) > 0
+        return bool(np.any(against_at & ~along_at))
 
     def in_junction_area(self, x: float, y: float) -> bool:
         for junction in self.world.network.junctions.values():

@@ -337,6 +337,33 @@ class RoadNetwork:
         inside = dist <= self.lane_width[lane_of] / 2.0 + margin
         return np.unique(lane_of[inside])
 
+    def surface_segments_at(self, points: np.ndarray, margin: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Lane segments whose surface contains each point: ``(point index, lane, segment heading)``.
+
+        A segment (waypoint to the next one of the same lane) contains a point when the point is
+        within ``width / 2 + margin`` of it. One row per containing segment (a lane can appear
+        more than once near a vertex); any lane kind.
+        """
+        parts = [self.nearby_waypoints(float(x), float(y), HASH_CELL) for x, y in points]
+        counts = [len(p) for p in parts]
+        if sum(counts) == 0:
+            empty = np.zeros(0, dtype=np.int64)
+            return empty, empty, np.zeros(0)
+        gids = np.concatenate(parts)
+        owner = np.repeat(np.arange(len(points)), counts)
+        xy = np.asarray(points, dtype=np.float64)[owner]
+        lane_of = self.wp_lane[gids]
+        last = self.lane_wp_start[lane_of] + self.lane_wp_count[lane_of]
+        seg_start = np.where(gids >= last, gids - 1, gids)
+        a = self.wp_xy[seg_start]
+        ab = self.wp_xy[seg_start + 1] - a
+        ab2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
+        t = np.clip(((xy - a) * ab).sum(axis=1) / ab2, 0.0, 1.0)
+        d2 = ((a + ab * t[:, None] - xy) ** 2).sum(axis=1)
+        half = self.lane_width[lane_of] / 2.0 + margin
+        inside = d2 <= half * half
+        return owner[inside], lane_of[inside].astype(np.int64), self.wp_heading[seg_start[inside]]
+
     def waypoint_position(self, gid: int | np.ndarray) -> np.ndarray:
         return self.wp_xy[gid]
 

@@ -81,3 +81,17 @@ def test_off_road_is_seen_past_the_route_end():
     assert len(net.surface_lanes_at(ex, ey, margin=0.25)) == 0  # no road under the car there
     assert not world.events.in_junction_area(ex, ey)
     assert world.step(HOLD).off_road
+
+
+def test_wrong_way_in_the_route_lane_is_off_lane():
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = find_connector(net, light=False)
+    world.reset(0, route=route_through(net, conn))
+    world.place_ego(20.0, heading_offset=np.pi, speed=3.0)  # centred in the route lane, facing back
+    result = world.step(EgoControl(0.0, 0.0))
+    assert result.off_lane and not result.off_road
+    assert [e.kind for e in result.events] == [EventKind.OFF_LANE]
+    # Facing the right way at the same spot is fine.
+    world.place_ego(20.0, speed=3.0)
+    assert not world.step(EgoControl(0.0, 0.0)).off_lane
