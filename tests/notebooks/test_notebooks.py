@@ -46,3 +46,24 @@ def test_perception_results_notebook_runs_on_a_tiny_run(tmp_path, monkeypatch):
     outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
     assert not [o for o in outputs if o.get("output_type") == "error"]
     assert sum(1 for o in outputs if "image/png" in o.get("data", {})) >= 4
+
+
+@pytest.mark.slow
+def test_driving_results_notebook_runs_on_a_tiny_evaluation(tmp_path, monkeypatch):
+    from evaluation.config import EvalConfig
+    from evaluation.routes import make_routes
+    from evaluation.runner import run
+
+    routes = tmp_path / "routes.json"
+    make_routes("procedural:3", count=2, seed=0, out=routes, target_length=60.0)
+    out = tmp_path / "eval"
+    run(EvalConfig(out=str(out), towns=(), routes=(str(routes),), densities=(2, 4), repeats=2, time_cap_base_s=10.0,
+                   time_cap_min_speed_mps=4.0), progress=False)
+    monkeypatch.setenv("MTARL_EVAL", str(out))
+    monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+    nb = nbformat.read(NOTEBOOKS / "03_driving_results.ipynb", as_version=4)
+    NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    assert any("8 episodes of expert" in "".join(o.get("text", "")) for o in outputs)
+    assert sum(1 for o in outputs if "image/png" in o.get("data", {})) >= 4
