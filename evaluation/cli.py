@@ -97,7 +97,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--agent", default="expert", help="expert | rule | random | sac:PATH")
     p.add_argument("--observation", default="ground_truth", help="ground_truth | noisy | predicted")
     p.add_argument("--perception", help="perception checkpoint (with --observation predicted)")
-    p.add_argument("--towns", nargs="*", help="built-in towns (shipped routes) or route files (.json); default town01 town02 town03")
+    p.add_argument("--towns", nargs="*",
+                   help="built-in towns (shipped routes) or route files (.json); default town01 town02 town03")
     p.add_argument("--routes", nargs="*", help="route files made by make-routes")
     p.add_argument("--densities", nargs="+", type=int, default=[20, 40, 60], help="background vehicles")
     p.add_argument("--repeats", type=int, default=3)

@@ -24,6 +24,7 @@ import multiprocessing as mp
 import subprocess
 import time
 from collections import Counter, OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -178,11 +179,14 @@ def make_env(config: EvalConfig, town: str, density: int, max_steps: int) -> Any
 
 
 def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: EvalConfig,
-                provenance: dict[str, str]) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Drive one episode; returns (record, trajectory)."""
+                provenance: dict[str, str], on_frame: Callable[[dict[str, Any]], None] | None = None,
+                ) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Drive one episode; returns (record, trajectory). ``on_frame(info)`` after reset and every step (video)."""
     wall0 = time.perf_counter()
     obs, info = env.reset(seed=spec.seed, options={"route": route})
     agent.reset(spec.seed)
+    if on_frame is not None:
+        on_frame(info)
     stride = config.trajectory_stride
     x0, y0 = info["position"]
     traj: list[list[float]] = [[round(x0, 2), round(y0, 2), round(info["speed_mps"], 2)]]
@@ -205,6 +209,8 @@ def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: Eva
             if kind in COLLISION_TERMINATIONS and collision is None:
                 actor = str(event.get("other", "")).split(":", 1)[0] or kind.removeprefix("collision_")
                 collision = (actor, speed * MS_TO_KMH, float(event.get("impact_speed", 0.0)) * MS_TO_KMH)
+        if on_frame is not None:
+            on_frame(info)
         if steps % stride == 0:
             x, y = info["position"]
             traj.append([round(x, 2), round(y, 2), round(speed, 2)])
@@ -280,7 +286,20 @@ class _Worker:
     def run(self, spec: EpisodeSpec) -> dict[str, Any]:
         env, agent = self.env_for(spec)
         route = self.route_set(spec.route_file).routes[spec.route_index]
-        record, trajectory = run_episode(env, agent, route, spec, self.config, self.provenance)
+        video = None
+        if spec.key in self.config.record_episodes:
+            from evaluation.video import EpisodeVideo, video_path
+
+            video = EpisodeVideo(env.world, video_path(Path(self.config.out), spec.key), spec.seed)
+        try:
+            record, trajectory = run_episode(env, agent, route, spec, self.config, self.provenance,
+                                             on_frame=None if video is None else video.frame)
+        except BaseException:
+            if video is not None:
+                video.abort()
+            raise
+        if video is not None:
+            video.close()
         write_episode(Path(self.config.out), spec.key, record, trajectory)
         return record
 
@@ -346,6 +365,10 @@ def run(config: EvalConfig, progress: bool = True) -> dict[str, Any]:
     route_sets = load_route_sets(files)
     provenance = provenance_of(config)
     grid = build_grid(config, route_sets)
+    unknown = sorted(set(config.record_episodes) - {s.key for s in grid})
+    if unknown:
+        raise EvalInputError(f"--record-episode {unknown[0]}: not an episode of this grid (keys are "
+                             f"town/route_id/density/repeat, e.g. {grid[0].key})")
     mine = shard(grid, config.shard_index, config.num_shards)
     _check_out_dir(config)
     if config.agent_kind == "sac" or config.observation != "ground_truth":
