@@ -27,8 +27,10 @@ if TYPE_CHECKING:
 
 ONCOMING_ANGLE = math.radians(120.0)  # a lane this far off the car's heading runs against it
 WITH_ANGLE = math.radians(60.0)  # ... and one closer than this runs with it
-# Off-lane probe points in the car's frame, as fractions of (length, width) from its centre.
-OFF_LANE_PROBES: tuple[tuple[float, float], ...] = ((0.0, 0.0),)
+# Off-lane probe points in the car's frame, as fractions of (length, width) from its centre: near
+# the four corners, 0.2 W from the axis, so a probe crosses a lane edge once 30 % of the car's
+# width is past it (a car parallel to the lane), at the front or the rear of the body.
+OFF_LANE_PROBES: tuple[tuple[float, float], ...] = ((0.4, 0.2), (0.4, -0.2), (-0.4, 0.2), (-0.4, -0.2))
 PROBE_CURVE_MARGIN = 0.25  # m: the shortcut's allowance for the route bending under the body
 
 
@@ -256,7 +258,10 @@ class EventDetector:
         Off-lane (wrong way or in the oncoming lane, DESIGN.md): a probe point of the car's body
         lies on a driving lane or connector that runs against the car's heading (more than 120 deg
         off) and on none that runs with it (less than 60 deg off); parking and bidirectional
-        surfaces count for neither. See ``OFF_LANE_PROBES`` for where the probes sit.
+        surfaces count for neither. See ``OFF_LANE_PROBES`` for where the probes sit. Inside a
+        junction (the route lane under the car is a connector) only the movement's own connector
+        counts as running with the car, so cutting across the oncoming movements is seen although
+        crossing connectors of other movements overlap everywhere there.
         Nothing here depends on the route except a shortcut: when the probes all lie on the
         (extended) route's lane and the car heads within 60 deg of it, neither can fire.
         """
@@ -271,7 +276,7 @@ class EventDetector:
             if len(net.surface_lanes_at(ego.x, ego.y, margin=0.25)) == 0:
                 off_road = not self.in_junction_area(ego.x, ego.y)
             else:
-                off_lane = self._in_oncoming_lane()
+                off_lane = self._in_oncoming_lane(route_lane.index if route_lane.is_connector else None)
         if off_road and not self.off_road:
             events.append(Event(EventKind.OFF_ROAD, world.step_count, ego.speed))
         if off_lane and not self.off_lane:
@@ -295,7 +300,7 @@ class EventDetector:
         length, width = ego.cfg.length, ego.cfg.width
         return all(abs(frame.lateral + a * length * sin_rel + b * width * cos_rel) <= limit for a, b in OFF_LANE_PROBES)
 
-    def _in_oncoming_lane(self) -> bool:
+    def _in_oncoming_lane(self, own_connector: int | None) -> bool:
         net = self.world.network
         points = self._probe_points()
         owner, lanes, headings = net.surface_segments_at(points)
@@ -306,6 +311,8 @@ class EventDetector:
         diff = np.abs(wrap_angle(headings - self.world.ego.yaw))
         against = lanes_ok & (diff > ONCOMING_ANGLE)
         along = lanes_ok & (diff < WITH_ANGLE)
+        if own_connector is not None:
+            along = (along & (kinds != LaneKind.CONNECTOR)) | (lanes == own_connector)
         n = len(points)
         against_at = np.bincount(owner, weights=against, minlength=n) > 0
         along_at = np.bincount(owner, weights=along, minlength=n) > 0

@@ -95,3 +95,55 @@ def test_wrong_way_in_the_route_lane_is_off_lane():
     # Facing the right way at the same spot is fine.
     world.place_ego(20.0, speed=3.0)
     assert not world.step(EgoControl(0.0, 0.0)).off_lane
+
+
+def _leftmost_two_way_connector(net):
+    """A straight connector whose approach is the leftmost lane of a two-way road."""
+    for lane in net.lanes:
+        if not lane.is_connector or lane.direction != "s" or lane.tl_id is not None:
+            continue
+        approach = net.lanes[lane.from_lane]
+        if approach.left is None and approach.length > 40 and net.lanes[lane.to_lane].length > 30:
+            return lane.index
+    raise LookupError("no straight connector from a leftmost lane")
+
+
+def _against_at(world, x, y):
+    _, _lanes, headings = world.network.surface_segments_at(np.array([[x, y]]))
+    diff = np.abs(np.angle(np.exp(1j * (headings - world.ego.yaw))))
+    return bool(np.any(diff > np.radians(120)))
+
+
+def test_off_lane_from_the_footprint_not_only_the_centre():
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = _leftmost_two_way_connector(net)
+    world.reset(0, route=route_through(net, conn))
+    half_w = net.lanes[net.lanes[conn].from_lane].width / 2
+    # Centre still 0.1 m inside the route lane, 1.05 m of the 1.9 m body over the oncoming lane.
+    world.place_ego(20.0, lateral=half_w - 0.1, speed=3.0)
+    left_front = world.ego.x - np.sin(world.ego.yaw) * (half_w + 0.3), world.ego.y + np.cos(world.ego.yaw) * (
+        half_w + 0.3)
+    assert _against_at(world, *left_front)  # there is an oncoming lane left of the route lane
+    result = world.step(EgoControl(0.0, 0.0))
+    assert result.off_lane and [e.kind for e in result.events] == [EventKind.OFF_LANE]
+    # Less than 30 % of the width over the line is tolerated.
+    world.place_ego(20.0, lateral=half_w - 0.6, speed=3.0)
+    assert not world.step(EgoControl(0.0, 0.0)).off_lane
+
+
+def test_off_lane_inside_a_junction_against_the_movements_own_connector():
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = _leftmost_two_way_connector(net)
+    world.reset(0, route=route_through(net, conn))
+    lane = net.lanes[conn]
+    mid = float(world.route.lane_entry_s[1]) + lane.length / 2
+    world.place_ego(mid, speed=3.0)
+    assert not world.step(EgoControl(0.0, 0.0)).off_lane  # on its own connector
+    # One lane width to the left: on the oncoming movement's connector, inside the junction.
+    world.place_ego(mid, lateral=lane.width, speed=3.0)
+    assert world.network.lanes[int(world.extended_route.lane[world.track_index])].is_connector
+    assert _against_at(world, world.ego.x, world.ego.y)
+    result = world.step(EgoControl(0.0, 0.0))
+    assert result.off_lane and not result.off_road
