@@ -148,3 +148,39 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(routes, tmp_path, capsy
     assert code == 2
     assert message in err and err.count("\n") == 1
     assert not out.exists()
+
+
+def _sac_zip(path, obs_dim):
+    import gymnasium as gym
+    import numpy as np
+    from stable_baselines3 import SAC
+
+    class Dummy(gym.Env):
+        observation_space = gym.spaces.Box(-1.0, 1.0, (obs_dim,), np.float32)
+        action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+
+        def reset(self, *, seed=None, options=None):
+            return np.zeros(obs_dim, np.float32), {}
+
+        def step(self, action):
+            return np.zeros(obs_dim, np.float32), 0.0, False, False, {}
+
+    SAC("MlpPolicy", Dummy(), policy_kwargs={"net_arch": [8]}, buffer_size=10, seed=0, device="cpu").save(path)
+    return path
+
+
+def test_sac_checkpoint_is_hashed_and_a_mismatching_one_is_refused(routes, tmp_path, capsys):
+    import hashlib
+
+    good = _sac_zip(tmp_path / "sac12.zip", 12)
+    out = tmp_path / "sac"
+    info = run(cfg(routes, out, agent=f"sac:{good}", repeats=1, max_routes=1, time_cap_base_s=3.0), progress=False)
+    record = info["per_episode"][0]
+    assert record["checkpoint_sha256"] == hashlib.sha256(good.read_bytes()).hexdigest()
+    assert record["agent"] == f"sac:{good}" and record["steps"] >= 1
+    bad = _sac_zip(tmp_path / "sac5.zip", 5)
+    code = main(["run", "--agent", f"sac:{bad}", "--routes", routes, "--densities", "2", "--repeats", "1", "--quiet",
+                 "--out", str(tmp_path / "bad")])
+    err = capsys.readouterr().err
+    assert code == 2 and "observes shape (5,)" in err and err.count("\n") == 1
+    assert not (tmp_path / "bad").exists()
