@@ -29,7 +29,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
                              weight_decay=args.weight_decay, warmup_steps=args.warmup_steps,
                              grad_clip=args.grad_clip, ce_weight=args.ce_weight, mse_weight=args.mse_weight,
                              positive_class_weight=args.positive_class_weight,
-                             freeze_batchnorm=args.freeze_batchnorm, augment=args.augment)
+                             freeze_batchnorm=args.freeze_batchnorm, augment=args.augment, patience=args.patience)
         result = train(config)
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -170,6 +170,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--augment", action="store_true",
                    help="photometric jitter of the composite (brightness, contrast, saturation), seeded")
     p.add_argument("--resume", action="store_true")
+    p.add_argument("--patience", type=int, default=None,
+                   help="stop after this many epochs without a new best validation loss (default: never)")
     p.set_defaults(func=_cmd_train)
     p = sub.add_parser("benchmark", help="metrics.json + report.md (paper Table I) + plots; --compare for Table III")
     p.add_argument("--checkpoint")

@@ -59,6 +59,9 @@ class TrainConfig:
     freeze_batchnorm: bool = False
     augment: bool = False  # seeded photometric jitter of the composite (perception/augment.py)
     augment_strength: float = 0.3
+    # Early stopping: end the run after this many epochs without a new best validation loss (None: never).
+    # Together with --resume and a large --epochs this trains "for as long as it keeps improving".
+    patience: int | None = None
     model_overrides: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -74,6 +77,8 @@ class TrainConfig:
             raise ValueError(f"TrainConfig.epochs must be >= 1, got {self.epochs}")
         if self.train_towns is not None and not self.train_towns:
             raise ValueError("TrainConfig.train_towns must name at least one town (or be None for all)")
+        if self.patience is not None and self.patience < 1:
+            raise ValueError(f"TrainConfig.patience must be >= 1 epochs (or None), got {self.patience}")
         if not 0.0 <= self.augment_strength < 1.0:
             raise ValueError(f"TrainConfig.augment_strength must be in [0, 1), got {self.augment_strength}")
 
@@ -115,7 +120,8 @@ def class_weights_from_targets(targets: np.ndarray, positive_weight: float | Non
 
 # ---------------------------------------------------------------------- checkpoints
 def save_checkpoint(path: Path, model: torch.nn.Module, optimizer, scheduler, step: int, epoch: int,
-                    train_cfg: TrainConfig, model_cfg: ModelConfig, best_val: float, class_weights: dict) -> None:
+                    train_cfg: TrainConfig, model_cfg: ModelConfig, best_val: float, class_weights: dict,
+                    epochs_since_best: int = 0) -> None:
     """Atomic write (tmp + rename) so a crash never leaves a truncated checkpoint."""
     state = {
         "format": CHECKPOINT_FORMAT,
@@ -125,6 +131,7 @@ def save_checkpoint(path: Path, model: torch.nn.Module, optimizer, scheduler, st
         "step": step,
         "epoch": epoch,
         "best_val": best_val,
+        "epochs_since_best": epochs_since_best,
         # Configs as JSON strings: loadable with torch.load(weights_only=True).
         "model_config": json.dumps(model_cfg.to_dict()),
         "train_config": json.dumps(train_cfg.to_dict()),
@@ -260,7 +267,7 @@ def train(cfg: TrainConfig) -> dict:
         return 0.05 + 0.95 * 0.5 * (1.0 + math.cos(math.pi * min(progress, 1.0)))
 
     scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, lr_factor)
-    step, start_epoch, best_val = 0, 0, math.inf
+    step, start_epoch, best_val, since_best = 0, 0, math.inf, 0
     last = out / "last.pt"
     if cfg.resume and last.exists():
         state = load_checkpoint(last, expected=model_cfg)
@@ -268,6 +275,7 @@ def train(cfg: TrainConfig) -> dict:
         optimizer.load_state_dict(state["optimizer"])
         scheduler.load_state_dict(state["scheduler"])
         step, start_epoch, best_val = int(state["step"]), int(state["epoch"]), float(state["best_val"])
+        since_best = int(state.get("epochs_since_best", 0))
         logger.info("resumed from %s at step %d (epoch %d)", last, step, start_epoch)
     if distributed:
         model = torch.nn.parallel.DistributedDataParallel(model)
@@ -293,9 +301,14 @@ def train(cfg: TrainConfig) -> dict:
     weights_dev = {k: v.to(device) for k, v in class_weights.items()}
     started = time.perf_counter()
     history = []
+    stopped_early = False
     try:
         _set_train_mode(model, cfg.freeze_batchnorm)
         for epoch in range(start_epoch, cfg.epochs):
+            if cfg.patience is not None and since_best >= cfg.patience:  # also a resumed run that had stopped
+                logger.info("no validation improvement for %d epochs: stopping at step %d", since_best, step)
+                stopped_early = True
+                break
             sampler.set_epoch(epoch)
             # A step-limited run (--max-steps) ends long before cfg.epochs: show the step budget instead.
             label = f"epoch {epoch + 1}/{cfg.epochs}" if cfg.max_steps is None else \
@@ -341,12 +354,14 @@ def train(cfg: TrainConfig) -> dict:
                 csv_file.flush()
                 if writer is not None:
                     writer.add_scalar("val/loss", val_loss, step)
+            since_best = 0 if val_loss < best_val else since_best + 1  # the same on every rank
+            if rank == 0:
                 save_checkpoint(last, model, optimizer, scheduler, step, epoch + 1, cfg, model_cfg,
-                                min(best_val, val_loss), class_weights)
+                                min(best_val, val_loss), class_weights, since_best)
                 if val_loss < best_val:
-                    best_val = val_loss
                     save_checkpoint(out / "best.pt", model, optimizer, scheduler, step, epoch + 1, cfg, model_cfg,
-                                    best_val, class_weights)
+                                    val_loss, class_weights, 0)
+            best_val = min(best_val, val_loss)
             if step >= total_steps:
                 break
     finally:
@@ -357,4 +372,5 @@ def train(cfg: TrainConfig) -> dict:
         if own_group:
             torch.distributed.destroy_process_group()
     return {"steps": step, "best_val": best_val, "losses": history, "seconds": time.perf_counter() - started,
+            "stopped_early": stopped_early,
             "train_frames": len(train_set), "val_frames": len(val_set) if val_set is not None else 0}

@@ -1,3 +1,4 @@
+import dataclasses
 import json
 from pathlib import Path
 
@@ -165,3 +166,20 @@ def test_ddp_two_cpu_processes_match_one_process(tiny_data, tmp_path):
     ddp = json.loads((tmp_path / "rank0.json").read_text())
     assert json.loads((tmp_path / "rank1.json").read_text()) == pytest.approx(ddp, rel=1e-6)
     assert ddp == pytest.approx(single["losses"], rel=1e-4)
+
+
+def test_patience_stops_a_run_that_no_longer_improves_and_resume_keeps_it_stopped(tiny_data, tmp_path, monkeypatch):
+    import perception.train as train_module
+    from perception.split import SplitConfig, make_split, write_split
+
+    split = write_split(make_split([tiny_data], SplitConfig(val_fraction=0.5, test_fraction=0.0)),
+                        tmp_path / "split.json")
+    losses = iter([1.0, 2.0, 3.0, 4.0])
+    monkeypatch.setattr(train_module, "evaluate_loss", lambda *args, **kwargs: next(losses))
+    cfg = _config(tiny_data, tmp_path / "run", split=str(split), train_towns=None, epochs=10, patience=1)
+    result = train(cfg)
+    steps_per_epoch = 12 // 4  # one train episode of 12 frames, batch 4
+    assert result["stopped_early"] and result["steps"] == 2 * steps_per_epoch  # epoch 2 did not beat epoch 1
+    assert load_checkpoint(tmp_path / "run" / "best.pt")["step"] == steps_per_epoch
+    again = train(dataclasses.replace(cfg, resume=True))
+    assert again["stopped_early"] and again["steps"] == 2 * steps_per_epoch and again["losses"] == []
