@@ -33,6 +33,8 @@ logger = logging.getLogger(__name__)
 
 _NO_MARKS = np.zeros(0, dtype=np.int64)
 NO_PROGRESS_MIN_GAIN = 0.5  # m of route progress that resets the no-progress counter
+PROGRESS_RATE_LIMIT = 1.25  # route progress gained per step <= this x the distance driven + PROGRESS_SLACK
+PROGRESS_SLACK = 0.02  # m per step (the route bends under a car on the inside of a curve)
 ROUTE_CONTINUATION = 2.0 * LOOKAHEAD_DISTANCE  # m of lane graph followed past the route end (see extended_route)
 
 # Re-exported: event records and the corridor widths used to live here.
@@ -276,7 +278,9 @@ class World:
         self._reset_progress()
 
     def _reset_progress(self) -> None:
-        self._progress_anchor = self.route_progress
+        """Progress restarts at the ego's projection on the (new) route: a position, not driving."""
+        self._progress = min(max(self.route_frame().s, 0.0), self.route.length)
+        self._progress_anchor = self._progress
         self._no_progress = 0
 
     # ------------------------------------------------------------------ step
@@ -292,7 +296,10 @@ class World:
         self._maybe_spawn_pedestrians()
         self.pedestrians.step(self.dt)
         self._frame_cache = None
+        # Where the car is: the nearest waypoint within -3..+25 (a local search: SUMO connector shapes
+        # can kink back, which a tighter window gets stuck on). What it earned: _advance_progress.
         self._update_route_index()
+        self._advance_progress(distance)
         deciding = self.traffic.decides_this_step
         if deciding:  # occupancy marks are only read on traffic decision steps
             ego_marks, claim = self._ego_marks()
@@ -321,6 +328,11 @@ class World:
             self._count_progress()
         return StepResult(self.step_count, self.time, tuple(events), self.route_index, self.route_progress,
                           self.route.length, detector.off_road, detector.off_lane, distance)
+
+    def _advance_progress(self, distance: float) -> None:
+        s = min(self.route_frame().s, self.route.length)
+        if s > self._progress:
+            self._progress = min(s, self._progress + PROGRESS_RATE_LIMIT * distance + PROGRESS_SLACK)
 
     def _count_progress(self) -> None:
         """No-progress bookkeeping, once per control step (the oracle is only asked when the car stalls)."""
@@ -371,8 +383,15 @@ class World:
 
     @property
     def route_progress(self) -> float:
-        """Metres along the current route (the ego centre projected on it, clipped to the route)."""
-        return min(max(self.route_frame().s, 0.0), self.route.length)
+        """Metres along the current route that the ego actually drove, in [0, route.length].
+
+        Follows the ego centre's projection on the route, but never decreases and gains at most
+        ``PROGRESS_RATE_LIMIT x distance driven + PROGRESS_SLACK`` per step (a car that cuts a
+        corner or rejoins the route further on earns only what it drove). Starts at the projection
+        on ``reset`` / ``set_route`` / ``place_ego``. Where the car *is* on the route:
+        ``route_frame().s``.
+        """
+        return self._progress
 
     @property
     def route_completion(self) -> float:

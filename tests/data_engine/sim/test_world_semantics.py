@@ -147,3 +147,27 @@ def test_off_lane_inside_a_junction_against_the_movements_own_connector():
     assert _against_at(world, world.ego.x, world.ego.y)
     result = world.step(EgoControl(0.0, 0.0))
     assert result.off_lane and not result.off_road
+
+
+def test_route_progress_only_counts_what_was_driven():
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = find_connector(net, light=False, direction="l")
+    world.reset(0, route=route_through(net, conn))
+    entry = float(world.route.lane_entry_s[1])
+    world.place_ego(entry - 3.0, speed=3.0)
+    before = world.route_progress
+    assert before == pytest.approx(entry - 3.0, abs=0.05)
+    # Across the inside of the turn in one step: ~12 m of route, far less driven.
+    x, y, heading = world.route.point_at(entry + 0.6 * net.lanes[conn].length)
+    world.ego.reset(x, y, heading, 3.0)
+    result = world.step(EgoControl(0.0, 0.0))
+    assert world.route_frame().s - before > 8.0  # the car is now 8+ m further along the route ...
+    assert result.route_progress - before <= 1.25 * result.distance + 0.02 + 1e-9  # ... but earned what it drove
+    # Driving on earns progress again, never more per step than driven (x 1.25 + 2 cm).
+    for _ in range(40):
+        p0 = world.route_progress
+        result = world.step(follow_control(world, 5.0))
+        assert 0.0 <= result.route_progress - p0 <= 1.25 * result.distance + 0.02 + 1e-9
+    assert world.route_progress > before + 5.0
+    assert world.route_completion == pytest.approx(world.route_progress / world.route.length)
