@@ -33,6 +33,9 @@ class LaneKind(IntEnum):
     DRIVING = 0
     CONNECTOR = 1  # a movement through a junction
     PARKING = 2  # road surface, not routable; parked cars stand here
+    # OpenDRIVE "bidirectional" (Town03's shared centre lanes): road surface both directions may use,
+    # not routable and not a lane-change neighbour, as CARLA's traffic manager treats them.
+    BIDIRECTIONAL = 3
 
 
 class Signal(IntEnum):

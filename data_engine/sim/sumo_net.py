@@ -25,6 +25,12 @@ class NetworkLoadError(ValueError):
     """A road network file is missing or malformed; the message names the file and the problem."""
 
 
+# OpenDRIVE lane types (netconvert keeps them as the lane's ``type``) that are not driving lanes.
+# "bidirectional" lanes load with a 1.39 m/s limit as if one-way; CARLA's traffic manager never
+# routes over them, and neither do we (they stay road surface: no off-road there).
+_LANE_KINDS = {"parking": LaneKind.PARKING, "shoulder": LaneKind.PARKING, "bidirectional": LaneKind.BIDIRECTIONAL}
+
+
 def _lane_types(path: Path) -> dict[str, str]:
     # sumolib does not expose the per-lane ``type`` attribute that netconvert writes for
     # OpenDRIVE lanes (driving / parking / bidirectional), so read just that attribute.
@@ -65,7 +71,7 @@ def load_sumo_network(path: str | Path, name: str | None = None) -> RoadNetwork:
             if len(shape) < 2:
                 raise NetworkLoadError(f"{path}: lane {sl.getID()} has a shape with fewer than 2 points")
             lane_type = lane_types.get(sl.getID(), "driving")
-            kind = LaneKind.PARKING if lane_type in ("parking", "shoulder") else LaneKind.DRIVING
+            kind = _LANE_KINDS.get(lane_type, LaneKind.DRIVING)
             lane = Lane(index=len(lanes), lane_id=sl.getID(), edge_id=edge.getID(), kind=kind, shape=shape,
                         width=float(sl.getWidth()), speed_limit=float(sl.getSpeed()), lane_offset=sl.getIndex())
             index_of[sl.getID()] = lane.index

@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 
 from data_engine.cli import main
+from data_engine.sim.planner import RoutePlanner
 from data_engine.sim.road_network import LaneKind
-from data_engine.sim.sumo_net import NetworkLoadError, load_sumo_network
+from data_engine.sim.sumo_net import NetworkLoadError, _lane_types, load_sumo_network
 from data_engine.sim.towns import BUILTIN_TOWNS, builtin_town_path, load_town
 
 EXPECTED_LIGHTS = {"town01": 16, "town02": 14, "town03": 11}
@@ -85,3 +86,21 @@ def test_towns_cli_lists_builtin_towns(capsys):
     out = capsys.readouterr().out
     for name in BUILTIN_TOWNS:
         assert name in out
+
+
+def test_town03_bidirectional_lanes_are_kept_out_of_the_driving_network():
+    """Town03's 12 OpenDRIVE 'bidirectional' lanes (1.39 m/s) are road surface, never routed over."""
+    net = load_town("town03")
+    types = _lane_types(builtin_town_path("town03"))
+    shared = {net.lane_by_id[i] for i, kind in types.items() if kind == "bidirectional" and i in net.lane_by_id}
+    assert len(shared) == 12
+    assert sum(net.lanes[i].length for i in shared) == pytest.approx(1151.0, abs=1.0)
+    assert all(net.lanes[i].kind == LaneKind.BIDIRECTIONAL and not net.lanes[i].routable for i in shared)
+    assert not any(lane.left in shared or lane.right in shared for lane in net.lanes)
+    assert len(net.surface_lanes_at(*net.lanes[min(shared)].shape[0])) > 0  # still road surface
+    planner = RoutePlanner(net)
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        route = planner.random_route(rng, 300.0)
+        assert not shared & set(route.lanes)
+        assert min(net.lanes[i].speed_limit for i in route.lanes) > 1.39 + 1e-6
