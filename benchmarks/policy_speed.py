@@ -11,9 +11,11 @@ Measured in one run, interleaved in rounds so a change of machine load hits both
    perception. Without ``--perception-checkpoint`` a randomly initialised model of the ``--preset``
    is used: same architecture, same cost.
 3. SAC training: env steps/s including one gradient update per env step (paper Table II settings,
-   ``learning_starts`` lowered so every timed step trains) on DrivingEnv against the same SAC on
-   a trivial 12-dim env (random observations, zero reward): the ratio is the share of training
-   time the env does not take.
+   ``learning_starts`` lowered so every timed step trains, timed from the 50th update on so JAX's
+   compilation is not counted) on DrivingEnv against the same SAC on a trivial 12-dim env (random
+   observations, zero reward): the ratio is the share of training time the env does not take. With
+   ``sbx-rl`` importable (run the script with an interpreter that has it), SBX's JAX SAC is measured
+   the same way beside SB3's.
 
     .venv/bin/python benchmarks/policy_speed.py --town town03 --vehicles 60
 """
@@ -105,26 +107,23 @@ def synthetic_error_model(path: Path) -> Path:
     return ErrorModel.fit(predictions_table(), source="synthetic (speed only)").save(path)
 
 
-def sac_throughput(env, steps: int, learning_starts: int) -> float:
-    from stable_baselines3 import SAC
-    from stable_baselines3.common.callbacks import BaseCallback
+def sac_model(env, learning_starts: int, backend: str = "sb3"):
+    """SAC with the Table II settings, already past ``learning_starts`` and 50 updates (jit compiled)."""
+    from policy.train import sac_class
 
-    class Timer(BaseCallback):
-        def __init__(self) -> None:
-            super().__init__()
-            self.t0: float | None = None
-
-        def _on_step(self) -> bool:
-            if self.num_timesteps == learning_starts + 1:
-                self.t0 = time.perf_counter()
-            return True
-
+    SAC = sac_class(backend)
     model = SAC("MlpPolicy", env, buffer_size=50_000, learning_starts=learning_starts, batch_size=256,
                 learning_rate=3e-4, gamma=0.99, tau=0.005, policy_kwargs={"net_arch": [256, 256]}, seed=0,
-                device="cpu", verbose=0)
-    timer = Timer()
-    model.learn(learning_starts + steps, callback=timer)
-    return (steps - 1) / (time.perf_counter() - timer.t0)
+                device="cpu" if backend == "sb3" else "auto", verbose=0)
+    model.learn(learning_starts + 50)
+    return model
+
+
+def sac_rate(model, steps: int) -> float:
+    """Env steps/s of ``steps`` more training steps (one update each)."""
+    t0 = time.perf_counter()
+    model.learn(steps, reset_num_timesteps=False)
+    return steps / (time.perf_counter() - t0)
 
 
 def trivial_env():
@@ -155,6 +154,23 @@ def git_sha() -> str:
         return ""
 
 
+def measure_envs(args: argparse.Namespace, base: dict, error_model: str, figures: dict[str, object]) -> None:
+    envs = {"ground_truth": DrivingEnv(EnvConfig(**base)),
+            "noisy": DrivingEnv(EnvConfig(**base, observation="noisy", error_model=error_model))}
+    world_rates: list[float] = []
+    env_rates: dict[str, list[float]] = {k: [] for k in envs}
+    for r in range(args.rounds):
+        world_rates.append(time_world(envs["ground_truth"], args.steps, 100 + r))
+        for name, env in envs.items():
+            env_rates[name].append(time_env(env, args.steps, 100 + r))
+    figures["world_control_steps_per_s"] = max(world_rates)
+    for name, rates in env_rates.items():
+        figures[f"{name}_env_steps_per_s"] = max(rates)
+        figures[f"{name}_vs_world"] = max(rates) / max(world_rates)
+        print(f"{name}: {max(rates):.0f} env steps/s vs world {max(world_rates):.0f} control steps/s "
+              f"-> {max(rates) / max(world_rates):.2f}x")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--town", default="town03")
@@ -165,9 +181,10 @@ def main() -> None:
     parser.add_argument("--perception-checkpoint", help="default: a random model of --preset")
     parser.add_argument("--preset", default="cpu", choices=("cpu", "paper"))
     parser.add_argument("--error-model", help="default: fitted on a synthetic predictions table")
-    parser.add_argument("--sac-steps", type=int, default=300)
+    parser.add_argument("--sac-steps", type=int, default=200, help="timed SAC steps per round and variant")
     parser.add_argument("--skip-predicted", action="store_true")
     parser.add_argument("--skip-sac", action="store_true")
+    parser.add_argument("--skip-env", action="store_true", help="only the SAC training figures")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "policy_speed.json"))
     args = parser.parse_args()
 
@@ -177,21 +194,10 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp(prefix="policy_speed_"))
     error_model = args.error_model or str(synthetic_error_model(tmp / "error_model.json"))
     base = dict(town=args.town, num_vehicles=args.vehicles)
-    envs = {"ground_truth": DrivingEnv(EnvConfig(**base)),
-            "noisy": DrivingEnv(EnvConfig(**base, observation="noisy", error_model=error_model))}
-    world_rates: list[float] = []
-    env_rates: dict[str, list[float]] = {k: [] for k in envs}
+    figures: dict[str, object] = {}
     load_before = os.getloadavg()
-    for r in range(args.rounds):
-        world_rates.append(time_world(envs["ground_truth"], args.steps, 100 + r))
-        for name, env in envs.items():
-            env_rates[name].append(time_env(env, args.steps, 100 + r))
-    figures: dict[str, object] = {"world_control_steps_per_s": max(world_rates)}
-    for name, rates in env_rates.items():
-        figures[f"{name}_env_steps_per_s"] = max(rates)
-        figures[f"{name}_vs_world"] = max(rates) / max(world_rates)
-        print(f"{name}: {max(rates):.0f} env steps/s vs world {max(world_rates):.0f} control steps/s "
-              f"-> {max(rates) / max(world_rates):.2f}x")
+    if not args.skip_env:
+        measure_envs(args, base, error_model, figures)
     if not args.skip_predicted:
         ckpt = args.perception_checkpoint or str(tiny_checkpoint(tmp / "perception.pt", args.preset))
         env = DrivingEnv(EnvConfig(**base, observation="predicted", perception_checkpoint=ckpt))
@@ -205,20 +211,41 @@ def main() -> None:
                        predicted_checkpoint="given" if args.perception_checkpoint else f"random {args.preset} preset")
         print(f"predicted: {max(full):.2f} env steps/s vs rig + predictor {max(alone):.2f}/s "
               f"-> {max(full) / max(alone):.2f}x")
+    sbx_note = "not measured (sbx-rl / JAX not importable in this interpreter)"
     if not args.skip_sac:
-        on_env = sac_throughput(DrivingEnv(EnvConfig(**base)), args.sac_steps, 100)
-        on_trivial = sac_throughput(trivial_env(), args.sac_steps, 100)
-        figures.update(sac_env_steps_per_s=on_env, sac_trivial_env_steps_per_s=on_trivial,
-                       sac_env_vs_trivial=on_env / on_trivial)
-        print(f"SAC training: {on_env:.1f} env steps/s on DrivingEnv vs {on_trivial:.1f} on a trivial 12-dim env "
-              f"-> {on_env / on_trivial:.2f}x")
+        backends = ["sb3"]
+        try:
+            import sbx
+
+            backends.append("sbx")
+            sbx_note = f"sbx-rl {sbx.__version__}"
+        except ImportError:
+            pass
+        # Models built once; timed in interleaved rounds so load changes hit every variant alike.
+        models = {(b, e): sac_model(DrivingEnv(EnvConfig(**base)) if e == "env" else trivial_env(), 100, b)
+                  for b in backends for e in ("env", "trivial")}
+        rates: dict[tuple[str, str], list[float]] = {k: [] for k in models}
+        for _ in range(args.rounds):
+            for key, model in models.items():
+                rates[key].append(sac_rate(model, args.sac_steps))
+        for backend in backends:
+            prefix = "sac" if backend == "sb3" else "sbx"
+            on_env, on_trivial = max(rates[(backend, "env")]), max(rates[(backend, "trivial")])
+            figures.update({f"{prefix}_env_steps_per_s": on_env, f"{prefix}_trivial_env_steps_per_s": on_trivial,
+                            f"{prefix}_env_vs_trivial": on_env / on_trivial,
+                            f"{prefix}_rounds": {f"{k[1]}": [round(x, 1) for x in rates[k]] for k in rates
+                                                 if k[0] == backend}})
+            print(f"{backend} SAC training: {on_env:.1f} env steps/s on DrivingEnv vs {on_trivial:.1f} on a trivial "
+                  f"12-dim env -> {on_env / on_trivial:.2f}x")
+        if "sbx" in backends:
+            figures["sbx_vs_sb3_on_env"] = figures["sbx_env_steps_per_s"] / figures["sac_env_steps_per_s"]
     write_result(args.out, {
         "benchmark": "policy_speed", "git_sha": git_sha(),
         "settings": {**base, "steps": args.steps, "rounds": args.rounds, "predicted_steps": args.predicted_steps,
                      "sac_steps": args.sac_steps, "torch_threads": 1, "sac": "SB3, Table II (learning_starts 100)"},
         "load_average_before": load_before, "load_average_after": os.getloadavg(),
         "note": "best of rounds; the CPU is shared with other jobs, see the load averages",
-        "figures": figures, "sbx": "not measured (sbx-rl / JAX not installed in this environment)"})
+        "figures": figures, "sbx": sbx_note})
 
 
 if __name__ == "__main__":

@@ -87,9 +87,12 @@ class CALConfig:
       (hazard 0.9, red 0.98) become ``> 0.5``.
     - over the limit: CAL brakes above limit + 10 km/h; on a turn command we use limit + 2 km/h, because
       from our 43 km/h cruise the car otherwise coasts into a 10 m-radius junction turn at 25 km/h.
-    - Stanley: CAL's gains per command (k straight 1, left 0.5, right 1; damping D 0.1 / 0.05 / 0.075,
-      lambda 0.1), with the speed in m/s as in the standard Stanley law (``atan2(k e, v)``); CAL divides
-      by km/h, which makes the cross-track term 3.6x weaker, and the car then left the lane in our turns.
+    - Stanley: CAL's damping (D 0.1 / 0.05 / 0.075 straight / left / right, lambda 0.1) and the ratios of
+      its gains (k 1 / 0.5 / 1), scaled by 3 with the speed in m/s (``atan2(k e, v)``, the standard
+      Stanley law): k = 3 / 1.5 / 3. CAL's own gains divide by km/h, i.e. k = 0.28 / 0.14 / 0.28 in m/s;
+      with them (and with k = 1) the car drifted 0.9-1.3 m outward in our 10 m-radius junction turns,
+      where the world's off-lane check uses the car's footprint against the movement's connector
+      (5 of 8 procedural-town episodes ended off-lane; with k = 3: none, peak offset 0.4-0.8 m).
       Our steer sign is + left, CAL/CARLA's + right, and our lateral distance is + left, so
       steer = -(theta + atan2(k e, v)) / 35 deg.
     """
@@ -110,7 +113,7 @@ class CALConfig:
     over_limit_brake_gain: float = 0.3
     stop_margin: float = 2.0  # m before the line where the stopping law should end
     max_brake_decel: float = 8.0  # m/s^2 of the ego at brake 1 (EgoVehicleConfig.max_brake)
-    stanley_k: tuple[float, float, float] = (1.0, 0.5, 1.0)  # straight, left, right
+    stanley_k: tuple[float, float, float] = (3.0, 1.5, 3.0)  # straight, left, right
     stanley_damping: tuple[float, float, float] = (0.1, 0.05, 0.075)
     stanley_lambda: float = 0.1
     max_steer_deg: float = 35.0
@@ -224,7 +227,7 @@ class RuleBasedAgent:
 
 # ---------------------------------------------------------------------- SAC
 class SACAgent:
-    """A trained stable-baselines3 SAC policy (deterministic actions)."""
+    """A trained SAC policy (deterministic actions): stable-baselines3's, or SBX's when the file is one."""
 
     def __init__(self, path: str | Path, device: str = "cpu") -> None:
         from stable_baselines3 import SAC
@@ -233,7 +236,14 @@ class SACAgent:
         if not path.is_file():
             raise FileNotFoundError(f"{path}: SAC checkpoint not found")
         self.path = path
-        self.model = SAC.load(path, device=device)
+        if _is_sbx_checkpoint(path):
+            try:
+                from sbx import SAC as SBXSAC
+            except ImportError as exc:
+                raise ValueError(f"{path}: an SBX (JAX) SAC checkpoint; install sbx-rl to load it") from exc
+            self.model = SBXSAC.load(path)
+        else:
+            self.model = SAC.load(path, device=device)
         shape = self.model.observation_space.shape
         if shape != (12,):
             raise ValueError(f"{path}: SAC policy observes shape {shape}, the DrivingEnv observation is (12,)")
@@ -244,6 +254,19 @@ class SACAgent:
     def act(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         action, _ = self.model.predict(np.asarray(observation, dtype=np.float32), deterministic=True)
         return np.asarray(action, dtype=np.float32).reshape(2)
+
+
+def _is_sbx_checkpoint(path: Path) -> bool:
+    """SB3's zip names the policy class in its ``data`` JSON; SBX's lives in the ``sbx`` package."""
+    import json
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            data = json.loads(archive.read("data"))
+    except (zipfile.BadZipFile, KeyError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path}: not a stable-baselines3 model zip ({exc})") from exc
+    return "sbx" in str(data.get("policy_class", {}).get("__module__", ""))
 
 
 def load_agent(spec: str, env: DrivingEnv) -> Agent:

@@ -62,7 +62,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
                       learning_rate=args.lr, buffer_size=args.buffer_size, learning_starts=args.learning_starts,
                       batch_size=args.batch_size, gamma=args.gamma, tau=args.tau,
                       net_arch=tuple(int(x) for x in args.net_arch.split(",")),
-                      checkpoint_every=args.checkpoint_every, device=args.device,
+                      checkpoint_every=args.checkpoint_every, device=args.device, backend=args.backend,
                       progress_bar=not args.no_progress)
     final = train(cfg, resume=args.resume)
     print(f"{final}: trained to {args.steps} steps; curves in {Path(args.out) / 'reward_curve.png'}")
@@ -147,6 +147,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--net-arch", default="256,256", help="hidden layer widths, comma separated")
     p.add_argument("--checkpoint-every", type=int, default=50_000, help="env steps between checkpoints")
     p.add_argument("--device", default="cpu")
+    p.add_argument("--backend", choices=("auto", "sb3", "sbx"), default="auto",
+                   help="auto: sbx (JAX, faster) when sbx-rl is installed, else sb3 (PyTorch)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_train)
 

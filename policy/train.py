@@ -72,7 +72,9 @@ class TrainConfig:
     keep_checkpoints: int = 2
     device: str = "cpu"
     torch_threads: int = 1  # small MLPs on CPU: more intra-op threads only add synchronisation
-    backend: Literal["sb3"] = "sb3"
+    # "auto": SBX (the SB3 maintainers' JAX SAC, 1.8-2.1x SB3's update speed here, see BENCHMARKS.md) when the
+    # optional package sbx-rl is installed, else SB3; the resolved name is what config.json records.
+    backend: Literal["auto", "sb3", "sbx"] = "auto"
     progress_bar: bool = True
 
     def __post_init__(self) -> None:
@@ -89,8 +91,10 @@ class TrainConfig:
             raise ValueError(f"TrainConfig.gamma and tau must be in (0, 1], got {self.gamma}, {self.tau}")
         if not self.net_arch or any(not isinstance(n, int) or n < 1 for n in self.net_arch):
             raise ValueError(f"TrainConfig.net_arch must be positive layer widths, got {self.net_arch!r}")
-        if self.backend != "sb3":
-            raise ValueError(f"TrainConfig.backend must be 'sb3' (sbx is not installed here), got {self.backend!r}")
+        if self.backend not in ("auto", "sb3", "sbx"):
+            raise ValueError(f"TrainConfig.backend must be 'auto', 'sb3' or 'sbx', got {self.backend!r}")
+        if self.backend == "auto":
+            object.__setattr__(self, "backend", "sbx" if sbx_available() else "sb3")
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)
@@ -347,22 +351,41 @@ def check_resume(cfg: TrainConfig) -> tuple[Path, dict[str, Any]]:
     return ckpt, json.loads((ckpt / "state.json").read_text())
 
 
+def sbx_available() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("sbx") is not None
+
+
+def sac_class(backend: str):
+    """The SAC implementation of a backend: SB3's (PyTorch) or SBX's (JAX, same API, buffers and callbacks)."""
+    if backend == "sbx":
+        try:
+            from sbx import SAC
+        except ImportError as exc:
+            raise ValueError("backend 'sbx' needs the optional package sbx-rl (pip install sbx-rl)") from exc
+        return SAC
+    from stable_baselines3 import SAC
+
+    return SAC
+
+
 def train(cfg: TrainConfig, resume: bool = False) -> Path:
     """Train (or continue) a SAC run; returns ``DIR/final.zip``."""
     import torch
-    from stable_baselines3 import SAC
     from stable_baselines3.common.logger import configure
     from stable_baselines3.common.utils import set_random_seed
 
     out = Path(cfg.out)
     torch.set_num_threads(cfg.torch_threads)
+    SAC = sac_class(cfg.backend)
     if resume:
         ckpt, state = check_resume(cfg)
         done = int(state["num_timesteps"])
         episodes = int(state["episodes"])
         _truncate_progress(out / "progress.csv", done)
         vec = make_vec_env(cfg, cfg.seed + done)
-        model = SAC.load(ckpt / "model.zip", env=vec, device=cfg.device)
+        model = SAC.load(ckpt / "model.zip", env=vec, device=cfg.device if cfg.backend == "sb3" else "auto")
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
         with open(ckpt / "rng.pkl", "rb") as fh:
             _restore_rng(pickle.load(fh))
@@ -375,10 +398,11 @@ def train(cfg: TrainConfig, resume: bool = False) -> Path:
             (out / stale).unlink(missing_ok=True)
         set_random_seed(cfg.seed)
         vec = make_vec_env(cfg, cfg.seed)
+        device = cfg.device if cfg.backend == "sb3" else "auto"  # SBX places arrays with JAX
         model = SAC("MlpPolicy", vec, learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size,
                     learning_starts=cfg.learning_starts, batch_size=cfg.batch_size, gamma=cfg.gamma, tau=cfg.tau,
                     train_freq=1, gradient_steps=cfg.workers, ent_coef=cfg.ent_coef,
-                    policy_kwargs={"net_arch": list(cfg.net_arch)}, seed=cfg.seed, device=cfg.device, verbose=0)
+                    policy_kwargs={"net_arch": list(cfg.net_arch)}, seed=cfg.seed, device=device, verbose=0)
         done, episodes = 0, 0
     _write_json(out / "config.json", {"config": cfg.to_dict(), "versions": _versions(),
                                       "resumed_at": done if resume else None})

@@ -99,7 +99,7 @@ def test_stanley_lateral_control() -> None:
     cfg = CALConfig()
     agent = RuleBasedAgent(cfg)
     a = act(agent, 5.0, lateral_distance=0.5)  # left of the centre -> steer right (negative)
-    delta = math.atan2(1.0 * 0.5, 5.0)
+    delta = math.atan2(3.0 * 0.5, 5.0)
     raw = delta / math.radians(35.0)
     assert a[0] == pytest.approx(-(raw - 0.1 * math.exp(-0.1 * raw)), rel=1e-4)
     a = act(agent, 5.0, relative_angle=-0.2)  # heading right of the lane -> steer left

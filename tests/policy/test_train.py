@@ -151,3 +151,29 @@ def test_cli_compare_sources_noisy_vs_predicted(tmp_path, tiny_checkpoint) -> No
     assert noisy["observation_errors"]["mae.lateral_distance"] > 0.0
     assert predicted["observation_errors"]["mae.lateral_distance"] > 0.0
     assert predicted["driving"]["episodes"] == 1 and predicted["episodes"][0]["steps"] <= 4
+
+
+def test_backend_auto_resolves_to_an_installed_one() -> None:
+    from policy.train import sbx_available
+
+    assert TrainConfig().backend == ("sbx" if sbx_available() else "sb3")
+    assert TrainConfig(backend="sb3").backend == "sb3"
+
+
+@pytest.mark.slow
+def test_sbx_backend_trains_resumes_and_loads(tmp_path) -> None:
+    pytest.importorskip("sbx")
+    from policy.agents import SACAgent
+    from policy.env import DrivingEnv
+
+    out = tmp_path / "sbx"
+    train(tiny_train(out, 300, learning_starts=100, checkpoint_every=150, backend="sbx"))
+    train(tiny_train(out, 450, learning_starts=100, checkpoint_every=150, backend="sbx"), resume=True)
+    state = json.loads((latest_checkpoint(out) / "state.json").read_text())
+    assert state["num_timesteps"] == 450
+    agent = SACAgent(out / "final.zip")
+    env = DrivingEnv(TINY_ENV)
+    obs, info = env.reset(seed=0)
+    action = agent.act(obs, info)
+    assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
+    assert type(agent.model).__module__.startswith("sbx")
