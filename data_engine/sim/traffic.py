@@ -101,6 +101,7 @@ class Traffic:
         self.held_end: list[list[float]] = [[] for _ in range(n)]  # row metres where each one ends
         self.release_s = np.full(n, np.inf)  # earliest end among held connectors
         self.chain: list[list[int]] = [[] for _ in range(n)]  # connectors to reserve with the next one
+        self.chain_starts: list[list[float]] = [[] for _ in range(n)]  # row metres where each chain member starts
         self.dead_end = np.zeros(n, dtype=bool)  # the row ends where the road ends
         self.request_time = np.full(n, np.inf)
         self.stop_done = np.zeros(n, dtype=bool)
@@ -204,21 +205,32 @@ class Traffic:
         self.next_conn_s[i] = np.inf
         self.stop_done[i] = False
         self.request_time[i] = np.inf
-        held = self.held[i]
         lengths = self.net.lane_length
         self.chain[i] = []
-        for ln, _, start_s in self.row_lanes[i]:
-            if self.net.lanes[ln].is_connector and start_s + lengths[ln] > front - 1e-6 and ln not in held:
+        self.chain_starts[i] = []
+        for k, (ln, _, start_s) in enumerate(self.row_lanes[i]):
+            if self.net.lanes[ln].is_connector and start_s + lengths[ln] > front - 1e-6 and \
+                    not self._occurrence_held(i, ln, start_s):
                 self.next_conn[i] = ln
                 self.next_conn_s[i] = start_s
-                self.chain[i] = self._chain(i, ln)
+                self.chain[i], self.chain_starts[i] = self._chain(i, k)
                 return
 
-    def _chain(self, i: int, c: int) -> list[int]:
-        """Connectors entered together with ``c``: those behind exit lanes too short to wait on."""
+    def _occurrence_held(self, i: int, c: int, start_s: float) -> bool:
+        """Whether vehicle i holds connector ``c`` for its pass starting at row metres ``start_s``.
+
+        Rows can pass the same connector twice (loops, the Town03 roundabout), so a reservation
+        belongs to one pass: the one whose end (start + length + 0.5 m) it recorded.
+        """
+        end = start_s + float(self.net.lane_length[c]) + 0.5
+        return any(h == c and abs(e - end) < 0.5 for h, e in zip(self.held[i], self.held_end[i], strict=True))
+
+    def _chain(self, i: int, k: int) -> tuple[list[int], list[float]]:
+        """Connectors entered together with row entry ``k`` (a connector): those behind exit lanes too
+        short to wait on, with the row metres where each starts."""
         entries = self.row_lanes[i]
-        chain = [c]
-        k = next(j for j, entry in enumerate(entries) if entry[0] == c)
+        chain = [entries[k][0]]
+        starts = [entries[k][2]]
         room = self.length[i] + 6.0
         while k + 2 < len(entries):
             lane_between = entries[k + 1][0]
@@ -226,8 +238,9 @@ class Traffic:
             if not self.net.lanes[nxt].is_connector or self.net.lane_length[lane_between] >= room:
                 break
             chain.append(nxt)
+            starts.append(entries[k + 2][2])
             k += 2
-        return chain
+        return chain, starts
 
     def _extend_row(self, i: int, rng: np.random.Generator) -> None:
         """Rebuild the row from ROW_BACK waypoints behind the vehicle and append a random continuation."""
@@ -560,9 +573,9 @@ class Traffic:
             chain = self.chain[i]
             later_ok = len(chain) == 1 or all(self._signal[c] in _PASSABLE for c in chain[1:])
             if later_ok and all(self._can_enter(i, c) for c in chain) and self._exit_room(i, chain[-1]):
-                for c in chain:
+                for c, start in zip(chain, self.chain_starts[i], strict=True):
                     self.held[i].append(c)
-                    self.held_end[i].append(self._conn_start(i, c) + net.lane_length[c] + 0.5)
+                    self.held_end[i].append(start + net.lane_length[c] + 0.5)
                     self._held_count[c] += 1
                 self.release_s[i] = min(self.held_end[i])
                 self._res_version += 1
@@ -574,12 +587,6 @@ class Traffic:
         out[blocked] = dist[blocked]
         # Count crossings of a red stop line (must stay zero).
         return out
-
-    def _conn_start(self, i: int, c: int) -> float | None:
-        for ln, _, start_s in self.row_lanes[i]:
-            if ln == c:
-                return start_s
-        return None
 
     def holds_any(self, connectors: np.ndarray) -> bool:
         """Whether a background vehicle currently holds (reserves or occupies) any of ``connectors``."""

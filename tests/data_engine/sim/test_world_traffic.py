@@ -75,3 +75,46 @@ def test_traffic_stops_for_a_pedestrian_on_its_lane():
     dist = math.hypot(tr.x[0] - x, tr.y[0] - y)
     assert tr.speed[0] < 0.1
     assert dist > tr.length[0] / 2 + 0.3
+
+
+def _block_loop(net):
+    """A closed lane cycle (lane, connector, lane, ...) of a procedural town, found by DFS."""
+    for start in (ln.index for ln in net.lanes if not ln.is_connector and ln.successors):
+        stack = [(start, [start])]
+        while stack:
+            node, path = stack.pop()
+            for nxt in net.lanes[node].successors:
+                if nxt == start and len(path) > 2:
+                    return path
+                if nxt not in path and len(path) < 16:
+                    stack.append((nxt, [*path, nxt]))
+    raise LookupError("no loop")
+
+
+def test_reservations_belong_to_one_pass_of_a_row_that_loops():
+    """A row passing a connector twice (a block loop, the Town03 roundabout) reserves each pass.
+
+    Before, the second pass reused the first pass's position (start, chain, release point), so the
+    reservation was released at once and the vehicle crossed the junction unreserved.
+    """
+    world = World.from_config(WorldConfig(town="procedural:3", traffic=TrafficConfig(num_vehicles=1)))
+    world.reset(0)
+    tr, net = world.traffic, world.network
+    loop = _block_loop(net)
+    tr._release_all(0)
+    tr._assign_row(0, loop * 3)
+    first_conn = next(k for k, (ln, _, _) in enumerate(tr.row_lanes[0]) if net.lanes[ln].is_connector)
+    conn, _, first_start = tr.row_lanes[0][first_conn]
+    second_start = next(s for ln, _, s in tr.row_lanes[0][first_conn + 1:] if ln == conn)
+    # Past the first pass of the connector, before the second one.
+    tr.s[0] = first_start + net.lane_length[conn] + tr.length[0] + 1.0
+    tr._sync_pos(np.array([0]))
+    tr._update_next_connector(0)
+    assert tr.next_conn[0] >= 0 and tr.next_conn_s[0] > tr.s[0]
+    # The chain's recorded starts are this pass's, never the pass behind the vehicle.
+    assert all(s > tr.s[0] for s in tr.chain_starts[0])
+    if tr.next_conn[0] == conn:
+        assert tr.next_conn_s[0] == pytest.approx(second_start)
+    # Held for the first pass does not count as held for the second.
+    tr.held[0], tr.held_end[0] = [conn], [first_start + net.lane_length[conn] + 0.5]
+    assert tr._occurrence_held(0, conn, first_start) and not tr._occurrence_held(0, conn, second_start)
