@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from data_engine.sim.oracle import ConstraintKind, StoppingConstraint
@@ -125,3 +126,24 @@ def test_no_progress_counts_control_steps_and_pauses_at_a_red_light():
     for _ in range(5 * interval):
         world.step(HOLD)
     assert 3 <= world.no_progress_steps <= 5
+
+
+def test_no_progress_pauses_in_a_queue_behind_a_stopped_vehicle():
+    world, _ = _world(light=False, vehicles=1)
+    route = world.route
+    lane = route.lanes[0]
+    tr = world.traffic
+    tr._release_all(0)
+    tr._place(0, lane, 30.0, np.random.default_rng(0))  # a background car standing 30 m along the lane
+    tr._compute_poses()
+    x, y, heading = world.network.lane_point(lane, 36.5)
+    world.add_parked_vehicle(x, y, heading)  # ... held there by a car parked in front of it
+    world.place_ego(5.0)
+    assert world.no_progress_steps == 0
+    for _ in range(60 * world.config.control_interval):
+        world.step(HOLD)
+    c = world.stopping_constraint()
+    assert c is not None and c.kind == ConstraintKind.VEHICLE
+    assert c.distance == pytest.approx(world.affordances().vehicle_distance)
+    assert world.lead_vehicle_speed() < 1.0
+    assert world.no_progress_steps == 0
