@@ -26,6 +26,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     try:
         config = EvalConfig(out=args.out, agent=args.agent, observation=args.observation, perception=args.perception,
+                            error_model=args.error_model,
                             towns=_towns(args), routes=tuple(args.routes or ()),
                             densities=tuple(args.densities), repeats=args.repeats, max_routes=args.max_routes,
                             pedestrians=not args.no_pedestrians, seed=args.seed, time_cap_base_s=args.time_cap_base,
@@ -97,6 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--agent", default="expert", help="expert | rule | random | sac:PATH")
     p.add_argument("--observation", default="ground_truth", help="ground_truth | noisy | predicted")
     p.add_argument("--perception", help="perception checkpoint (with --observation predicted)")
+    p.add_argument("--error-model", help="fitted perception error model JSON (with --observation noisy)")
     p.add_argument("--towns", nargs="*",
                    help="built-in towns (shipped routes) or route files (.json); default town01 town02 town03")
     p.add_argument("--routes", nargs="*", help="route files made by make-routes")

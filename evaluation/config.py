@@ -10,7 +10,7 @@ from typing import Any
 OBSERVATIONS = ("ground_truth", "noisy", "predicted")
 AGENT_KINDS = ("expert", "rule", "random")
 # Fields that define the episodes' content; a --resume or merge refuses a config differing in them.
-IDENTITY_FIELDS = ("agent", "observation", "perception", "pedestrians", "seed", "time_cap_base_s",
+IDENTITY_FIELDS = ("agent", "observation", "perception", "error_model", "pedestrians", "seed", "time_cap_base_s",
                    "time_cap_min_speed_mps", "no_progress_steps", "trajectory_stride")
 
 
@@ -43,6 +43,7 @@ class EvalConfig:
     agent: str = "expert"  # expert | rule | random | sac:PATH
     observation: str = "ground_truth"
     perception: str | None = None  # perception checkpoint (observation="predicted")
+    error_model: str | None = None  # fitted perception error model JSON (observation="noisy", policy.error_model)
     towns: tuple[str, ...] = ("town01", "town02", "town03")
     routes: tuple[str, ...] = ()
     densities: tuple[int, ...] = (20, 40, 60)
@@ -72,6 +73,9 @@ class EvalConfig:
                              f"got {self.observation!r}")
         if self.observation == "predicted" and not self.perception:
             raise ValueError("EvalConfig.perception: a perception checkpoint is required with observation=predicted")
+        if self.observation == "noisy" and not self.error_model:
+            raise ValueError("EvalConfig.error_model: a perception error model (JSON) is required with "
+                             "observation=noisy")
         if not self.towns and not self.routes:
             raise ValueError("EvalConfig.towns / routes: give at least one town or route file")
         if not self.densities or any(int(d) < 0 for d in self.densities):

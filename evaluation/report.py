@@ -125,6 +125,8 @@ def _provenance(config: Mapping[str, Any], info: Mapping[str, Any]) -> list[str]
         lines.append(f"- policy checkpoint sha256: `{prov['checkpoint_sha256']}`")
     if prov.get("perception_sha256"):
         lines.append(f"- perception checkpoint sha256: `{prov['perception_sha256']}`")
+    if prov.get("error_model_sha256"):
+        lines.append(f"- error model `{config.get('error_model')}` sha256: `{prov['error_model_sha256']}`")
     lines.append(f"- grid: {len(records)} episodes{'' if prov.get('complete', True) else ' (incomplete)'}; "
                  f"densities {config.get('densities')}, repeats {config.get('repeats')}, base seed "
                  f"{config.get('seed')} (episode seed = first 4 bytes of sha256(\"seed|town|route|density|repeat\"))")

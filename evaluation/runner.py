@@ -153,9 +153,13 @@ def checkpoint_paths(config: EvalConfig) -> dict[str, str]:
         paths["checkpoint"] = config.agent.partition(":")[2]
     if config.perception:
         paths["perception"] = config.perception
+    if config.error_model:
+        paths["error_model"] = config.error_model
     for what, path in paths.items():
         if not Path(path).is_file():
-            raise EvalInputError(f"{path}: {what} checkpoint not found")
+            label = {"checkpoint": "policy checkpoint", "perception": "perception checkpoint",
+                     "error_model": "error model file"}[what]
+            raise EvalInputError(f"{path}: {label} not found")
     return paths
 
 
@@ -174,6 +178,7 @@ def make_env(config: EvalConfig, town: str, density: int, max_steps: int) -> Any
 
     return DrivingEnv(EnvConfig(town=town, num_vehicles=density, pedestrians=config.pedestrians,
                                 observation=config.observation, perception_checkpoint=config.perception,
+                                error_model=config.error_model,
                                 max_episode_steps=max_steps, replan_at_destination=False,
                                 no_progress_steps=config.no_progress_steps))
 

@@ -135,6 +135,8 @@ def test_cli_run_writes_the_report(routes, tmp_path, capsys):
     (["--routes", "ROUTES", "--observation", "predicted", "--perception", "missing.pt"], "missing.pt"),
     (["--routes", "ROUTES", "--agent", "sac:missing.zip"], "missing.zip"),
     (["--routes", "ROUTES", "--agent", "teleport"], "agent"),
+    (["--routes", "ROUTES", "--observation", "noisy"], "error_model"),
+    (["--routes", "ROUTES", "--observation", "noisy", "--error-model", "none.json"], "none.json"),
 ])
 def test_bad_input_is_one_line_exit_2_and_writes_nothing(routes, tmp_path, capsys, args, message):
     bad = tmp_path / "bad.json"
