@@ -40,7 +40,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from data_engine.affordances import AFFORDANCE_NAMES, Affordances, normalise_vector
+from data_engine.affordances import AFFORDANCE_NAMES, Affordances
 from data_engine.sim.planner import Route, RouteError
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl
@@ -151,10 +151,25 @@ def observation_space() -> spaces.Box:
     return spaces.Box(low=low, high=high, dtype=np.float32)
 
 
+def _normalisation() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(scale, low, high) per affordance, so the observation is one vectorised clip (== normalise_vector)."""
+    from data_engine.affordances import AFFORDANCES
+
+    scale = np.array([f.scale if f.kind == "regression" else 1.0 for f in AFFORDANCES])
+    low = np.array([-1.0 if f.kind == "regression" and f.symmetric else 0.0 for f in AFFORDANCES])
+    high = np.ones(len(AFFORDANCES))
+    low[[f.kind == "categorical" for f in AFFORDANCES]] = -np.inf  # flags pass through unchanged
+    high[[f.kind == "categorical" for f in AFFORDANCES]] = np.inf
+    return scale, low, high
+
+
+_SCALE, _LOW, _HIGH = _normalisation()
+
+
 def build_observation(affordances: np.ndarray, speed: float, prev_action: np.ndarray) -> np.ndarray:
     """(9 physical affordances, m/s, previous (steer, long)) -> the (12,) float32 observation."""
     obs = np.empty(OBS_DIM, dtype=np.float32)
-    obs[:N_AFF] = normalise_vector(np.asarray(affordances, dtype=np.float64))
+    obs[:N_AFF] = np.clip(np.asarray(affordances, dtype=np.float64) / _SCALE, _LOW, _HIGH)
     obs[N_AFF] = min(max(speed / SPEED_SCALE, 0.0), 1.0)
     obs[N_AFF + 1:] = prev_action
     return obs

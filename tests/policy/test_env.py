@@ -246,3 +246,12 @@ def test_image_only_perception_runs_without_lidar(tmp_path) -> None:
     obs, *_ = env.step(np.array([0.0, 0.5], dtype=np.float32))
     assert env.observation_space.contains(obs)
     env.close()
+
+
+def test_vectorised_normalisation_equals_the_spec() -> None:
+    rng = np.random.default_rng(0)
+    values = np.column_stack([rng.uniform(-4, 4, 200), rng.uniform(-2, 2, 200), *(rng.uniform(-5, 45, 200)
+                              for _ in range(4)), *(rng.integers(0, 2, 200) for _ in range(3))])
+    for row in values:
+        obs = build_observation(row, 3.0, np.zeros(2, dtype=np.float32))
+        np.testing.assert_allclose(obs[:9], normalise_vector(row), atol=1e-6)
