@@ -227,6 +227,7 @@ def _metric_bars(out: Path, aggregated: Mapping[str, Any]) -> Path:
                    capsize=2, color=colours[k], label=f"{density} vehicles")
         ax.set_xticks(np.arange(len(towns)), [TOWN_NAMES.get(t, t) for t in towns])
         ax.set_title(f"{metric} {ARROWS[metric]}")
+        ax.set_ylim(bottom=0.0)  # every metric is >= 0; error bars below 0 mean a skewed spread
         ax.grid(axis="y", alpha=0.3)
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
