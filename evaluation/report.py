@@ -200,13 +200,17 @@ def write_plots(path: Path, info: Mapping[str, Any]) -> list[Path]:
 
 
 def _route_file_for(route_files: Sequence[str], town: str) -> str | None:
+    """The run's route file of ``town``; else the shipped one (a report re-rendered on another machine)."""
+    from evaluation.routes import shipped_route_file
+
     for f in route_files:
         try:
             if json.loads(Path(f).read_text()).get("label") == town:
                 return f
         except (OSError, json.JSONDecodeError):
             continue
-    return None
+    shipped = shipped_route_file(town)
+    return None if shipped is None else str(shipped)
 
 
 def _metric_bars(out: Path, aggregated: Mapping[str, Any]) -> Path:
