@@ -12,7 +12,8 @@ Run directory ``DIR``:
 - ``reward_curve.png`` (like the paper's Fig. 4) and ``final.zip``.
 
 ``--resume`` loads the latest checkpoint (model, replay buffer, step count, torch / numpy /
-python RNG states) and continues to ``steps``; only ``steps`` and ``checkpoint_every`` may differ
+python RNG states) and continues to ``steps``; only bookkeeping (``steps``, ``checkpoint_every``,
+``keep_checkpoints``, ``out``, ``device``, threads, progress bar) may differ
 from the saved config, anything else is an error naming the fields. Episodes running at the
 checkpoint are not part of it: the envs start fresh episodes, seeded from (seed, step), on resume.
 
@@ -42,7 +43,8 @@ from policy.reward import TERM_NAMES
 
 logger = logging.getLogger(__name__)
 
-RESUMABLE_FIELDS = frozenset({"steps", "checkpoint_every", "progress_bar"})
+RESUMABLE_FIELDS = frozenset({"out", "steps", "checkpoint_every", "keep_checkpoints", "progress_bar", "device",
+                              "torch_threads"})  # run bookkeeping, not what is learned
 CSV_COLUMNS = ("timesteps", "episode", "env", "reward", *(f"reward_{t}" for t in TERM_NAMES), "length",
                "distance_m", "route_completion", "routes_completed", "termination", "wall_s")
 
@@ -142,7 +144,8 @@ def make_vec_env(cfg: TrainConfig, reset_seed: int):
 
     # Worker k gets EnvConfig.seed = base + k, so every worker draws its own episode seeds.
     envs = [_make_env(_with_seed(cfg.env, reset_seed + 7919 * k)) for k in range(cfg.workers)]
-    vec = SubprocVecEnv(envs, start_method="fork") if cfg.workers > 1 else DummyVecEnv(envs)
+    # forkserver (SB3's default): forking a process that already runs torch / TensorBoard threads can deadlock.
+    vec = SubprocVecEnv(envs, start_method="forkserver") if cfg.workers > 1 else DummyVecEnv(envs)
     vec.seed(reset_seed)
     return vec
 

@@ -177,3 +177,23 @@ def test_sbx_backend_trains_resumes_and_loads(tmp_path) -> None:
     action = agent.act(obs, info)
     assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
     assert type(agent.model).__module__.startswith("sbx")
+
+
+@pytest.mark.slow
+def test_resume_is_deterministic_and_workers_keep_one_update_per_step(tmp_path) -> None:
+    import shutil
+
+    import torch
+    from stable_baselines3 import SAC
+
+    base = tmp_path / "base"
+    train(tiny_train(base, 300, learning_starts=100, checkpoint_every=300, workers=2))
+    state = json.loads((latest_checkpoint(base) / "state.json").read_text())
+    assert state["num_timesteps"] == 300 and state["n_updates"] == 200  # 2 envs: 2 updates per vector step
+    finals = []
+    for name in ("a", "b"):
+        shutil.copytree(base, tmp_path / name)
+        train(tiny_train(tmp_path / name, 400, learning_starts=100, checkpoint_every=300, workers=2), resume=True)
+        finals.append(SAC.load(tmp_path / name / "final.zip").policy.state_dict())
+    for key, value in finals[0].items():
+        assert torch.equal(value, finals[1][key]), key  # same checkpoint, same continuation
