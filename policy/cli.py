@@ -174,9 +174,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_compare_sources)
 
     p = sub.add_parser("fit-error-model", help="fit the noisy-observation error model from predictions.parquet")
-    p.add_argument("--predictions", required=True, help="<report_dir>/predictions.parquet of a perception benchmark")
+    p.add_argument("--predictions", required=True,
+                   help="predictions.parquet of a perception benchmark (or its report directory)")
     p.add_argument("--out", required=True, help="error-model JSON (put it next to the checkpoint)")
-    p.add_argument("--fps", type=float, default=10.0, help="frame rate of the benchmarked sequences")
+    p.add_argument("--fps", type=float, default=None,
+                   help="frame rate of frame_index (default: the table's fps column, else 10)")
     p.set_defaults(func=_cmd_fit_error_model)
 
     p = sub.add_parser("plot", help="reward curves of several runs in one figure (Fig. 4 style)")

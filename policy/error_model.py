@@ -23,6 +23,7 @@ The JSON holds the affordance spec it was fitted for; loading it under another s
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
 from dataclasses import dataclass
@@ -40,6 +41,8 @@ from data_engine.affordances import (
     REGRESSION_NAMES,
     spec_as_dict,
 )
+
+logger = logging.getLogger(__name__)
 
 FORMAT = "mtarl-error-model-1"
 CONTROL_HZ = 10.0
@@ -106,9 +109,14 @@ class ErrorModel:
 
     # ------------------------------------------------------------------ fitting
     @classmethod
-    def fit(cls, table: Any, fps: float = CONTROL_HZ, min_frames: int = 20, min_pairs: int = 20,
+    def fit(cls, table: Any, fps: float | None = None, min_frames: int = 20, min_pairs: int = 20,
             source: str = "") -> ErrorModel:
-        """Fit from a predictions table (pandas DataFrame with the CONTRACTS.md columns)."""
+        """Fit from a predictions table (pandas DataFrame with the CONTRACTS.md columns).
+
+        ``fps``: frame rate of ``frame_index`` (the benchmark's recorded rate); None takes the table's
+        ``fps`` column (perception benchmarks record at 2 Hz by default) and falls back to 10 Hz. Only
+        frames with consecutive ``frame_index`` in the same episode count as pairs.
+        """
         needed = ["episode_id", "frame_index"] + [f"{p}.{n}" for n in AFFORDANCE_NAMES for p in ("true", "pred")]
         absent = [c for c in needed if c not in table.columns]
         if absent:
@@ -116,12 +124,23 @@ class ErrorModel:
                                   "(expected episode_id, frame_index, true.<name>, pred.<name>)")
         if len(table) == 0:
             raise ErrorModelError(f"{source or 'predictions'}: no rows")
+        fps_values: list[float] = []
+        if fps is None:
+            if "fps" in table.columns:
+                counts = table["fps"].astype(float).value_counts()
+                fps_values = sorted(float(v) for v in counts.index)
+                fps = float(counts.index[0])  # the most common rate (benchmarks use one)
+                if len(counts) > 1:
+                    logger.warning("%s: several frame rates %s; fitting at %g fps", source, fps_values, fps)
+            else:
+                fps = CONTROL_HZ
         if not fps > 0:
             raise ErrorModelError(f"fps must be > 0, got {fps}")
         df = table.sort_values(["episode_id", "frame_index"], kind="stable").reset_index(drop=True)
         episode = df["episode_id"].astype(str).to_numpy()
-        same_episode = np.zeros(len(df), dtype=bool)  # row t continues the episode of row t-1
-        same_episode[1:] = episode[1:] == episode[:-1]
+        frame = df["frame_index"].to_numpy(np.int64)
+        same_episode = np.zeros(len(df), dtype=bool)  # row t is the frame right after row t-1, same episode
+        same_episode[1:] = (episode[1:] == episode[:-1]) & (frame[1:] == frame[:-1] + 1)
         flags: dict[str, dict[int, FlagError]] = {}
         for name in CATEGORICAL_NAMES:
             true = np.rint(df[f"true.{name}"].to_numpy(np.float64)).astype(int)
@@ -164,14 +183,18 @@ class ErrorModel:
                                         rho=float(_to_10hz_eigen(rho, fps)), frames=int(counts[k])))
             residuals[name] = bins
         meta = {"source": source, "frames": len(df), "episodes": len(set(episode)), "fps": float(fps),
+                "fps_values": fps_values, "pairs": int(same_episode.sum()),
                 "towns": sorted(set(df["town"].astype(str))) if "town" in df.columns else []}
         return cls(flags, residuals, meta)
 
     @classmethod
-    def fit_parquet(cls, path: Path, fps: float = CONTROL_HZ) -> ErrorModel:
+    def fit_parquet(cls, path: Path, fps: float | None = None) -> ErrorModel:
+        """From ``predictions.parquet`` or the benchmark report directory that holds it."""
         import pandas as pd
 
         path = Path(path)
+        if path.is_dir():
+            path = path / "predictions.parquet"
         if not path.is_file():
             raise ErrorModelError(f"{path}: predictions file not found")
         try:

@@ -99,3 +99,28 @@ def test_noisy_env_observes_through_the_model(model: ErrorModel, tmp_path) -> No
     a, _ = env.reset(seed=5)
     b, _ = env2.reset(seed=5)
     assert np.array_equal(a, b)
+
+
+def test_fps_column_and_frame_gaps() -> None:
+    table = predictions_table()
+    table["fps"] = 2.0  # perception benchmarks record at 2 Hz by default
+    at_2hz = ErrorModel.fit(table)
+    assert at_2hz.meta["fps"] == 2.0
+    ref = ErrorModel.fit(predictions_table(), fps=10.0)
+    rho2 = [b.rho for b in at_2hz.residuals["vehicle_distance"] if b.frames >= 20]
+    rho10 = [b.rho for b in ref.residuals["vehicle_distance"] if b.frames >= 20]
+    np.testing.assert_allclose(rho2, np.array(rho10) ** 0.2, rtol=1e-6)  # 2 Hz lag-1 -> 10 Hz lag-1
+    # Dropping every other frame leaves no consecutive pairs: no persistence can be fitted.
+    sparse = predictions_table()
+    sparse = sparse[sparse["frame_index"] % 2 == 0]
+    model = ErrorModel.fit(sparse, fps=10.0)
+    assert model.meta["pairs"] == 0
+    red = model.flags["red_light"][1]
+    assert red.enter == red.stay == pytest.approx(red.rate)  # independent flips at the fitted rate
+    assert all(b.rho == 0.0 for b in model.residuals["vehicle_distance"])
+
+
+def test_fit_from_a_report_directory(tmp_path) -> None:
+    predictions_table().to_parquet(tmp_path / "predictions.parquet")
+    model = ErrorModel.fit_parquet(tmp_path)
+    assert model.meta["frames"] == 720 and model.meta["fps"] == 10.0
