@@ -355,7 +355,8 @@ class DrivingEnv(gym.Env):
             elevations = np.linspace(-0.5, 0.17, lc.channels)
             azimuths = np.linspace(-math.pi, math.pi, lc.azimuth_steps, endpoint=False)
         pred = self._predictor.predict([frame.images[n] for n in names], range_image, elevations, azimuths,
-                                       tuple(self._rig.config.lidar_config.mount), aff.target_point)
+                                       tuple(self._rig.config.lidar_config.mount), aff.target_point,
+                                       composite_width=self._rig.config.camera.composite_width)
         return np.array([pred[name] for name in AFFORDANCE_NAMES], dtype=np.float64)
 
     def _info(self, aff: Affordances, observed: np.ndarray, events: list[dict], termination: Termination | None,
