@@ -107,7 +107,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
     try:
         plan = load_plan(args.plan)
-        commands = run_plan(plan, Path(args.data), binary=args.mtarl_data, dry_run=not args.run)
+        commands = run_plan(plan, Path(args.data), binary=args.mtarl_data, dry_run=not args.run,
+                            extra=("--tiny",) if args.tiny else ())
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -198,6 +199,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--data", required=True, help="data root; generation i goes to DATA/<name>")
     p.add_argument("--run", action="store_true", help="run the missing generations (resumable), then write split.json")
     p.add_argument("--mtarl-data", default="mtarl-data", help="the data engine CLI to call")
+    p.add_argument("--tiny", action="store_true", help="tiny sensors (smoke tests of the experiment script)")
     p.set_defaults(func=_cmd_plan)
     p = sub.add_parser("demo", help="make demo: generate, train the cpu preset on town03 for a few minutes, "
                                     "benchmark zero-shot on town01")

@@ -60,10 +60,12 @@ class ModelConfig:
     head_hidden: int = 128
     pretrained_weights: str | None = None  # optional local torchvision state dict path (no downloads)
     # Signal view (off by default): a strip of the front camera's upper rows, where signal heads 10-40 m ahead
-    # are, cropped at (about) native resolution and stacked under the composite. The resized composite makes a
-    # lamp at 30 m about one pixel (cpu preset); in this strip it keeps its 3 px. ``signal_view_rows``: the
-    # crop as fractions of the front camera height (top, bottom); ``signal_view_height``: the strip's rows in the
-    # network input (its width is image_width), 0 = no strip.
+    # are, cropped at (about) native resolution and stacked under the composite. ``signal_view_rows``: the crop
+    # as fractions of the front camera height (top, bottom); ``signal_view_height``: the strip's rows in the
+    # network input (its width is image_width), 0 = no strip. A lamp (0.32 m) 30 m ahead is 3.0 x 3.0 px in the
+    # 320x160 camera (fx = 277 px); in the network input it is 1.5 x 1.2 px with the cpu preset's 64x352
+    # composite, 2.4 x 2.4 px at --image-size 128x576, and 3.3 x 3.0 px in a 64-row signal view of rows
+    # (0, 0.4) (scale 352/320 x 64/64); the paper preset's 160x704 keeps 3.0 x 3.0 px.
     signal_view_height: int = 0
     signal_view_rows: tuple[float, float] = (0.0, 0.4)
 

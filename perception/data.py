@@ -25,7 +25,16 @@ from torch.utils.data import Dataset
 from tqdm import tqdm
 
 from data_engine.affordances import AFFORDANCE_NAMES, normalise_vector
-from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, SIDECAR, STATE_NAMES, find_shards
+from data_engine.dataset.schema import (
+    CAMERA_KEYS,
+    LIDAR_KEY,
+    MANIFEST,
+    SIDECAR,
+    STATE_NAMES,
+    is_dataset_root,
+    list_shards,
+)
+from data_engine.dataset.schema import find_shards as _find_generation_shards
 from perception.config import ModelConfig
 from perception.episodes import EpisodeInfo, shard_episodes, shard_fingerprint
 
@@ -33,6 +42,20 @@ logger = logging.getLogger(__name__)
 CACHE_VERSION = 2  # 2: content-keyed entries, frame_index and speed arrays
 __all__ = ["AffordanceDataset", "build_cache", "episode_split", "find_shards", "load_shard", "preprocess_shard"]
 EpisodeFilter = Callable[[EpisodeInfo], bool]
+
+
+def find_shards(paths: list[str | Path]) -> list[Path]:
+    """Finished shard roots of shard roots, generation directories, or a data root holding generations
+    (e.g. ``data/paper`` of a plan: every subdirectory with a ``manifest.json``, sorted)."""
+    expanded: list[Path] = []
+    for raw in paths:
+        path = Path(raw)
+        if path.is_dir() and not is_dataset_root(path) and not list_shards(path):
+            generations = sorted(p for p in path.iterdir() if p.is_dir() and (p / MANIFEST).is_file())
+            expanded.extend(generations or [path])
+        else:
+            expanded.append(path)
+    return _find_generation_shards(expanded)
 
 
 def _read_column(files: list[Path], name: str) -> np.ndarray:

@@ -156,8 +156,16 @@ def run_plan(plan: DataPlan, data_root: Path, binary: str = "mtarl-data", dry_ru
         subprocess.run(command, check=True)
     from perception.split import make_split, write_split
 
-    split = make_split([data_root / g.name for g in plan.generations], plan.split_config())
-    write_split(split | {"plan": plan.to_dict()}, data_root / "split.json")
+    split = make_split([data_root / g.name for g in plan.generations], plan.split_config()) | {"plan": plan.to_dict()}
+    target = data_root / "split.json"
+    if target.is_file():  # keep the file (and so its sha256, which runs record) when nothing changed
+        old = json.loads(target.read_text())
+        fresh = json.loads(json.dumps(split))  # the form it has on disk (tuples -> lists)
+        if all(old.get(k) == fresh[k] for k in ("episodes", "config", "data_fingerprint")):
+            return commands
+        logger.warning("%s: the data changed; writing a new split (runs record the sha256 of the one they used)",
+                       target)
+    write_split(split, target)
     return commands
 
 

@@ -12,6 +12,7 @@ true.<name>            float64   the 9 affordances as recorded, physical units (
 pred.<name>            float64   the network's prediction, physical units (categorical: argmax 0/1)
 prob.<name>            float64   positive-class softmax probability of the 3 categorical heads
 speed                  float64   ego speed in m/s (``observation.state``)
+fps                    float64   recorded frames per second of the episode (frame_index rate; 2 Hz by default)
 vehicles               int64     background vehicles of the episode (20 / 40 / 60)
 light_state            string    none / green / yellow / red / red_or_yellow (``perception.breakdown``)
 weather.<field>        float64   the episode's scalar weather fields (ambient, diffuse, noise_std)
@@ -66,6 +67,8 @@ def predictions_table(frames: Mapping[str, np.ndarray], true: np.ndarray, pred: 
     for k, name in enumerate(CATEGORICAL_NAMES):
         columns[f"prob.{name}"] = pa.array(prob[:, k].astype(np.float64))
     columns["speed"] = pa.array(np.asarray(frames["speed"], dtype=np.float64))
+    if "fps" in frames:
+        columns["fps"] = pa.array(np.asarray(frames["fps"], dtype=np.float64))
     if "vehicles" in frames:
         columns["vehicles"] = pa.array(np.asarray(frames["vehicles"], dtype=np.int64))
     if "light_state" in frames:

@@ -59,4 +59,24 @@ def test_a_tiny_plan_runs_resumes_and_writes_its_split(tmp_path, capsys):
     split = load_split(tmp_path / "data" / "split.json")
     assert sorted(split.subsets.values()) == ["test", "train", "train", "val", "zero_shot"]
     assert split.towns("zero_shot") == ["procedural:2"]
+    before = (tmp_path / "data" / "split.json").read_bytes()
     assert run_plan(plan, tmp_path / "data", binary=binary, extra=("--tiny",)) == []  # complete: nothing to redo
+    assert (tmp_path / "data" / "split.json").read_bytes() == before  # same file, same sha256 for the runs
+
+
+
+def test_a_data_root_of_generations_expands_to_their_shards(tmp_path):
+    from perception.data import find_shards
+
+    for name in ("a", "b"):
+        shard = tmp_path / "root" / name / "shard-000-0000"
+        (shard / "meta").mkdir(parents=True)
+        (shard / "meta" / "mtarl.json").write_text("{}")
+        (tmp_path / "root" / name / "manifest.json").write_text("{}")
+    (tmp_path / "root" / "cache").mkdir()  # neither a generation nor a shard: ignored
+    (tmp_path / "root" / "split.json").write_text("{}")
+    found = find_shards([tmp_path / "root"])
+    assert [p.parent.name for p in found] == ["a", "b"]
+    assert find_shards([tmp_path / "root" / "a"]) == found[:1]
+    with pytest.raises(FileNotFoundError):
+        find_shards([tmp_path / "root" / "cache"])

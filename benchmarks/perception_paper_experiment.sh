@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# Issue 12: perception in the paper's data setting, end to end and resumable across sessions.
+#
+#   1. data    the generations of perception/plans/paper.json (Town01-03, six procedural towns, all
+#              weathers, 20/40/60 vehicles, pedestrians; 74k pool frames + 4k zero-shot frames) and
+#              DATA/split.json (train / val / test by episode, stratified by town; zero_shot towns).
+#              ~80 min on 2 cores (16.8 frames/s measured), ~2.5 GB; each generation resumes.
+#   2. main    the cpu-preset TransFuser on the split's train subset for as long as validation improves
+#              (--patience, --resume), benchmarked on the held-out test subset (paper-comparable Table I:
+#              REPORTS/perception-main-heldout) and on every zero-shot town (REPORTS/perception-main-<town>).
+#              Its predictions.parquet is what the policy's error model is fitted from.
+#   3. ablation the four variants at an equal BUDGET of steps (Table III), seeds 0 and 1 for the two
+#              leading variants (LEADING), compared on the held-out test subset.
+#   4. ab      equal-budget A/B of the image input for distant lights: the cpu default (64x352 composite)
+#              vs a larger composite (--image-size 128x576) vs the signal view strip (--signal-view-height 64).
+#
+# Every step is skipped when its output exists, so rerunning continues where it stopped:
+#   bash benchmarks/perception_paper_experiment.sh                 # everything (many hours on 2 cores)
+#   STAGE=data bash benchmarks/perception_paper_experiment.sh      # one stage: data | main | ablation | ab
+#   PLAN=perception/plans/smoke.json TINY=1 DATA=/tmp/smoke RUNS=/tmp/smoke/runs REPORTS=/tmp/smoke/reports \
+#     BUDGET=2 MAIN_EPOCHS=1 bash benchmarks/perception_paper_experiment.sh   # smoke test in minutes
+# Disk: the preprocessed caches are ~117 KB/frame for the cpu default (8.6 GB for the pool), ~270 KB/frame
+# at 128x576 and ~185 KB/frame with the signal view.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${BIN:-.venv/bin}
+PLAN=${PLAN:-perception/plans/paper.json}
+DATA=${DATA:-data/paper}
+RUNS=${RUNS:-runs}
+REPORTS=${REPORTS:-reports}
+CACHE=${CACHE:-$DATA/cache}
+MAIN_EPOCHS=${MAIN_EPOCHS:-20}  # an upper bound (and the cosine schedule's length); --patience stops earlier
+PATIENCE=${PATIENCE:-2}
+BUDGET=${BUDGET:-3000}          # steps of every equal-budget run (the earlier ablation used 400)
+LEADING=${LEADING:-"transfuser geometric"}
+STAGE=${STAGE:-all}
+TINY=${TINY:-}
+export HF_HUB_OFFLINE=1 MPLBACKEND=Agg
+SPLIT=$DATA/split.json
+tiny_flag=()
+[ -n "$TINY" ] && tiny_flag=(--tiny)
+
+# --- 1. data -------------------------------------------------------------------------------------------
+if [ "$STAGE" = all ] || [ "$STAGE" = data ]; then
+  "$BIN/mtarl-perception" plan "$PLAN" --data "$DATA" --run --mtarl-data "$BIN/mtarl-data" "${tiny_flag[@]}"
+fi
+[ -f "$SPLIT" ] || { echo "error: $SPLIT missing (run STAGE=data first)" >&2; exit 2; }
+mapfile -t DIRS < <("$BIN/python" -c "from perception.plan import load_plan; import sys
+for g in load_plan(sys.argv[1]).generations: print(sys.argv[2] + '/' + g.name)" "$PLAN" "$DATA")
+read -r -a ZERO_SHOT <<< "$("$BIN/python" -c "from perception.plan import load_plan; import sys
+print(' '.join(load_plan(sys.argv[1]).zero_shot_towns))" "$PLAN")"
+
+train() {  # train RUN EXTRA...   (resumes an interrupted run; 'done' marks a finished one)
+  local run=$1; shift
+  [ -f "$RUNS/$run/done" ] && return 0
+  "$BIN/mtarl-perception" train --data "${DIRS[@]}" --split "$SPLIT" --out "$RUNS/$run" --preset cpu \
+    --batch-size 16 --lr 3e-4 --num-workers 2 --cache-dir "$CACHE" --resume "$@"
+  touch "$RUNS/$run/done"
+}
+bench() {  # bench RUN: the held-out test subset and every zero-shot town
+  local run=$1
+  [ -f "$REPORTS/$run-heldout/metrics.json" ] || "$BIN/mtarl-perception" benchmark \
+    --checkpoint "$RUNS/$run/best.pt" --data "${DIRS[@]}" --split "$SPLIT" --subset test \
+    --out "$REPORTS/$run-heldout" --cache-dir "$CACHE" --num-workers 2 > /dev/null
+  for town in "${ZERO_SHOT[@]}"; do
+    local name=${town//:/}
+    [ -f "$REPORTS/$run-$name/metrics.json" ] && continue
+    "$BIN/mtarl-perception" benchmark --checkpoint "$RUNS/$run/best.pt" --data "${DIRS[@]}" --split "$SPLIT" \
+      --subset zero_shot --towns "$town" --out "$REPORTS/$run-$name" --cache-dir "$CACHE" --num-workers 2 > /dev/null
+  done
+}
+compare() {  # compare OUT REPORT...
+  local out=$1; shift
+  "$BIN/mtarl-perception" benchmark --out "$out" --compare "$@" > /dev/null
+}
+
+# --- 2. main run -----------------------------------------------------------------------------------------
+if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
+  train perception-main --variant transfuser --epochs "$MAIN_EPOCHS" --patience "$PATIENCE"
+  bench perception-main
+fi
+
+# --- 3. equal-budget ablation (Table III) ----------------------------------------------------------------
+if [ "$STAGE" = all ] || [ "$STAGE" = ablation ]; then
+  for variant in transfuser latent geometric image_only; do
+    train "ablation-$variant-s0" --variant "$variant" --epochs 1000 --max-steps "$BUDGET" --seed 0
+    bench "ablation-$variant-s0"
+  done
+  for variant in $LEADING; do
+    train "ablation-$variant-s1" --variant "$variant" --epochs 1000 --max-steps "$BUDGET" --seed 1
+    bench "ablation-$variant-s1"
+  done
+  for test in heldout "${ZERO_SHOT[@]//:/}"; do
+    runs=()
+    for variant in transfuser latent geometric image_only; do runs+=("$REPORTS/ablation-$variant-s0-$test"); done
+    for variant in $LEADING; do runs+=("$REPORTS/ablation-$variant-s1-$test"); done
+    compare "$REPORTS/perception-ablation-$test" "${runs[@]}"
+  done
+fi
+
+# --- 4. image input A/B for distant lights, same budget as the ablation ----------------------------------
+if [ "$STAGE" = all ] || [ "$STAGE" = ab ]; then
+  train ablation-transfuser-s0 --variant transfuser --epochs 1000 --max-steps "$BUDGET" --seed 0  # the baseline
+  bench ablation-transfuser-s0
+  train ab-image128x576 --variant transfuser --epochs 1000 --max-steps "$BUDGET" --seed 0 --image-size 128x576
+  bench ab-image128x576
+  train ab-signal-view64 --variant transfuser --epochs 1000 --max-steps "$BUDGET" --seed 0 --signal-view-height 64
+  bench ab-signal-view64
+  for test in heldout "${ZERO_SHOT[@]//:/}"; do
+    compare "$REPORTS/perception-image-ab-$test" "$REPORTS/ablation-transfuser-s0-$test" \
+      "$REPORTS/ab-image128x576-$test" "$REPORTS/ab-signal-view64-$test"
+  done
+fi
+echo "done: reports in $REPORTS (perception-main-heldout, perception-main-<town>, perception-ablation-*, perception-image-ab-*)"
