@@ -1,4 +1,4 @@
-"""``mtarl-policy``: train | evaluate-quick | compare-sources | fit-error-model | plot (thin CLI over the library)."""
+"""``mtarl-policy``: train | evaluate-quick | compare-sources | fit-error-model | plot | demo (thin CLI)."""
 
 from __future__ import annotations
 
@@ -109,6 +109,17 @@ def _cmd_fit_error_model(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from policy.demo import PolicyDemoConfig, run_policy_demo
+
+    summary = run_policy_demo(PolicyDemoConfig(out=args.out, steps=args.steps, seed=args.seed))
+    for name, s in summary["agents"].items():
+        print(f"{name:>7}: reward {s['mean_reward']:8.1f}  distance {s['mean_distance_m']:6.0f} m  "
+              f"progress {s['mean_progress']:.2f}  ends {s['terminations']}")
+    print(f"{args.out}/policy_demo.json, reward curve {summary['reward_curve']}")
+    return 0
+
+
 def _cmd_plot(args: argparse.Namespace) -> int:
     from policy.train import plot_reward_curves
 
@@ -180,6 +191,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fps", type=float, default=None,
                    help="frame rate of frame_index (default: the table's fps column, else 10)")
     p.set_defaults(func=_cmd_fit_error_model)
+
+    p = sub.add_parser("demo", help="train a small SAC for a few minutes on a procedural town and compare agents")
+    p.add_argument("--out", required=True)
+    p.add_argument("--steps", type=int, default=5000)
+    p.add_argument("--seed", type=int, default=0)
+    p.set_defaults(func=_cmd_demo)
 
     p = sub.add_parser("plot", help="reward curves of several runs in one figure (Fig. 4 style)")
     p.add_argument("--run", action="append", required=True, help="LABEL=RUN_DIR (repeatable)")

@@ -197,3 +197,16 @@ def test_resume_is_deterministic_and_workers_keep_one_update_per_step(tmp_path) 
         finals.append(SAC.load(tmp_path / name / "final.zip").policy.state_dict())
     for key, value in finals[0].items():
         assert torch.equal(value, finals[1][key]), key  # same checkpoint, same continuation
+
+
+def test_demo_trains_and_compares_agents(tmp_path, capsys) -> None:
+    from policy.demo import PolicyDemoConfig, run_policy_demo
+
+    with pytest.raises(ValueError, match="learning_starts"):
+        PolicyDemoConfig(out=str(tmp_path), steps=100, learning_starts=100)
+    summary = run_policy_demo(PolicyDemoConfig(out=str(tmp_path), steps=300, learning_starts=100, episodes=1,
+                                               episode_steps=40))
+    assert set(summary["agents"]) == {"sac", "rule", "expert", "random"}
+    assert json.loads((tmp_path / "policy_demo.json").read_text())["seeds"] == summary["seeds"]
+    assert (tmp_path / "sac" / "final.zip").is_file() and (tmp_path / "sac" / "reward_curve.png").is_file()
+    assert summary["agents"]["expert"]["mean_distance_m"] > summary["agents"]["random"]["mean_distance_m"]
