@@ -10,10 +10,11 @@ What it measures, per worker (one process), on the shipped routes of one town:
   control step and the same early stop at terminal events. The replay must end in the same world
   state (checked with ``World.state_hash``), so both sides did the same simulation work.
 
-Ratio = evaluation steps/s / World.step-alone steps/s (target >= 0.8: the evaluation loop must not
-cost more than a quarter of the world's own time). World.step itself includes the oracle queries
-the world needs for its own bookkeeping (no-progress counter); the expert, observation and reward
-are the evaluation's overhead.
+Each episode runs ``--rounds`` times, evaluation and replay interleaved, and the best time of each
+side counts (the machine is shared). Ratio = evaluation steps/s / World.step-alone steps/s (target
+>= 0.8: the evaluation loop must not cost more than a quarter of the world's own time).
+World.step itself includes the oracle queries the world needs for its own bookkeeping
+(no-progress counter); the expert, observation and reward are the evaluation's overhead.
 
 With ``--perception CKPT`` it also measures ``predicted`` observations (sensor rig + Predictor in
 the loop) against the sensor rig + Predictor alone on the same frames.
@@ -76,6 +77,7 @@ def predicted_speed(args: argparse.Namespace, route_sets, steps: int) -> dict:
     """Evaluation with ``predicted`` observations vs the sensor rig + Predictor alone on the same frames."""
     import tempfile
 
+    import torch
     from policy_speed import tiny_checkpoint  # same untrained-preset checkpoint as the policy benchmark
 
     rs = route_sets[0]
@@ -83,6 +85,7 @@ def predicted_speed(args: argparse.Namespace, route_sets, steps: int) -> dict:
         ckpt = args.perception or str(tiny_checkpoint(Path(tmp) / "perception.pt", args.preset))
         cfg = EvalConfig(out=tmp, agent=args.agent, observation="predicted", perception=ckpt, towns=(args.town,),
                          densities=(args.vehicles,), repeats=1, max_routes=1)
+        torch.set_num_threads(cfg.torch_threads)  # as the runner's workers do
         spec = build_grid(cfg, route_sets)[0]
         spec = type(spec)(**{**spec.__dict__, "cap_steps": steps})
         env = make_env(cfg, rs.town, args.vehicles, steps)
@@ -108,7 +111,7 @@ def predicted_speed(args: argparse.Namespace, route_sets, steps: int) -> dict:
     n = record["steps"]
     return {"control_steps": n, "preset": args.preset if not args.perception else "checkpoint",
             "evaluation_control_steps_per_s": round(n / eval_s, 2),
-            "rig_plus_predictor_alone_steps_per_s": round(n / perception_s, 2),
+            "rig_plus_predictor_alone_steps_per_s": round(n / perception_s, 2), "torch_threads": cfg.torch_threads,
             "ratio_eval_to_rig_plus_predictor": round((n / eval_s) / (n / perception_s), 3)}
 
 
@@ -126,6 +129,7 @@ def main() -> None:
     parser.add_argument("--routes", type=int, default=3, help="first N shipped routes of the town")
     parser.add_argument("--agent", default="expert")
     parser.add_argument("--max-steps", type=int, default=1500, help="control steps per episode at most")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved eval / replay rounds, best of each")
     parser.add_argument("--load", default="", help="what else ran on the machine (recorded)")
     parser.add_argument("--predicted-steps", type=int, default=0,
                         help="also measure predicted observations over this many control steps (0: skip)")
@@ -146,14 +150,19 @@ def main() -> None:
         spec = type(spec)(**{**spec.__dict__, "cap_steps": min(spec.cap_steps, args.max_steps)})
         route = rs.routes[spec.route_index]
         run_episode(env, agent, route, spec, cfg, {})  # warm-up of caches (first episode only matters)
-        t0 = time.perf_counter()
-        record, _ = run_episode(env, agent, route, spec, cfg, {})
-        eval_s = time.perf_counter() - t0
-        eval_hash = env.world.state_hash()
-        world_s, world_hash = replay(env.world, spec.seed, route, agent.actions)
+        # Interleaved rounds, best of each side: a load spike on the shared machine hits one round only.
+        eval_s = world_s = float("inf")
+        same = True
+        for _ in range(args.rounds):
+            t0 = time.perf_counter()
+            record, _ = run_episode(env, agent, route, spec, cfg, {})
+            eval_s = min(eval_s, time.perf_counter() - t0)
+            eval_hash = env.world.state_hash()
+            seconds, world_hash = replay(env.world, spec.seed, route, agent.actions)
+            world_s = min(world_s, seconds)
+            same = same and eval_hash == world_hash
         episodes.append({"key": spec.key, "steps": record["steps"], "termination": record["termination"],
-                         "eval_s": round(eval_s, 3), "world_s": round(world_s, 3),
-                         "same_final_state": eval_hash == world_hash})
+                         "eval_s": round(eval_s, 3), "world_s": round(world_s, 3), "same_final_state": same})
     steps = sum(e["steps"] for e in episodes)
     eval_sps = steps / sum(e["eval_s"] for e in episodes)
     world_sps = steps / sum(e["world_s"] for e in episodes)

@@ -31,6 +31,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                             densities=tuple(args.densities), repeats=args.repeats, max_routes=args.max_routes,
                             pedestrians=not args.no_pedestrians, seed=args.seed, time_cap_base_s=args.time_cap_base,
                             time_cap_min_speed_mps=args.time_cap_min_speed, workers=args.workers,
+                            torch_threads=args.torch_threads,
                             shard_index=args.shard_index, num_shards=args.num_shards, resume=args.resume,
                             record_episodes=tuple(args.record_episode or ()), report=not args.no_report)
         info = run(config, progress=not args.quiet)
@@ -110,6 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--time-cap-base", type=float, default=60.0, help="s; cap = base + length / min speed")
     p.add_argument("--time-cap-min-speed", type=float, default=2.0, help="m/s")
     p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--torch-threads", type=int, default=1, help="torch threads per worker (SAC / perception)")
     p.add_argument("--shard-index", type=int, default=0)
     p.add_argument("--num-shards", type=int, default=1)
     p.add_argument("--resume", action="store_true", help="skip episodes whose records exist in --out")

@@ -56,6 +56,9 @@ class EvalConfig:
     no_progress_steps: int = 50  # the paper's "stuck for more than 50 steps"
     trajectory_stride: int = 5  # ego x, y, speed kept every N control steps (plots)
     workers: int = 1
+    # torch intra-op threads per worker (SAC / perception in the loop). 1: the grid is parallel over
+    # episodes (workers), and OpenMP threads that spin on a shared CPU run ~10x slower (measured).
+    torch_threads: int = 1
     shard_index: int = 0
     num_shards: int = 1
     resume: bool = False
@@ -82,7 +85,7 @@ class EvalConfig:
             raise ValueError(f"EvalConfig.densities must be non-negative vehicle counts, got {self.densities}")
         if len(set(self.densities)) != len(self.densities):
             raise ValueError(f"EvalConfig.densities has duplicates: {self.densities}")
-        for name in ("repeats", "workers", "num_shards", "trajectory_stride", "no_progress_steps"):
+        for name in ("repeats", "workers", "num_shards", "trajectory_stride", "no_progress_steps", "torch_threads"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"EvalConfig.{name} must be >= 1, got {getattr(self, name)}")
         if not 0 <= self.shard_index < self.num_shards:

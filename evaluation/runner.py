@@ -260,6 +260,10 @@ class _Worker:
     """Per-process state: route sets, and envs + agents per (town, density)."""
 
     def __init__(self, config: EvalConfig, provenance: dict[str, str]) -> None:
+        if config.agent_kind == "sac" or config.observation == "predicted":
+            import torch
+
+            torch.set_num_threads(config.torch_threads)
         self.config = config
         self.provenance = provenance
         self.route_sets: dict[str, RouteSet] = {}
