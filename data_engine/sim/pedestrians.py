@@ -10,6 +10,7 @@ import numpy as np
 from data_engine.sim.road_network import LaneKind, RoadNetwork
 
 PEDESTRIAN_RADIUS = 0.3
+TURN_BACK_AFTER = 1.5  # s a walker stands blocked by a car before walking back to its curb
 
 
 @dataclass
@@ -22,6 +23,8 @@ class Pedestrian:
     remaining: float  # metres left to walk
     wait: float  # seconds to stand at the curb before stepping off
     ego_triggered: bool
+    walked: float = 0.0  # metres walked on the crossing so far
+    blocked: float = 0.0  # seconds standing in front of a car body across the path
 
     @property
     def walking(self) -> bool:
@@ -64,6 +67,13 @@ def plan_crossing(network: RoadNetwork, x: float, y: float, heading: float, from
     return sx, sy, walk_heading, abs(end_off - start_off)
 
 
+def _touches(box: tuple[float, float, float, float, float], x: float, y: float, margin: float) -> bool:
+    bx, by, yaw, length, width = box
+    dx, dy = x - bx, y - by
+    c, s = math.cos(yaw), math.sin(yaw)
+    return abs(c * dx + s * dy) <= length / 2 + margin and abs(-s * dx + c * dy) <= width / 2 + margin
+
+
 class Pedestrians:
     def __init__(self, network: RoadNetwork, max_pedestrians: int) -> None:
         self.network = network
@@ -84,16 +94,35 @@ class Pedestrians:
         self.active.append(ped)
         return ped
 
-    def step(self, dt: float) -> None:
+    def step(self, dt: float, blocker: tuple[float, float, float, float, float] | None = None) -> None:
+        """Advance every walker by ``dt``.
+
+        ``blocker`` = (x, y, yaw, length, width) of a car body (the ego) walkers do not walk into:
+        one whose next position would touch it (radius + 0.2 m) stands still this step, as a person
+        waits for a car standing across the crossing instead of walking into its side; after
+        ``TURN_BACK_AFTER`` seconds blocked it walks back to the curb it came from (so neither the
+        walker nor a car that waits for walkers waits for ever).
+        """
         keep = []
         for ped in self.active:
             if ped.wait > 0.0:
                 ped.wait -= dt
             else:
                 d = min(ped.speed * dt, ped.remaining)
-                ped.x += d * math.cos(ped.heading)
-                ped.y += d * math.sin(ped.heading)
-                ped.remaining -= d
+                nx = ped.x + d * math.cos(ped.heading)
+                ny = ped.y + d * math.sin(ped.heading)
+                if blocker is None or not _touches(blocker, nx, ny, PEDESTRIAN_RADIUS + 0.2) or \
+                        _touches(blocker, ped.x, ped.y, PEDESTRIAN_RADIUS + 0.2):
+                    ped.x, ped.y = nx, ny
+                    ped.remaining -= d
+                    ped.walked += d
+                    ped.blocked = 0.0
+                else:
+                    ped.blocked += dt
+                    if ped.blocked >= TURN_BACK_AFTER:
+                        ped.heading = math.remainder(ped.heading + math.pi, 2.0 * math.pi)
+                        ped.remaining, ped.walked = ped.walked, ped.remaining
+                        ped.blocked = 0.0
             if ped.remaining > 1e-6:
                 keep.append(ped)
         self.active = keep

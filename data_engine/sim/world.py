@@ -35,6 +35,7 @@ _NO_MARKS = np.zeros(0, dtype=np.int64)
 NO_PROGRESS_MIN_GAIN = 0.5  # m of route progress that resets the no-progress counter
 PROGRESS_RATE_LIMIT = 1.25  # route progress gained per step <= this x the distance driven + PROGRESS_SLACK
 PROGRESS_SLACK = 0.02  # m per step (the route bends under a car on the inside of a curve)
+DESTINATION_DISTANCE = 5.0  # m from the front bumper to the route's end: destination reached
 ROUTE_CONTINUATION = 2.0 * LOOKAHEAD_DISTANCE  # m of lane graph followed past the route end (see extended_route)
 
 # Re-exported: event records and the corridor widths used to live here.
@@ -294,7 +295,7 @@ class World:
         self.time = self.step_count * self.dt
         self.signals.step(self.time)
         self._maybe_spawn_pedestrians()
-        self.pedestrians.step(self.dt)
+        self.pedestrians.step(self.dt, blocker=(ego.x, ego.y, ego.yaw, ego.cfg.length, ego.cfg.width))
         self._frame_cache = None
         # Where the car is: the nearest waypoint within -3..+25 (a local search: SUMO connector shapes
         # can kink back, which a tighter window gets stuck on). What it earned: _advance_progress.
@@ -320,14 +321,23 @@ class World:
             detector.background_collisions()
         detector.stop_lines(events)
         detector.surface(events)
-        if not self._destination_done and self.route_progress >= self.route.length - 3.0 and math.hypot(
-                ego.x - self.route.xy[-1, 0], ego.y - self.route.xy[-1, 1]) < 5.0:
+        if not self._destination_done and self._at_destination():
             self._destination_done = True
             events.append(Event(EventKind.DESTINATION, self.step_count))
         if self._track_progress and self.step_count % self.config.control_interval == 0:
             self._count_progress()
         return StepResult(self.step_count, self.time, tuple(events), self.route_index, self.route_progress,
                           self.route.length, detector.off_road, detector.off_lane, distance)
+
+    def _at_destination(self) -> bool:
+        """The front bumper is within DESTINATION_DISTANCE of the route's end, along the route and as the
+        crow flies (a route ending at a stop line is done standing at its red light, front ~4 m short)."""
+        front_progress = self._progress + self.ego.cfg.length / 2.0
+        if front_progress < self.route.length - DESTINATION_DISTANCE:
+            return False
+        fx, fy = self.ego.front
+        end = self.route.xy[-1]
+        return math.hypot(fx - end[0], fy - end[1]) < DESTINATION_DISTANCE
 
     def _advance_progress(self, distance: float) -> None:
         s = min(self.route_frame().s, self.route.length)
@@ -395,7 +405,9 @@ class World:
 
     @property
     def route_completion(self) -> float:
-        """``route_progress / route.length`` clipped to [0, 1]."""
+        """``route_progress / route.length`` clipped to [0, 1]; 1.0 once the destination is reached."""
+        if self._destination_done:
+            return 1.0
         length = self.route.length
         return min(max(self.route_progress / length, 0.0), 1.0) if length > 0 else 1.0
 

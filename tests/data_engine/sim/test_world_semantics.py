@@ -171,3 +171,39 @@ def test_route_progress_only_counts_what_was_driven():
         assert 0.0 <= result.route_progress - p0 <= 1.25 * result.distance + 0.02 + 1e-9
     assert world.route_progress > before + 5.0
     assert world.route_completion == pytest.approx(world.route_progress / world.route.length)
+
+
+def test_walkers_do_not_walk_into_a_standing_car_and_turn_back():
+    from data_engine.sim.pedestrians import plan_crossing
+
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = find_connector(net, light=False)
+    world.reset(0, route=route_through(net, conn))
+    world.place_ego(20.0)
+    ego = world.ego
+    sx, sy, heading, distance = plan_crossing(net, ego.x, ego.y, ego.yaw, from_right=True)
+    ped = world.pedestrians.spawn(sx, sy, heading, 1.4, distance)
+    kinds = _kinds(world, 400, control=HOLD)  # 20 s standing across the crossing
+    assert EventKind.COLLISION_PEDESTRIAN not in kinds
+    # It stopped short of the car, waited, and walked back to the curb it came from.
+    assert ped not in world.pedestrians.active or np.hypot(ped.x - sx, ped.y - sy) < 1.0
+
+
+def test_a_route_ending_at_a_red_stop_line_is_completed_standing_at_it():
+    from data_engine.expert import ExpertConfig, ExpertDriver
+
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = find_connector(net, light=True, direction="s")
+    approach = net.lanes[conn].from_lane
+    world.reset(0, route=world.planner.build_route([approach]))  # ends at the stop line
+    expert = ExpertDriver(world, ExpertConfig(noise_rate=0.0, replan=False))
+    kinds = []
+    for _ in range(300):
+        _red(world, conn)
+        control = expert.act(0.1)[1]
+        kinds.extend(_kinds(world, world.config.control_interval, control=control))
+    assert world.ego.speed < 0.1 and world.affordances().red_light == 1  # waiting at the red light ...
+    assert kinds == [EventKind.DESTINATION]  # ... which is the end of the route: done, no violation
+    assert world.route_completion == 1.0

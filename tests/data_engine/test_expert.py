@@ -1,0 +1,79 @@
+"""The privileged expert is safe and completes its routes: every label and the driving upper bound rest on it.
+
+Seeded episodes per town and traffic density, noise off, ``replan=False`` (the expert keeps its
+route and stops at its end, as on an evaluation route): no collision, no red-light or stop-sign
+violation, no off-road / off-lane, the destination reached (route completion ~1), and the
+no-progress counter never near the env's 50-step termination (waits at lights, signs, queues and
+junctions are stopping constraints, so they do not count).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from data_engine.expert import ExpertConfig, ExpertDriver
+from data_engine.sim.planner import Route
+from data_engine.sim.traffic import TrafficConfig
+from data_engine.sim.world import EventKind, World, WorldConfig
+
+EPISODES = 2
+MAX_CONTROL_STEPS = 1500  # 150 s: a 250 m route with two red lights (~45 s each) and a queue fits
+ROUTE_LENGTH = (120.0, 260.0)
+NO_PROGRESS_LIMIT = 50  # the env's termination threshold (control steps)
+
+
+def _short_route(expert: ExpertDriver) -> Route:
+    """The expert's own scenario mix (stop signs / lights forced with its probabilities), short routes."""
+    for _ in range(200):
+        route = expert.plan_route()
+        if ROUTE_LENGTH[0] <= route.length <= ROUTE_LENGTH[1]:
+            return route
+    raise AssertionError("no route of the requested length")
+
+
+def _drive(town: str, vehicles: int, episode: int) -> dict:
+    world = World.from_config(WorldConfig(town=town, traffic=TrafficConfig(num_vehicles=vehicles),
+                                          pedestrian_crossings_per_minute=2.0))
+    expert = ExpertDriver(world, ExpertConfig(noise_rate=0.0, replan=False, replan_min_length=ROUTE_LENGTH[0]))
+    seed = 7919 * vehicles + episode
+    expert.reset(np.random.default_rng(seed))
+    world.reset(seed, route=_short_route(expert))
+    assert world.no_progress_steps == 0  # switches the counter on
+    events: list = []
+    max_no_progress = 0
+    steps = 0
+    while steps < MAX_CONTROL_STEPS and not world.destination_reached:
+        control = expert.act(1.0 / world.config.control_hz)[1]
+        for _ in range(world.config.control_interval):
+            events.extend(world.step(control).events)
+        max_no_progress = max(max_no_progress, world.no_progress_steps)
+        steps += 1
+    return {"world": world, "events": events, "max_no_progress": max_no_progress, "steps": steps}
+
+
+def _check(town: str, vehicles: int) -> None:
+    for episode in range(EPISODES):
+        run = _drive(town, vehicles, episode)
+        world = run["world"]
+        where = f"{town} {vehicles} vehicles episode {episode} (route {world.route.length:.0f} m, {run['steps']} steps)"
+        bad = [e.as_dict() for e in run["events"] if e.kind != EventKind.DESTINATION]
+        assert bad == [], f"{where}: {bad}"
+        assert world.destination_reached, f"{where}: completion {world.route_completion:.3f}"
+        assert world.route_completion > 0.97, where
+        assert [e.kind for e in run["events"]].count(EventKind.DESTINATION) == 1
+        assert run["max_no_progress"] < NO_PROGRESS_LIMIT, f"{where}: {run['max_no_progress']} steps without progress"
+        # Progress is what was driven: the odometer covers at least the route completed.
+        assert world.odometer >= 0.95 * world.route_progress, where
+        assert world.traffic.red_light_crossings == 0 and world.bg_collision_count == 0, where
+
+
+def test_expert_is_safe_and_completes_routes_procedural():
+    _check("procedural", 20)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("town", "vehicles"), [("procedural", 60), ("town01", 20), ("town01", 60), ("town02", 20),
+                                                 ("town02", 60), ("town03", 20), ("town03", 60)])
+def test_expert_is_safe_and_completes_routes(town: str, vehicles: int):
+    _check(town, vehicles)
