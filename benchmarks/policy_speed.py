@@ -102,7 +102,7 @@ def tiny_checkpoint(path: Path, preset: str) -> Path:
 def synthetic_error_model(path: Path) -> Path:
     sys.path.insert(0, str(ROOT))
     from policy.error_model import ErrorModel
-    from tests.policy.conftest import predictions_table
+    from tests.policy.helpers import predictions_table
 
     return ErrorModel.fit(predictions_table(), source="synthetic (speed only)").save(path)
 

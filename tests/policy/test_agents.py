@@ -9,19 +9,10 @@ import pytest
 
 from data_engine.sim.planner import RoadOption
 from policy.agents import Agent, CALConfig, ExpertAgent, RandomAgent, RuleBasedAgent, SACAgent, load_agent
-from policy.env import DrivingEnv, EnvConfig, build_observation
-from tests.policy.conftest import TINY
+from policy.env import DrivingEnv, EnvConfig
+from tests.policy.helpers import TINY, obs_of
 
-FREE = dict(lateral_distance=0.0, relative_angle=0.0, vehicle_distance=30.0, traffic_light_distance=30.0,
-            stop_sign_distance=30.0, pedestrian_distance=30.0, red_light=0, stop_sign=0, hazard_stop=0)
-NAMES = tuple(FREE)
 STRAIGHT = {"command": int(RoadOption.LANEFOLLOW)}
-
-
-def obs_of(speed: float, **aff: float) -> np.ndarray:
-    values = FREE | aff
-    return build_observation(np.array([values[n] for n in NAMES], dtype=np.float64), speed,
-                             np.zeros(2, dtype=np.float32))
 
 
 def act(agent: RuleBasedAgent, speed: float, info: dict | None = None, **aff: float) -> np.ndarray:

@@ -13,7 +13,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 from data_engine.affordances import AFFORDANCE_NAMES, normalise_vector
 from policy.env import DrivingEnv, EnvConfig, Termination, build_observation, decode_observation
 from policy.reward import TERM_NAMES, RewardConfig
-from tests.policy.conftest import TINY
+from tests.policy.helpers import TINY, free_start
 
 INFO_KEYS = {"distance_m", "route_completion", "routes_completed", "termination", "events", "affordances",
              "speed_mps", "position", "yaw", "step", *(f"reward_{t}" for t in TERM_NAMES)}
@@ -111,17 +111,9 @@ def test_time_cap_truncates() -> None:
         env.step(np.zeros(2, dtype=np.float32))
 
 
-def _free_start(env: DrivingEnv) -> int:
-    for seed in range(50):
-        env.reset(seed=seed)
-        if env.world.stopping_constraint() is None and env.world.affordances().traffic_light_distance >= 30:
-            return seed
-    raise AssertionError("no free start found")
-
-
 def test_no_progress_terminates_on_a_free_road() -> None:
     env = make(num_vehicles=0, pedestrians=False, no_progress_steps=12)
-    _free_start(env)
+    free_start(env)
     counts = []
     for k in range(1, 30):  # noqa: B007 (k is checked after the loop)
         _, _reward, terminated, _truncated, info = env.step(np.array([0.0, -1.0], dtype=np.float32))
@@ -136,7 +128,7 @@ def test_no_progress_terminates_on_a_free_road() -> None:
 
 def test_collision_with_a_parked_car_terminates() -> None:
     env = make(num_vehicles=0, pedestrians=False)
-    _free_start(env)
+    free_start(env)
     world = env.world
     x, y, heading = world.route.point_at(world.route_progress + 12.0)
     world.add_parked_vehicle(x, y, heading)
@@ -216,7 +208,7 @@ def test_predicted_rejects_missing_and_foreign_checkpoints(tmp_path, tiny_checkp
 def test_reward_terms_track_the_ground_truth() -> None:
     """Driving straight from rest on a free road: lane ~1.2, progress positive once moving, no rule term."""
     env = make(num_vehicles=0, pedestrians=False)
-    _free_start(env)
+    free_start(env)
     for _ in range(10):
         _, _, _, _, info = env.step(np.array([0.0, 0.5], dtype=np.float32))
     aff = info["affordances"]

@@ -10,7 +10,7 @@ import pytest
 from data_engine.affordances import AFFORDANCE_INDEX, LOOKAHEAD_DISTANCE
 from policy.env import DrivingEnv, EnvConfig
 from policy.error_model import ErrorModel, ErrorModelError
-from tests.policy.conftest import TINY, predictions_table
+from tests.policy.helpers import TINY, predictions_table
 
 
 @pytest.fixture(scope="module")

@@ -7,8 +7,7 @@ import pytest
 
 from policy.env import DrivingEnv, EnvConfig
 from policy.safety import SafetyShield, SafetyWrapper
-from tests.policy.conftest import TINY
-from tests.policy.test_agents import obs_of
+from tests.policy.helpers import TINY, free_start, obs_of
 
 GO = np.array([0.1, 1.0])
 
@@ -49,10 +48,8 @@ def test_stop_sign_holds_then_releases_after_a_full_stop() -> None:
 
 
 def _drive_into_parked_car(env) -> tuple[list[str], bool]:
-    from tests.policy.test_env import _free_start
-
     base = env.unwrapped if hasattr(env, "unwrapped") else env
-    _free_start(base)
+    free_start(base)
     world = base.world
     x, y, heading = world.route.point_at(world.route_progress + 25.0)
     world.add_parked_vehicle(x, y, heading)

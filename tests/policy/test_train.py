@@ -13,7 +13,7 @@ from policy.cli import main
 from policy.env import EnvConfig
 from policy.quick_eval import run_episodes, summarise
 from policy.train import CSV_COLUMNS, ResumeError, TrainConfig, latest_checkpoint, train
-from tests.policy.conftest import TINY
+from tests.policy.helpers import TINY
 
 TINY_ENV = EnvConfig(**TINY, num_vehicles=0, pedestrians=False, max_episode_steps=200)
 
@@ -115,7 +115,7 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys) -> None:
 
 
 def test_cli_fit_error_model_and_evaluate_quick(tmp_path, capsys) -> None:
-    from tests.policy.conftest import predictions_table
+    from tests.policy.helpers import predictions_table
 
     parquet = tmp_path / "predictions.parquet"
     predictions_table().to_parquet(parquet)
@@ -134,7 +134,7 @@ def test_cli_fit_error_model_and_evaluate_quick(tmp_path, capsys) -> None:
 
 
 def test_cli_compare_sources_noisy_vs_predicted(tmp_path, tiny_checkpoint) -> None:
-    from tests.policy.conftest import predictions_table
+    from tests.policy.helpers import predictions_table
 
     parquet = tmp_path / "predictions.parquet"
     predictions_table().to_parquet(parquet)
