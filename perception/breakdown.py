@@ -40,6 +40,7 @@ IOU_DISTANCE_BINS: tuple[float, ...] = (0.0, 10.0, 20.0, LOOKAHEAD_DISTANCE, LOO
 """Edges in metres; the repeated D makes a last group holding exactly D (nothing within D)."""
 AMBIENT_BINS: tuple[float, ...] = (0.0, 0.55, 0.65, math.inf)  # WeatherConfig.ambient is U(0.45, 0.75): thirds
 NOISE_BINS: tuple[float, ...] = (0.0, 1.0, 2.0, math.inf)  # WeatherConfig.noise_std is U(0, 3) 8-bit levels
+SUN_BINS: tuple[float, ...] = (0.0, 35.0, 55.0, 90.0)  # WeatherConfig.sun_elevation_deg is U(20, 75)
 LIGHT_STATES: tuple[str, ...] = ("none", "green", "yellow", "red", "red_or_yellow")
 CONTINUITY_M: tuple[float, float] = (-1.0, 8.0)  # d(prev) - d(now) of one light over one frame at <= 12 m/s, 2 Hz
 
@@ -130,7 +131,8 @@ def compute_breakdown(frames: Mapping[str, np.ndarray], true: np.ndarray, pred: 
     states = np.asarray(frames["light_state"]) if "light_state" in frames else None
     if states is not None:
         out["by_light_state"] = [{"group": s} | group_scores(states == s, true, pred) for s in LIGHT_STATES]
-    for key, edges in (("weather.ambient", AMBIENT_BINS), ("weather.noise_std", NOISE_BINS)):
+    for key, edges in (("weather.ambient", AMBIENT_BINS), ("weather.noise_std", NOISE_BINS),
+                       ("weather.sun_elevation_deg", SUN_BINS)):
         if key in frames:
             out["by_weather"][key.split(".", 1)[1]] = [{"group": label} | group_scores(mask, true, pred)
                                                        for label, mask in _binned(np.asarray(frames[key]), edges)]

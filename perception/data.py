@@ -305,7 +305,7 @@ class AffordanceDataset(Dataset):
     def frame_table(self) -> dict[str, np.ndarray]:
         """Per kept sample, in dataset order: ``episode_id``, ``frame_index``, ``town``, ``vehicles``, ``speed``
         (m/s), ``fps`` (recorded frames per second), the episode's weather (``weather.<field>`` for its scalar
-        fields) and ``affordances`` (N, 9, physical units as recorded)."""
+        fields, and ``weather.sun_elevation_deg``) and ``affordances`` (N, 9, physical units as recorded)."""
         cols: dict[str, list] = {"episode_id": [], "frame_index": [], "town": [], "vehicles": [], "speed": [],
                                  "fps": []}
         weather: dict[str, list] = {}
@@ -322,6 +322,10 @@ class AffordanceDataset(Dataset):
             for name, value in ep.weather.items():
                 if isinstance(value, int | float):
                     weather.setdefault(f"weather.{name}", []).append(float(value))
+            sun = ep.weather.get("sun_direction")
+            if isinstance(sun, list | tuple) and len(sun) == 3:  # unit vector toward the sun: z = sin(elevation)
+                elevation = float(np.degrees(np.arcsin(np.clip(float(sun[2]), -1.0, 1.0))))
+                weather.setdefault("weather.sun_elevation_deg", []).append(elevation)
             affordances.append(np.asarray(part["affordances"][k]))
         out = {k: np.asarray(v) for k, v in cols.items()}
         out |= {k: np.asarray(v, dtype=np.float64) for k, v in weather.items() if len(v) == len(self.index)}

@@ -15,7 +15,7 @@ speed                  float64   ego speed in m/s (``observation.state``)
 fps                    float64   recorded frames per second of the episode (frame_index rate; 2 Hz by default)
 vehicles               int64     background vehicles of the episode (20 / 40 / 60)
 light_state            string    none / green / yellow / red / red_or_yellow (``perception.breakdown``)
-weather.<field>        float64   the episode's scalar weather fields (ambient, diffuse, noise_std)
+weather.<field>        float64   the episode's weather: ambient, diffuse, noise_std, sun_elevation_deg
 =====================  ========  =====================================================================
 
 Predicted distances are denormalised but not clipped (a head overshooting D shows as > 30 m).

@@ -55,6 +55,7 @@ def test_predictions_parquet_follows_the_contract(report):
     assert len(frame) == 20
     assert sorted(frame.groupby("episode_id")["frame_index"].apply(list).tolist()) == [list(range(10))] * 2
     assert set(frame["town"]) == {"procedural:1"}
+    assert frame["weather.sun_elevation_deg"].between(20.0, 75.0).all() and (frame["fps"] == 2.0).all()
     assert frame["episode_id"].str.startswith("procedural:1/v3/s").all()
     # The truths are the recorded affordances in physical units, frame for frame.
     recorded = np.concatenate([pq.read_table(f, columns=["observation.affordances"]).column(0).to_pylist()
@@ -84,6 +85,7 @@ def test_report_has_breakdowns_and_an_error_gallery(report):
     assert sum(row["n"] for row in breakdown["by_distance"]["red_light"]) == 20
     assert sum(row["n"] for row in breakdown["by_light_state"]) == 20
     assert sum(row["n"] for row in breakdown["by_weather"]["ambient"]) == 20
+    assert sum(row["n"] for row in breakdown["by_weather"]["sun_elevation_deg"]) == 20
     # The per-town IoU is the pooled IoU of that town (one town here).
     assert breakdown["by_town"][0]["positives.hazard_stop"] == payload["metrics"]["count.hazard_stop.1"]
     text = (out / "report.md").read_text()
