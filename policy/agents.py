@@ -119,6 +119,15 @@ class CALConfig:
     max_steer_deg: float = 35.0
     dt: float = 0.1
 
+    def __post_init__(self) -> None:
+        for name in ("speed_limit_kmh", "turn_limit_kmh", "follow_c", "follow_max_distance", "max_throttle",
+                     "max_brake_decel", "max_steer_deg", "dt", "red_brake_gain"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"CALConfig.{name} must be > 0, got {getattr(self, name)!r}")
+        for name in ("cruise_pid", "follow_pid", "stanley_k", "stanley_damping"):
+            if len(getattr(self, name)) != 3:
+                raise ValueError(f"CALConfig.{name} must have 3 values, got {getattr(self, name)!r}")
+
 
 class PID:
     """IvPID-style PID on the control step (CAL's ``PID_Controller.py`` with sim time)."""

@@ -151,3 +151,10 @@ def test_load_agent_specs(tmp_path) -> None:
     action = agent.act(obs, info)
     expected, _ = model.predict(obs, deterministic=True)
     assert action.shape == (2,) and np.allclose(action, expected)
+
+
+def test_cal_config_validation() -> None:
+    with pytest.raises(ValueError, match="dt"):
+        CALConfig(dt=0.0)
+    with pytest.raises(ValueError, match="stanley_k"):
+        CALConfig(stanley_k=(1.0, 2.0))  # type: ignore[arg-type]
