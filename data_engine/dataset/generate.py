@@ -218,7 +218,7 @@ class EpisodeRunner:
         for _ in range(round(cfg.warmup_seconds * world.config.control_hz)):
             control_step()
         pending.clear()
-        distance0 = world._odometer
+        distance0 = world.odometer
         for _ in range(cfg.frames_per_episode):
             sensors = rig.read()  # observation at time t ...
             clean, executed = expert.act(control_dt)  # ... the expert's action at t
@@ -235,7 +235,7 @@ class EpisodeRunner:
                 progress.update(1)
         return {"episode": spec.episode, "town": spec.town, "vehicles": spec.vehicles, "seed": spec.seed,
                 "frames": cfg.frames_per_episode, "events": events, "weather": rig.weather.as_dict(),
-                "distance_m": round(world._odometer - distance0, 2), "replans": expert.replans,
+                "distance_m": round(world.odometer - distance0, 2), "replans": expert.replans,
                 "noise_events": expert.noise_events}
 
 

@@ -54,8 +54,9 @@ class SensorRig:
     def __init__(self, world: World, config: SensorConfig | None = None) -> None:
         self.world = world
         self.config = config or SensorConfig()
-        stop_lines = np.column_stack([world._line_xy, world._line_dir, world._line_half])
-        self.static: StaticScene = build_static_scene(world.network, world._all_static(), stop_lines,
+        lines = world.stop_lines
+        stop_lines = np.column_stack([lines.xy, lines.direction, lines.half_width])
+        self.static: StaticScene = build_static_scene(world.network, world.all_static(), stop_lines,
                                                       world.config.props.sidewalk_width, self.config.tile_size)
         self.scene = None
         if self.config.cameras:

@@ -1,32 +1,34 @@
-"""Top-down matplotlib view of a world: lanes, junctions, props, actors, lights and the route."""
+"""Top-down matplotlib view of a world state: lanes, junctions, props, actors, lights and the route.
+
+Takes plain data (network, static props, a snapshot, the route), so it does not depend on ``World``.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from data_engine.sim.geometry import box_corners
-from data_engine.sim.props import PropKind
-from data_engine.sim.road_network import LaneKind
-
-if TYPE_CHECKING:
-    from data_engine.sim.world import World
+from data_engine.sim.planner import Route
+from data_engine.sim.props import PropKind, StaticProps
+from data_engine.sim.road_network import LaneKind, RoadNetwork
+from data_engine.sim.snapshot import Snapshot
 
 LIGHT_COLOURS = {"G": "#1db954", "g": "#7ddc8c", "y": "#f2c200", "Y": "#f2c200", "r": "#e03131", "R": "#e03131",
                  "u": "#e03131", "o": "#999999", "O": "#999999", "s": "#e03131"}
 
 
-def render_topdown(world: World, path: Path, center: tuple[float, float] | None = None, extent: float | None = None,
+def render_topdown(path: Path, net: RoadNetwork, props: StaticProps, snap: Snapshot, route: Route | None,
+                   center: tuple[float, float] | None = None, extent: float | None = None,
                    title: str | None = None, dpi: int = 110) -> Path:
+    """Write a PNG of ``snap`` on ``net`` with ``props`` (``signal_heads`` coloured by the snapshot's lights)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection, PolyCollection
 
-    net = world.network
     fig, ax = plt.subplots(figsize=(9, 9))
     ax.set_facecolor("#d8e3c8")
     for junction in net.junctions.values():
@@ -45,24 +47,22 @@ def render_topdown(world: World, path: Path, center: tuple[float, float] | None 
                                    if lane.kind == LaneKind.DRIVING], colors="#f5f5f5", linewidths=0.4,
                                   linestyles=(0, (3, 4)), zorder=3)
     ax.add_collection(centre_lines)
-    props = world._all_static()
     prop_colours = {PropKind.BUILDING: "#b5651d", PropKind.TRAFFIC_LIGHT_POLE: "#222222",
                     PropKind.STOP_SIGN: "#c92a2a", PropKind.PARKED_CAR: "#5c7cfa", PropKind.TREE: "#2b8a3e"}
     if len(props):
         boxes = box_corners(props.x, props.y, props.yaw, props.length, props.width)
         ax.add_collection(PolyCollection(list(boxes), facecolors=[prop_colours[PropKind(int(k))] for k in props.kind],
                                          edgecolors="#333333", linewidths=0.3, zorder=4))
-    states = world.signals.light_states()
-    for k, (tl_id, links, _) in world.props.signal_heads.items():
+    states = snap.light_states
+    for k, (tl_id, links, _) in props.signal_heads.items():
         state = states.get(tl_id, "")
         chars = [state[i] for i in links if i < len(state)]
         ch = "G" if "G" in chars or "g" in chars else ("y" if "y" in chars else "r")
         ax.scatter([props.x[k]], [props.y[k]], s=28, c=LIGHT_COLOURS[ch], edgecolors="black", linewidths=0.5,
                    zorder=7)
-    if world.route is not None:
-        ax.plot(world.route.xy[:, 0], world.route.xy[:, 1], color="#4263eb", linewidth=1.2, alpha=0.7, zorder=5)
-        ax.scatter(*world.route.xy[-1], marker="*", s=90, color="#4263eb", zorder=8)
-    snap = world.snapshot()
+    if route is not None:
+        ax.plot(route.xy[:, 0], route.xy[:, 1], color="#4263eb", linewidth=1.2, alpha=0.7, zorder=5)
+        ax.scatter(*route.xy[-1], marker="*", s=90, color="#4263eb", zorder=8)
     if len(snap.vehicles):
         v = snap.vehicles
         boxes = box_corners(v[:, 0], v[:, 1], v[:, 2], v[:, 4], v[:, 5])

@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances
-from data_engine.sim.events import Event, EventDetector, EventKind, StepResult
+from data_engine.sim.events import Event, EventDetector, EventKind, StepResult, StopLines
 from data_engine.sim.geometry import box_corners
 from data_engine.sim.oracle import PEDESTRIAN_CORRIDOR, VEHICLE_CORRIDOR, Oracle, StoppingConstraint
 from data_engine.sim.pedestrians import Pedestrians, plan_crossing
@@ -25,6 +25,7 @@ from data_engine.sim.planner import Route, RoutePlanner
 from data_engine.sim.props import PropKind, PropsConfig, StaticProps, generate_props
 from data_engine.sim.road_network import LaneKind, RoadNetwork
 from data_engine.sim.signals import SignalController
+from data_engine.sim.snapshot import Snapshot
 from data_engine.sim.towns import load_town
 from data_engine.sim.traffic import Traffic, TrafficConfig
 from data_engine.sim.vehicle import EgoControl, EgoVehicle, EgoVehicleConfig
@@ -99,18 +100,6 @@ class RouteFrame(NamedTuple):
     distance: float  # Euclidean distance to the route polyline (> |lateral| only past its ends)
 
 
-@dataclass(frozen=True)
-class Snapshot:
-    """All actor poses at one step (what a renderer needs)."""
-
-    step: int
-    time: float
-    ego: np.ndarray  # x, y, yaw, speed, length, width, height
-    vehicles: np.ndarray  # (N, 8): x, y, yaw, speed, length, width, height, color
-    pedestrians: np.ndarray  # (P, 4): x, y, heading, speed
-    light_states: dict[str, str]
-
-
 class World:
     """Ego + background traffic + pedestrians + signals; see DESIGN.md "The world".
 
@@ -135,7 +124,7 @@ class World:
         self.extra_static = StaticProps()  # placed by scenarios / tests (parked cars in lanes, ...)
         self.events = EventDetector(self)
         self.oracle = Oracle(self)
-        lines = self.events.lines  # kept under the old names for the sensor rig (stop-line paint)
+        lines = self.events.lines  # old names of World.stop_lines' arrays (tests of the sensor package)
         self._line_xy, self._line_dir, self._line_half = lines.xy, lines.direction, lines.half_width
         self._prop_grid_dirty = True
         self._static_near_key: tuple[float, float] | None = None
@@ -165,7 +154,12 @@ class World:
             self._prop_grid_dirty = False
         return self._static
 
-    _all_static = all_static  # old name, still read by the sensor rig and the renderer
+    _all_static = all_static  # old name (tests of the sensor package still use it)
+
+    @property
+    def stop_lines(self) -> StopLines:
+        """Every stop line (lights and stop signs) of the network: position, direction, half width."""
+        return self.events.lines
 
     def static_near_ego(self) -> tuple[np.ndarray, np.ndarray]:
         """(indices of static props within ~60 m of the ego, every prop's bounding radius).
@@ -616,6 +610,7 @@ class World:
         return h.hexdigest()
 
     def render_topdown(self, path: str | Path, **kwargs: Any) -> Path:
-        from data_engine.sim.render import render_topdown
+        """Top-down PNG of the current state (see :func:`data_engine.sim.render.render_topdown`)."""
+        from data_engine.sim.render import render_topdown  # matplotlib only when asked for
 
-        return render_topdown(self, Path(path), **kwargs)
+        return render_topdown(Path(path), self.network, self.all_static(), self.snapshot(), self.route, **kwargs)
