@@ -6,6 +6,9 @@ script, not by hand.
 
     .venv/bin/python benchmarks/perception_tables.py --reports reports --run cpu-transfuser \
         --tests town01 town02 town03-test procedural7-test
+    # the paper data setting (benchmarks/perception_paper_experiment.sh):
+    .venv/bin/python benchmarks/perception_tables.py --layout paper --reports reports \
+        --tests heldout procedural91 procedural92
 """
 
 from __future__ import annotations
@@ -77,6 +80,92 @@ def ablation_table(reports: Path, tests: list[str]) -> str:
     return "\n".join(lines)
 
 
+def seeded_ablation_table(reports: Path, tests: list[str], seeds: tuple[int, ...] = (0, 1)) -> str:
+    """Table III at equal budget with seeds: ``ablation-<variant>-s<seed>-<test>``, one row per run and a
+    mean +- half-range row for a variant with several seeds (is the ordering larger than the seed noise?)."""
+    cols = [("iou.red_light", "red IoU", 1), ("iou.stop_sign", "stop IoU", 1), ("iou.hazard_stop", "hazard IoU", 1),
+            ("mae.lateral_distance", "lateral", 3), ("mae.relative_angle", "angle", 3),
+            ("mae_m_within_d.vehicle_distance", "vehicle m (within D)", 2),
+            ("mae_m_within_d.traffic_light_distance", "light m (within D)", 2)]
+    lines = ["| test set | variant | seed | " + " | ".join(c[1] for c in cols) + " |",
+             "|---|---|---|" + "---:|" * len(cols)]
+    for t in tests:
+        for variant in VARIANTS:
+            runs = {seed: reports / f"ablation-{variant}-s{seed}-{t}" / "metrics.json" for seed in seeds}
+            found = {seed: _load(path) for seed, path in runs.items() if path.is_file()}
+            for seed, m in found.items():
+                cells = ["no positives" if no_positives(m, key) else _fmt(m.get(key), digits)
+                         for key, _, digits in cols]
+                lines.append(f"| {t} | {variant} | {seed} | " + " | ".join(cells) + " |")
+            if len(found) > 1:
+                cells = []
+                for key, _, digits in cols:
+                    if all(no_positives(m, key) for m in found.values()):
+                        cells.append("no positives")
+                        continue
+                    values = [m.get(key) for m in found.values()]
+                    values = [v for v in values if v is not None and not math.isnan(v)]
+                    if not values:
+                        cells.append("n/a")
+                        continue
+                    mean, half = sum(values) / len(values), (max(values) - min(values)) / 2
+                    cells.append(f"{_fmt(mean, digits)} ± {_fmt(half, digits)}")
+                lines.append(f"| {t} | **{variant}** | mean | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def image_ab_table(reports: Path, tests: list[str],
+                   runs: tuple[str, ...] = ("ablation-transfuser-s0", "ab-image128x576", "ab-signal-view64")) -> str:
+    """The equal-budget image-input A/B: red-light IoU overall and by true light distance, light distance error."""
+    lines = ["| test set | run | red IoU | red IoU 0-10 m | 10-20 m | 20-30 m | light m (within D) | hazard IoU |",
+             "|---|---|---:|---:|---:|---:|---:|---:|"]
+    for t in tests:
+        for run in runs:
+            path = reports / f"{run}-{t}" / "metrics.json"
+            if not path.is_file():
+                continue
+            payload = json.loads(path.read_text())
+            m = payload["metrics"]
+            by_distance = {row["group"]: row for row in (payload.get("breakdown") or {}).get("by_distance", {}).get(
+                "red_light", [])}
+            bins = [_fmt(by_distance.get(label, {}).get("iou.red_light"), 1) for label in ("0–10", "10–20", "20–30")]
+            lines.append(f"| {t} | {run} | {_fmt(m.get('iou.red_light'), 1)} | " + " | ".join(bins) +
+                         f" | {_fmt(m.get('mae_m_within_d.traffic_light_distance'), 2)} | "
+                         f"{_fmt(m.get('iou.hazard_stop'), 1)} |")
+    return "\n".join(lines)
+
+
+def provenance_table(reports: Path, names: list[str]) -> str:
+    """Where each report's figures come from (metrics.json top-level keys), for tracing BENCHMARKS.md rows."""
+    lines = ["| report | checkpoint sha256 | data fingerprint | split sha256 | git |", "|---|---|---|---|---|"]
+    for name in names:
+        path = reports / name / "metrics.json"
+        if not path.is_file():
+            continue
+        payload = json.loads(path.read_text())
+        split = payload.get("split") or {}
+        lines.append(f"| {name} | {str(payload.get('checkpoint_sha256'))[:12]} | "
+                     f"{str((payload.get('data_fingerprint') or {}).get('sha256'))[:12]} | "
+                     f"{str(split.get('sha256'))[:12]} ({split.get('subset', '-')}) | "
+                     f"{str(payload.get('git_sha'))[:12]} |")
+    return "\n".join(lines)
+
+
+def breakdown_excerpt(report: Path) -> str:
+    """Red light by true distance and by light state, hazard by distance: what limits accuracy."""
+    payload = json.loads((report / "metrics.json").read_text())
+    breakdown = payload.get("breakdown") or {}
+    lines = ["| head | group | n | positives | IoU % | predicted + % |", "|---|---|---:|---:|---:|---:|"]
+    rows = [("red_light", r) for r in breakdown.get("by_distance", {}).get("red_light", [])]
+    rows += [("red_light", r | {"group": f"light {r['group']}"}) for r in breakdown.get("by_light_state", [])]
+    rows += [("hazard_stop", r) for r in breakdown.get("by_distance", {}).get("hazard_stop", [])]
+    rows += [("red_light", r | {"group": f"town {r['group']}"}) for r in breakdown.get("by_town", [])]
+    for head, r in rows:
+        lines.append(f"| {head} | {r['group']} | {r['n']} | {r.get(f'positives.{head}', 0)} | "
+                     f"{_fmt(r.get(f'iou.{head}'), 1)} | {_fmt(r.get(f'predicted_positive_pct.{head}'), 1)} |")
+    return "\n".join(lines)
+
+
 def summary_plot(reports: Path, run: str, tests: list[str], out: Path) -> Path:
     import matplotlib
 
@@ -111,9 +200,31 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--reports", default="reports")
     parser.add_argument("--run", default="cpu-transfuser")
-    parser.add_argument("--tests", nargs="+", default=["town01", "town02", "town03-test", "procedural7-test"])
+    parser.add_argument("--tests", nargs="+", default=None,
+                        help="test names (default: the layout's: session1 town01 town02 town03-test procedural7-test; "
+                             "paper heldout procedural91 procedural92)")
+    parser.add_argument("--layout", choices=["session1", "paper"], default="session1",
+                        help="paper: the reports of benchmarks/perception_paper_experiment.sh")
     args = parser.parse_args(argv)
     reports = Path(args.reports)
+    if args.layout == "paper":
+        tests = args.tests or ["heldout", "procedural91", "procedural92"]
+        run = args.run if args.run != "cpu-transfuser" else "perception-main"
+        print(main_table(reports, run, tests))
+        print()
+        print(breakdown_excerpt(reports / f"{run}-{tests[0]}"))
+        print()
+        print(seeded_ablation_table(reports, tests))
+        print()
+        print(image_ab_table(reports, tests))
+        print()
+        names = [f"{run}-{t}" for t in tests] + sorted(p.name for p in reports.glob("ablation-*-s*-*")) + \
+            sorted(p.name for p in reports.glob("ab-*"))
+        print(provenance_table(reports, names))
+        print()
+        print(f"plot: {summary_plot(reports, run, tests, reports / f'{run}-summary.png')}")
+        return 0
+    args.tests = args.tests or ["town01", "town02", "town03-test", "procedural7-test"]
     print(main_table(reports, args.run, args.tests))
     print()
     print(ablation_table(reports, args.tests))
