@@ -112,3 +112,8 @@ if [ "$STAGE" = all ] || [ "$STAGE" = ab ]; then
   done
 fi
 echo "done: reports in $REPORTS (perception-main-heldout, perception-main-<town>, perception-ablation-*, perception-image-ab-*)"
+if [ "$STAGE" = all ]; then  # the BENCHMARKS.md tables, copied from the reports by a script
+  "$BIN/python" benchmarks/perception_tables.py --layout paper --reports "$REPORTS" --tests heldout "${ZERO_SHOT[@]//:/}" \
+    > "$REPORTS/perception-paper-tables.md"
+  echo "tables: $REPORTS/perception-paper-tables.md"
+fi
