@@ -53,7 +53,7 @@ from data_engine.dataset.schema import (
     STATE_NAMES,
     read_json,
 )
-from data_engine.sensors.cameras import CameraConfig
+from data_engine.sensors.cameras import CameraConfig, carla_yaw_to_ccw
 from data_engine.sensors.lidar import LidarConfig
 
 if TYPE_CHECKING:
@@ -475,8 +475,7 @@ class EpisodeMcapWriter:
             if cam is None:
                 raise ValueError(f"camera {name!r} is not in the sensor layout "
                                  f"{[c.name for c in self.layout.cameras]}")
-            # CARLA yaw (+ right) -> counter-clockwise yaw in the ego frame.
-            self._publish(TF_TOPIC, frame_transform_message(EGO_FRAME, name, cam.mount, -math.radians(cam.yaw_deg),
+            self._publish(TF_TOPIC, frame_transform_message(EGO_FRAME, name, cam.mount, carla_yaw_to_ccw(cam.yaw_deg),
                                                             t), t)
 
     def _channel(self, topic: str) -> int:

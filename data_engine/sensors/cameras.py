@@ -4,8 +4,30 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
+
+
+@overload
+def carla_yaw_to_ccw(yaw_deg: float) -> float: ...
+
+
+@overload
+def carla_yaw_to_ccw(yaw_deg: np.ndarray) -> np.ndarray: ...
+
+
+def carla_yaw_to_ccw(yaw_deg: float | np.ndarray) -> float | np.ndarray:
+    """A camera yaw in CARLA's convention (degrees, + is to the right) as a counter-clockwise angle in radians.
+
+    The world, the ego frame and every log use counter-clockwise yaw (x forward, y left, z up), so
+    ``cam_left`` at CARLA yaw -60 deg looks at +60 deg. The one place this sign flip is written:
+    the renderer, the mcap transforms and perception's projection all call it. A scalar gives a
+    Python float (``math``), an array a float64 array (``numpy``); both are the same IEEE values.
+    """
+    if isinstance(yaw_deg, np.ndarray):
+        return -np.radians(yaw_deg.astype(np.float64))
+    return -math.radians(yaw_deg)
 
 
 @dataclass(frozen=True)
@@ -65,5 +87,4 @@ def camera_poses(config: CameraConfig, ego_x: float, ego_y: float, ego_yaw: floa
     mx, my, mz = config.mount
     c, s = math.cos(ego_yaw), math.sin(ego_yaw)
     eye = np.array([ego_x + c * mx - s * my, ego_y + s * mx + c * my, mz])
-    # CARLA-style yaw (+ right) -> counter-clockwise world angle.
-    return [(eye, ego_yaw - math.radians(yaw)) for yaw in config.yaws_deg]
+    return [(eye, ego_yaw + carla_yaw_to_ccw(yaw)) for yaw in config.yaws_deg]

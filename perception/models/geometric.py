@@ -35,7 +35,7 @@ import numpy as np
 import torch
 from torch import Tensor, nn
 
-from data_engine.sensors.cameras import CameraConfig
+from data_engine.sensors.cameras import CameraConfig, carla_yaw_to_ccw
 from perception.config import BEVConfig
 from perception.models.transformer import grid_to_tokens, tokens_to_grid
 
@@ -46,7 +46,7 @@ SAMPLE_OFFSETS: tuple[tuple[float, float], ...] = ((0.0, 0.0), (-0.25, -0.25), (
 
 def _camera_layout(camera: CameraConfig) -> tuple[np.ndarray, float, float, float, float]:
     """Counter-clockwise yaws (rad) of the cameras in composite order, fx, cx, cy and the crop start (px)."""
-    yaws_ccw = -np.radians(np.asarray(camera.yaws_deg, dtype=np.float64))  # CARLA + right -> ccw
+    yaws_ccw = carla_yaw_to_ccw(np.asarray(camera.yaws_deg, dtype=np.float64))
     fx = (camera.width / 2.0) / math.tan(math.radians(camera.hfov_deg) / 2.0)
     crop_start = (len(camera.yaws_deg) * camera.width - camera.composite_width) // 2
     return yaws_ccw, fx, camera.width / 2.0, camera.height / 2.0, float(crop_start)

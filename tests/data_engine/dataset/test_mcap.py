@@ -101,6 +101,12 @@ def test_live_log_schemas_channels_and_counts(generated: tuple[Any, Path]) -> No
     assert pairs == Counter({("map", "ego"): FRAMES, ("ego", "lidar"): 1} | {("ego", c): 1 for c in CAMERAS})
     first = min(t for t, _, _ in log["messages"]["/tf"])
     assert all(t == first for t, _, m in log["messages"]["/tf"] if m["parent_frame_id"] == "ego")
+    # Camera frames are rotated counter-clockwise: CARLA yaw -60 (cam_left) is +60 deg about +z.
+    rotation = {m["child_frame_id"]: m["rotation"] for _, _, m in log["messages"]["/tf"]
+                if m["parent_frame_id"] == "ego"}
+    assert rotation["cam_left"]["z"] == pytest.approx(np.sin(np.radians(30.0)))
+    assert rotation["cam_right"]["z"] == pytest.approx(-np.sin(np.radians(30.0)))
+    assert rotation["cam_front"] == {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
     episode = log["metadata"]["episode"]
     assert episode["episode"] == "0" and episode["town"] == "procedural:1" and episode["vehicles"] == "3"
     assert episode["fps"] == "2" and episode["seed"].isdigit()

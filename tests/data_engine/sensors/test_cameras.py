@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from data_engine.sensors.cameras import CameraConfig, camera_poses, composite
+from data_engine.sensors.cameras import CameraConfig, camera_poses, carla_yaw_to_ccw, composite
 from data_engine.sensors.pybullet_scene import PybulletScene
 from data_engine.sensors.scene_geometry import build_static_scene, dynamic_boxes, lamp_states
 from data_engine.sensors.weather import WeatherConfig, sample_weather
@@ -25,6 +25,21 @@ def _front(scene, world, weather, actors=None, rng=None):
     scene.set_actors(actors)
     scene.set_lamps(lamp_states(scene.static.lamp_info, snap.light_states))
     return scene.render(world.ego.x, world.ego.y, world.ego.yaw, weather, rng)
+
+
+def test_carla_yaw_to_ccw_flips_the_sign_for_scalars_and_arrays():
+    # CARLA: + is to the right; the world: counter-clockwise, so cam_left (CARLA -60) looks at +60 deg.
+    assert carla_yaw_to_ccw(-60.0) == math.radians(60.0) and type(carla_yaw_to_ccw(-60.0)) is float
+    assert carla_yaw_to_ccw(90.0) == -math.pi / 2
+    out = carla_yaw_to_ccw(np.array([-60.0, 0.0, 60.0], np.float32))
+    assert out.dtype == np.float64
+    np.testing.assert_array_equal(out, [math.radians(60.0), 0.0, -math.radians(60.0)])
+    # The renderer's camera poses and perception's projection layout agree (the mcap transforms: test_mcap).
+    from perception.models.geometric import _camera_layout
+
+    yaws, *_ = _camera_layout(CameraConfig())
+    poses = [yaw for _, yaw in camera_poses(CameraConfig(), 0.0, 0.0, 0.0)]
+    np.testing.assert_array_equal(yaws, poses)
 
 
 def test_fov_conversion_and_composite_geometry():
