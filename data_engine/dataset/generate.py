@@ -23,7 +23,6 @@ import multiprocessing as mp
 import os
 import shutil
 import time
-from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +31,10 @@ from tqdm import tqdm
 
 import data_engine
 from data_engine.affordances import AFFORDANCE_NAMES, spec_as_dict
+from data_engine.dataset.config import GenerateConfig, tiny_config
+from data_engine.dataset.episode import EpisodeRunner, frame_vectors, mcap_record
+from data_engine.dataset.mcap_log import EpisodeMcapWriter, SensorLayout
+from data_engine.dataset.plan import EpisodeSpec, ShardSpec, plan_shards
 from data_engine.dataset.schema import (
     MANIFEST,
     PARTIAL_SUFFIX,
@@ -40,203 +43,10 @@ from data_engine.dataset.schema import (
     build_features,
     list_shards,
     repo_id_for,
-    shard_name,
 )
-from data_engine.expert import ExpertConfig, ExpertDriver
-from data_engine.sensors.cameras import CameraConfig
-from data_engine.sensors.lidar import LidarConfig
-from data_engine.sensors.rig import SensorConfig, SensorRig
-from data_engine.sensors.weather import WeatherConfig
 from data_engine.sim.towns import load_town, town_label
-from data_engine.sim.traffic import TrafficConfig
-from data_engine.sim.world import World, WorldConfig
 
 logger = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class GenerateConfig:
-    out: str
-    towns: tuple[str, ...] = ("town03",)
-    episodes: int = 20
-    frames_per_episode: int = 100  # recorded frames
-    vehicles: tuple[int, ...] = (20, 40, 60)
-    pedestrian_rate: float = 2.0  # crossings ahead of the ego per minute
-    weather: str = "random"  # random | fixed
-    record_every: int = 5  # control steps per recorded frame (10 Hz control -> 2 Hz, as TransFuser)
-    workers: int = 1
-    episodes_per_shard: int = 10
-    seed: int = 0
-    mcap: bool = False
-    resume: bool = False
-    shard_index: int = 0
-    num_shards: int = 1
-    camera: CameraConfig = field(default_factory=CameraConfig)
-    lidar: LidarConfig = field(default_factory=LidarConfig)
-    expert: ExpertConfig = field(default_factory=ExpertConfig)
-    vcodec: str = "h264"  # PyAV encoder for the camera videos (libsvtav1 is smaller but slower)
-    crf: int = 23
-    preset: str | None = "veryfast"  # x264 speed preset (None = the encoder default)
-    warmup_seconds: float = 2.0  # driving before the first recorded frame of an episode
-
-    def __post_init__(self) -> None:
-        if self.episodes < 1:
-            raise ValueError(f"--episodes must be >= 1, got {self.episodes}")
-        if self.frames_per_episode < 1:
-            raise ValueError(f"--frames-per-episode must be >= 1, got {self.frames_per_episode}")
-        if not self.towns:
-            raise ValueError("--town needs at least one town")
-        if not self.vehicles or any(v < 0 for v in self.vehicles):
-            raise ValueError(f"--vehicles must be non-negative integers, got {self.vehicles}")
-        if self.record_every < 1:
-            raise ValueError(f"--record-every must be >= 1, got {self.record_every}")
-        control_hz = WorldConfig().control_hz
-        if abs(control_hz / self.record_every - round(control_hz / self.record_every)) > 1e-9:
-            raise ValueError(f"--record-every {self.record_every} must divide the {control_hz:g} Hz control rate "
-                             "(LeRobot needs an integer fps)")
-        if self.workers < 1:
-            raise ValueError(f"--workers must be >= 1, got {self.workers}")
-        if self.episodes_per_shard < 1:
-            raise ValueError(f"--episodes-per-shard must be >= 1, got {self.episodes_per_shard}")
-        if self.weather not in ("random", "fixed"):
-            raise ValueError(f"--weather must be 'random' or 'fixed', got {self.weather!r}")
-        if self.pedestrian_rate < 0:
-            raise ValueError(f"--pedestrian-rate must be >= 0, got {self.pedestrian_rate}")
-        if not 0 <= self.shard_index < self.num_shards:
-            raise ValueError(f"--shard-index must be in [0, --num-shards), got {self.shard_index} of "
-                             f"{self.num_shards}")
-
-    @property
-    def fps(self) -> int:
-        return round(WorldConfig().control_hz / self.record_every)
-
-    def plan_dict(self) -> dict[str, Any]:
-        """The parts of the config that define which episodes go where (checked on --resume)."""
-        keys = ("towns", "episodes", "frames_per_episode", "vehicles", "pedestrian_rate", "weather", "record_every",
-                "workers", "episodes_per_shard", "seed", "num_shards")
-        plan = {k: v for k, v in asdict(self).items() if k in keys} | {"camera": asdict(self.camera),
-                                                                        "lidar": asdict(self.lidar)}
-        return json.loads(json.dumps(plan))  # the form it has in manifest.json (tuples -> lists)
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-
-@dataclass(frozen=True)
-class EpisodeSpec:
-    episode: int  # global episode id of the generation
-    town: str
-    vehicles: int
-    seed: int
-
-
-@dataclass(frozen=True)
-class ShardSpec:
-    name: str
-    worker: int
-    index: int
-    episodes: tuple[EpisodeSpec, ...]
-
-
-def plan_shards(config: GenerateConfig) -> list[ShardSpec]:
-    """Deterministic plan: episode -> (slice, worker) round robin -> shards of episodes_per_shard."""
-    seeds = np.random.SeedSequence(config.seed).generate_state(config.episodes, dtype=np.uint32)
-    episodes = [EpisodeSpec(e, config.towns[e % len(config.towns)], config.vehicles[(e // len(config.towns))
-                                                                                 % len(config.vehicles)],
-                            int(seeds[e])) for e in range(config.episodes)]
-    mine = [ep for ep in episodes if ep.episode % config.num_shards == config.shard_index]
-    shards = []
-    for w in range(config.workers):
-        worker_id = config.shard_index * config.workers + w
-        eps = mine[w:: config.workers]
-        for k in range(0, len(eps), config.episodes_per_shard):
-            index = k // config.episodes_per_shard
-            shards.append(ShardSpec(shard_name(worker_id, index), worker_id, index,
-                                    tuple(eps[k: k + config.episodes_per_shard])))
-    return shards
-
-
-# ---------------------------------------------------------------------- per-frame vectors
-def frame_vectors(world: World, clean_action: tuple[float, float]) -> dict[str, np.ndarray]:
-    ego = world.ego
-    aff = world.affordances()
-    prev = ego.prev_control
-    return {
-        "observation.state": np.array([ego.speed, ego.yaw_rate, ego.accel, prev.steer, prev.long], np.float32),
-        "observation.pose": np.array([ego.x, ego.y, 0.0, ego.yaw], np.float32),
-        "observation.route": np.array([aff.target_point[0], aff.target_point[1], aff.command], np.float32),
-        "observation.affordances": aff.as_array(),
-        "action": np.array(clean_action, np.float32),
-    }
-
-
-class EpisodeRunner:
-    """One worker's world / sensors / expert per (town, density), reused across episodes."""
-
-    def __init__(self, config: GenerateConfig) -> None:
-        self.config = config
-        self._cache: dict[tuple[str, int], tuple[World, SensorRig, ExpertDriver]] = {}
-
-    def get(self, town: str, vehicles: int) -> tuple[World, SensorRig, ExpertDriver]:
-        key = (town, vehicles)
-        if key not in self._cache:
-            cfg = self.config
-            world_cfg = WorldConfig(town=town, traffic=TrafficConfig(num_vehicles=vehicles),
-                                    pedestrian_crossings_per_minute=cfg.pedestrian_rate)
-            world = World(world_cfg, load_town(town))
-            weather = WeatherConfig(randomize=cfg.weather == "random")
-            rig = SensorRig(world, SensorConfig(camera=cfg.camera, lidar_config=cfg.lidar, weather=weather))
-            self._cache[key] = (world, rig, ExpertDriver(world, cfg.expert))
-        return self._cache[key]
-
-    def close(self) -> None:
-        for _, rig, _ in self._cache.values():
-            rig.close()
-        self._cache.clear()
-
-    def run(self, spec: EpisodeSpec, on_frame, progress=None) -> dict:
-        """Drive one episode; ``on_frame(frame_dict, sensor_frame, world, events)`` is called per recorded frame."""
-        cfg = self.config
-        world, rig, expert = self.get(spec.town, spec.vehicles)
-        seeds = np.random.SeedSequence(spec.seed).spawn(3)
-        expert.reset(np.random.default_rng(seeds[2]))
-        world.reset(int(seeds[0].generate_state(1)[0]), route=expert.plan_route())
-        rig.reset(int(seeds[1].generate_state(1)[0]))
-        control_dt = 1.0 / world.config.control_hz
-        events: dict[str, int] = {}
-        pending: list[dict] = []  # events since the last recorded frame (for mcap logs)
-
-        def advance(control) -> None:
-            for _ in range(world.config.control_interval):
-                for event in world.step(control).events:
-                    events[str(event.kind)] = events.get(str(event.kind), 0) + 1
-                    pending.append(event.as_dict())
-
-        def control_step() -> None:
-            advance(expert.act(control_dt)[1])
-
-        for _ in range(round(cfg.warmup_seconds * world.config.control_hz)):
-            control_step()
-        pending.clear()
-        distance0 = world._odometer
-        for _ in range(cfg.frames_per_episode):
-            sensors = rig.read()  # observation at time t ...
-            clean, executed = expert.act(control_dt)  # ... the expert's action at t
-            frame = frame_vectors(world, (clean.steer, clean.long))
-            for name, image in sensors.images.items():
-                frame[f"observation.images.{name}"] = image
-            frame["observation.lidar.range"] = sensors.lidar.range_image
-            on_frame(frame, sensors, world, list(pending))
-            pending.clear()
-            advance(executed)
-            for _ in range(cfg.record_every - 1):
-                control_step()
-            if progress is not None:
-                progress.update(1)
-        return {"episode": spec.episode, "town": spec.town, "vehicles": spec.vehicles, "seed": spec.seed,
-                "frames": cfg.frames_per_episode, "events": events, "weather": rig.weather.as_dict(),
-                "distance_m": round(world._odometer - distance0, 2), "replans": expert.replans,
-                "noise_events": expert.noise_events}
 
 
 # ---------------------------------------------------------------------- shards
@@ -278,8 +88,6 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
         for k, spec in enumerate(shard.episodes):
             mcap_writer = None
             if config.mcap:
-                from data_engine.dataset.mcap_log import EpisodeMcapWriter, SensorLayout
-
                 mcap_writer = EpisodeMcapWriter(out / "mcap" / f"episode-{spec.episode:06d}.mcap", spec, config.fps,
                                                 layout=SensorLayout.from_configs(config.camera, config.lidar))
             task = _task_text(spec)
@@ -288,7 +96,7 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
                 frame["task"] = task
                 affordances.append(frame["observation.affordances"])
                 if mcap_writer is not None:
-                    mcap_writer.write(frame, sensors, world, events=events)
+                    mcap_writer.write_record(mcap_record(frame, sensors, world, mcap_writer.frames, events))
                 dataset.add_frame(frame)
 
             try:
@@ -504,9 +312,5 @@ def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
     return manifest
 
 
-def tiny_config(out: str, **overrides: Any) -> GenerateConfig:
-    """Small sensors for tests and smoke runs (same code path, tiny sizes)."""
-    base = GenerateConfig(out=out, camera=CameraConfig(width=64, height=32, composite_width=140),
-                          lidar=LidarConfig(channels=8, azimuth_steps=128), warmup_seconds=0.5)
-    return replace(base, **overrides)
-
+__all__ = ["EpisodeRunner", "EpisodeSpec", "GenerateConfig", "ShardSpec", "frame_vectors", "generate", "plan_shards",
+           "tiny_config", "update_manifest", "write_shard"]

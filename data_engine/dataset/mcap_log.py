@@ -21,9 +21,9 @@ Topics (log time = publish time = sim time in ns, monotonic)::
 Frames: ``map`` is the world frame (x, y ground plane, z up); ``ego`` the ego frame (x forward,
 y left, z up). Camera frames are body frames (x along the optical axis, y left, z up) rotated by
 the camera yaw; CARLA's yaw sign (+ is to the right) is converted, so cam_left is +60 deg
-counter-clockwise. The live writer and :func:`export_episode_to_mcap` both reduce a frame to a
-:class:`FrameRecord` and go through :meth:`EpisodeMcapWriter.write_record`, so both produce the
-same messages.
+counter-clockwise. The generator (``episode.mcap_record``) and :func:`export_episode_to_mcap` both
+reduce a frame to a :class:`FrameRecord` and go through :meth:`EpisodeMcapWriter.write_record`, so
+both produce the same messages; this module knows nothing of the world or the sensor rig.
 """
 
 from __future__ import annotations
@@ -36,13 +36,14 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, BinaryIO, Protocol
+from typing import Any, BinaryIO
 
 import numpy as np
 from mcap.writer import CompressionType, Writer
 
 import data_engine
 from data_engine.affordances import AFFORDANCE_NAMES, AFFORDANCES
+from data_engine.dataset.plan import EpisodeSpec
 from data_engine.dataset.schema import (
     ACTION_NAMES,
     LIDAR_KEY,
@@ -55,10 +56,6 @@ from data_engine.dataset.schema import (
 )
 from data_engine.sensors.cameras import CameraConfig, carla_yaw_to_ccw
 from data_engine.sensors.lidar import LidarConfig
-
-if TYPE_CHECKING:
-    from data_engine.sensors.rig import SensorFrame
-    from data_engine.sim.world import World
 
 LIBRARY = "mta-rl"
 CHUNK_SIZE = 4 * 1024 * 1024  # ~4 MB ZSTD chunks: good compression, still seekable per chunk
@@ -257,15 +254,6 @@ class FrameRecord:
     events: Sequence[Mapping[str, Any]] | None = None
 
 
-class EpisodeInfo(Protocol):
-    """What the writer needs of ``generate.EpisodeSpec`` (structural, so exports need no generator import)."""
-
-    episode: int
-    town: str
-    vehicles: int
-    seed: int
-
-
 # ---------------------------------------------------------------------- message builders
 def stamp(time_ns: int) -> dict[str, int]:
     sec, nsec = divmod(int(time_ns), 1_000_000_000)
@@ -395,7 +383,7 @@ class EpisodeMcapWriter:
     what was written is a valid log and the most useful thing to look at. :meth:`abort` discards.
     """
 
-    def __init__(self, path: Path | str, spec: EpisodeInfo, fps: float, *, layout: SensorLayout | None = None,
+    def __init__(self, path: Path | str, spec: EpisodeSpec, fps: float, *, layout: SensorLayout | None = None,
                  source: str = "mtarl-data generate") -> None:
         self.path = Path(path)
         self.spec = spec
@@ -415,23 +403,6 @@ class EpisodeMcapWriter:
         self._writer.add_metadata("episode", {
             "episode": str(spec.episode), "town": str(spec.town), "vehicles": str(spec.vehicles),
             "seed": str(spec.seed), "fps": f"{fps:g}", "code_version": data_engine.__version__, "source": source})
-
-    # -- live
-    def write(self, frame: Mapping[str, Any], sensors: SensorFrame, world: World,
-              events: list[dict] | None = None) -> None:
-        """Log one generator frame (``frame_vectors`` dict + the rig's SensorFrame + the world at that frame)."""
-        lidar = sensors.lidar
-        self.write_record(FrameRecord(
-            time_ns=round(float(sensors.time) * 1e9), frame_index=self.frames, images=sensors.images,
-            points=lidar.points if lidar is not None else None,
-            point_labels=lidar.point_labels if lidar is not None else None,
-            state=self._vector(frame, "observation.state"), pose=self._vector(frame, "observation.pose"),
-            action=self._vector(frame, "action"), affordances=world.affordances().as_dict(), events=events))
-
-    def _vector(self, frame: Mapping[str, Any], key: str) -> np.ndarray:
-        if key not in frame:
-            raise ValueError(f"{self.path}: frame {self.frames} has no {key!r} (keys: {sorted(frame)})")
-        return np.asarray(frame[key])
 
     # -- shared by live writing and export
     def write_record(self, record: FrameRecord) -> None:
@@ -572,7 +543,6 @@ def export_episode_to_mcap(dataset_root: Path, episode_index: int, out: Path) ->
     """
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from data_engine.dataset.generate import EpisodeSpec
     from data_engine.sensors.lidar import range_image_to_points
 
     root = Path(dataset_root)

@@ -17,6 +17,7 @@ import pyarrow.parquet as pq
 import pytest
 from mcap.reader import make_reader
 
+from data_engine.dataset.episode import mcap_record
 from data_engine.dataset.generate import EpisodeSpec, generate, tiny_config
 from data_engine.dataset.mcap_log import (
     EVENTS_TOPIC,
@@ -242,9 +243,10 @@ def test_live_write_takes_events_and_names_missing_vectors(tmp_path: Path) -> No
     frame = {"observation.state": record.state, "observation.pose": record.pose, "action": record.action}
     path = tmp_path / "live.mcap"
     with EpisodeMcapWriter(path, EpisodeSpec(0, "procedural:1", 0, 1), 2) as writer:
-        writer.write(frame, sensors, world, events=[{"kind": "collision_vehicle", "step": 10}])
-        with pytest.raises(ValueError, match=rf"{re.escape(str(path))}.*'action'"):
-            writer.write({k: v for k, v in frame.items() if k != "action"}, sensors, world)
+        writer.write_record(mcap_record(frame, sensors, world, writer.frames,
+                                        events=[{"kind": "collision_vehicle", "step": 10}]))
+        with pytest.raises(ValueError, match=r"frame 1 has no \['action'\]"):
+            mcap_record({k: v for k, v in frame.items() if k != "action"}, sensors, world, writer.frames)
     log = read_log(path)
     assert "/lidar/points" not in log["channels"]  # no LiDAR in the rig: no empty channel either
     assert [t for t, _, _ in log["messages"][EVENTS_TOPIC]] == [500_000_000]
@@ -269,3 +271,16 @@ def test_schemas_declare_bytes_as_base64() -> None:
         assert SCHEMAS[name]["properties"]["data"]["contentEncoding"] == "base64"
     numeric = SCHEMAS["foxglove.PointCloud"]["properties"]["fields"]["items"]["properties"]["type"]["oneOf"]
     assert {"title": "FLOAT32", "const": 7} in numeric and {"title": "UINT8", "const": 1} in numeric
+
+
+def test_mcap_log_does_not_import_the_generator() -> None:
+    """The writer / exporter and the generator share ``plan.EpisodeSpec``; no import cycle between them."""
+    import subprocess
+    import sys
+
+    code = ("import json, sys, data_engine.dataset.mcap_log; "
+            "print(json.dumps(sorted(m for m in sys.modules if m.startswith('data_engine.dataset.'))))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    loaded = json.loads(out)
+    assert "data_engine.dataset.mcap_log" in loaded and "data_engine.dataset.plan" in loaded
+    assert "data_engine.dataset.generate" not in loaded and "data_engine.dataset.episode" not in loaded

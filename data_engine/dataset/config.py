@@ -1,0 +1,88 @@
+"""``GenerateConfig``: everything that defines a generation (what ``mtarl-data generate`` parses into)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any
+
+from data_engine.expert import ExpertConfig
+from data_engine.sensors.cameras import CameraConfig
+from data_engine.sensors.lidar import LidarConfig
+from data_engine.sim.world import WorldConfig
+
+
+@dataclass(frozen=True)
+class GenerateConfig:
+    out: str
+    towns: tuple[str, ...] = ("town03",)
+    episodes: int = 20
+    frames_per_episode: int = 100  # recorded frames
+    vehicles: tuple[int, ...] = (20, 40, 60)
+    pedestrian_rate: float = 2.0  # crossings ahead of the ego per minute
+    weather: str = "random"  # random | fixed
+    record_every: int = 5  # control steps per recorded frame (10 Hz control -> 2 Hz, as TransFuser)
+    workers: int = 1
+    episodes_per_shard: int = 10
+    seed: int = 0
+    mcap: bool = False
+    resume: bool = False
+    shard_index: int = 0
+    num_shards: int = 1
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    lidar: LidarConfig = field(default_factory=LidarConfig)
+    expert: ExpertConfig = field(default_factory=ExpertConfig)
+    vcodec: str = "h264"  # PyAV encoder for the camera videos (libsvtav1 is smaller but slower)
+    crf: int = 23
+    preset: str | None = "veryfast"  # x264 speed preset (None = the encoder default)
+    warmup_seconds: float = 2.0  # driving before the first recorded frame of an episode
+
+    def __post_init__(self) -> None:
+        if self.episodes < 1:
+            raise ValueError(f"--episodes must be >= 1, got {self.episodes}")
+        if self.frames_per_episode < 1:
+            raise ValueError(f"--frames-per-episode must be >= 1, got {self.frames_per_episode}")
+        if not self.towns:
+            raise ValueError("--town needs at least one town")
+        if not self.vehicles or any(v < 0 for v in self.vehicles):
+            raise ValueError(f"--vehicles must be non-negative integers, got {self.vehicles}")
+        if self.record_every < 1:
+            raise ValueError(f"--record-every must be >= 1, got {self.record_every}")
+        control_hz = WorldConfig().control_hz
+        if abs(control_hz / self.record_every - round(control_hz / self.record_every)) > 1e-9:
+            raise ValueError(f"--record-every {self.record_every} must divide the {control_hz:g} Hz control rate "
+                             "(LeRobot needs an integer fps)")
+        if self.workers < 1:
+            raise ValueError(f"--workers must be >= 1, got {self.workers}")
+        if self.episodes_per_shard < 1:
+            raise ValueError(f"--episodes-per-shard must be >= 1, got {self.episodes_per_shard}")
+        if self.weather not in ("random", "fixed"):
+            raise ValueError(f"--weather must be 'random' or 'fixed', got {self.weather!r}")
+        if self.pedestrian_rate < 0:
+            raise ValueError(f"--pedestrian-rate must be >= 0, got {self.pedestrian_rate}")
+        if not 0 <= self.shard_index < self.num_shards:
+            raise ValueError(f"--shard-index must be in [0, --num-shards), got {self.shard_index} of "
+                             f"{self.num_shards}")
+
+    @property
+    def fps(self) -> int:
+        return round(WorldConfig().control_hz / self.record_every)
+
+    def plan_dict(self) -> dict[str, Any]:
+        """The parts of the config that define which episodes go where (checked on --resume)."""
+        keys = ("towns", "episodes", "frames_per_episode", "vehicles", "pedestrian_rate", "weather", "record_every",
+                "workers", "episodes_per_shard", "seed", "num_shards")
+        plan = {k: v for k, v in asdict(self).items() if k in keys} | {"camera": asdict(self.camera),
+                                                                        "lidar": asdict(self.lidar)}
+        return json.loads(json.dumps(plan))  # the form it has in manifest.json (tuples -> lists)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def tiny_config(out: str, **overrides: Any) -> GenerateConfig:
+    """Small sensors for tests and smoke runs (same code path, tiny sizes)."""
+    base = GenerateConfig(out=out, camera=CameraConfig(width=64, height=32, composite_width=140),
+                          lidar=LidarConfig(channels=8, azimuth_steps=128), warmup_seconds=0.5)
+    return replace(base, **overrides)
+

@@ -1,0 +1,121 @@
+"""Driving one episode: world + sensor rig + expert per (town, density), and the per-frame records.
+
+``EpisodeRunner.run`` drives the expert and calls back once per recorded frame with the frame
+dict (LeRobot feature key -> value); :func:`mcap_record` turns the same frame into the
+:class:`~data_engine.dataset.mcap_log.FrameRecord` the episode log is written from, so the mcap
+writer knows nothing of the world or the rig.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from data_engine.dataset.config import GenerateConfig
+from data_engine.dataset.mcap_log import FrameRecord
+from data_engine.dataset.plan import EpisodeSpec
+from data_engine.expert import ExpertDriver
+from data_engine.sensors.rig import SensorConfig, SensorFrame, SensorRig
+from data_engine.sensors.weather import WeatherConfig
+from data_engine.sim.towns import load_town
+from data_engine.sim.traffic import TrafficConfig
+from data_engine.sim.world import World, WorldConfig
+
+
+def frame_vectors(world: World, clean_action: tuple[float, float]) -> dict[str, np.ndarray]:
+    ego = world.ego
+    aff = world.affordances()
+    prev = ego.prev_control
+    return {
+        "observation.state": np.array([ego.speed, ego.yaw_rate, ego.accel, prev.steer, prev.long], np.float32),
+        "observation.pose": np.array([ego.x, ego.y, 0.0, ego.yaw], np.float32),
+        "observation.route": np.array([aff.target_point[0], aff.target_point[1], aff.command], np.float32),
+        "observation.affordances": aff.as_array(),
+        "action": np.array(clean_action, np.float32),
+    }
+
+
+class EpisodeRunner:
+    """One worker's world / sensors / expert per (town, density), reused across episodes."""
+
+    def __init__(self, config: GenerateConfig) -> None:
+        self.config = config
+        self._cache: dict[tuple[str, int], tuple[World, SensorRig, ExpertDriver]] = {}
+
+    def get(self, town: str, vehicles: int) -> tuple[World, SensorRig, ExpertDriver]:
+        key = (town, vehicles)
+        if key not in self._cache:
+            cfg = self.config
+            world_cfg = WorldConfig(town=town, traffic=TrafficConfig(num_vehicles=vehicles),
+                                    pedestrian_crossings_per_minute=cfg.pedestrian_rate)
+            world = World(world_cfg, load_town(town))
+            weather = WeatherConfig(randomize=cfg.weather == "random")
+            rig = SensorRig(world, SensorConfig(camera=cfg.camera, lidar_config=cfg.lidar, weather=weather))
+            self._cache[key] = (world, rig, ExpertDriver(world, cfg.expert))
+        return self._cache[key]
+
+    def close(self) -> None:
+        for _, rig, _ in self._cache.values():
+            rig.close()
+        self._cache.clear()
+
+    def run(self, spec: EpisodeSpec, on_frame, progress=None) -> dict:
+        """Drive one episode; ``on_frame(frame_dict, sensor_frame, world, events)`` is called per recorded frame."""
+        cfg = self.config
+        world, rig, expert = self.get(spec.town, spec.vehicles)
+        seeds = np.random.SeedSequence(spec.seed).spawn(3)
+        expert.reset(np.random.default_rng(seeds[2]))
+        world.reset(int(seeds[0].generate_state(1)[0]), route=expert.plan_route())
+        rig.reset(int(seeds[1].generate_state(1)[0]))
+        control_dt = 1.0 / world.config.control_hz
+        events: dict[str, int] = {}
+        pending: list[dict] = []  # events since the last recorded frame (for mcap logs)
+
+        def advance(control) -> None:
+            for _ in range(world.config.control_interval):
+                for event in world.step(control).events:
+                    events[str(event.kind)] = events.get(str(event.kind), 0) + 1
+                    pending.append(event.as_dict())
+
+        def control_step() -> None:
+            advance(expert.act(control_dt)[1])
+
+        for _ in range(round(cfg.warmup_seconds * world.config.control_hz)):
+            control_step()
+        pending.clear()
+        distance0 = world._odometer
+        for _ in range(cfg.frames_per_episode):
+            sensors = rig.read()  # observation at time t ...
+            clean, executed = expert.act(control_dt)  # ... the expert's action at t
+            frame = frame_vectors(world, (clean.steer, clean.long))
+            for name, image in sensors.images.items():
+                frame[f"observation.images.{name}"] = image
+            frame["observation.lidar.range"] = sensors.lidar.range_image
+            on_frame(frame, sensors, world, list(pending))
+            pending.clear()
+            advance(executed)
+            for _ in range(cfg.record_every - 1):
+                control_step()
+            if progress is not None:
+                progress.update(1)
+        return {"episode": spec.episode, "town": spec.town, "vehicles": spec.vehicles, "seed": spec.seed,
+                "frames": cfg.frames_per_episode, "events": events, "weather": rig.weather.as_dict(),
+                "distance_m": round(world._odometer - distance0, 2), "replans": expert.replans,
+                "noise_events": expert.noise_events}
+
+
+def mcap_record(frame: Mapping[str, Any], sensors: SensorFrame, world: World, frame_index: int,
+                events: Sequence[Mapping[str, Any]] | None = None) -> FrameRecord:
+    """The episode-log record of one recorded frame (``frame`` as passed to ``EpisodeRunner.run``'s callback)."""
+    missing = [k for k in ("observation.state", "observation.pose", "action") if k not in frame]
+    if missing:
+        raise ValueError(f"frame {frame_index} has no {missing} (keys: {sorted(frame)})")
+    lidar = sensors.lidar
+    return FrameRecord(
+        time_ns=round(float(sensors.time) * 1e9), frame_index=frame_index, images=sensors.images,
+        points=lidar.points if lidar is not None else None,
+        point_labels=lidar.point_labels if lidar is not None else None,
+        state=np.asarray(frame["observation.state"]), pose=np.asarray(frame["observation.pose"]),
+        action=np.asarray(frame["action"]), affordances=world.affordances().as_dict(), events=events)
