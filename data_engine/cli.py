@@ -126,10 +126,11 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    from data_engine.dataset.validate import dataset_info, format_info
+    from data_engine.dataset.files import dumps
+    from data_engine.dataset.info import dataset_info, format_info
 
     info = dataset_info(Path(args.path))
-    print(json.dumps(info, indent=2, default=str) if args.json else format_info(info))
+    print(dumps(info) if args.json else format_info(info))
     return 0
 
 

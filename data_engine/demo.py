@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import logging
 from dataclasses import replace
 from pathlib import Path
@@ -10,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from data_engine.dataset.files import write_json
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import World, WorldConfig
@@ -50,8 +50,8 @@ def run_world_demo(out: Path, town: str = "town03", vehicles: int = 60, seconds:
         "affordances": world.affordances().as_dict(),
         "topdown_png": str(png),
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
-    (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
+    write_json(out / "summary.json", summary)
+    write_json(out / "config.json", config.to_dict())
     return summary
 
 

@@ -30,9 +30,11 @@ import numpy as np
 from tqdm import tqdm
 
 import data_engine
-from data_engine.affordances import AFFORDANCE_NAMES, spec_as_dict
+from data_engine.affordances import spec_as_dict
+from data_engine.dataset.columns import class_balance
 from data_engine.dataset.config import GenerateConfig, tiny_config
 from data_engine.dataset.episode import EpisodeRunner, frame_vectors, mcap_record
+from data_engine.dataset.files import dumps, staged_dir, write_json
 from data_engine.dataset.mcap_log import EpisodeMcapWriter, SensorLayout
 from data_engine.dataset.plan import EpisodeSpec, ShardSpec, plan_shards
 from data_engine.dataset.schema import (
@@ -43,6 +45,7 @@ from data_engine.dataset.schema import (
     build_features,
     list_shards,
     repo_id_for,
+    shard_complete,
 )
 from data_engine.sim.towns import load_town, town_label
 
@@ -55,23 +58,33 @@ def _task_text(spec: EpisodeSpec) -> str:
 
 
 def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, position: int = 0) -> dict:
-    """Record one shard under ``<name>.partial`` and rename it when complete."""
+    """Record one shard under ``<name>.partial`` and rename it when complete; returns its manifest entry."""
+    from data_engine.dataset.card import write_card
+
+    final = Path(config.out) / shard.name
+    if final.exists():
+        raise FileExistsError(f"{final}: shard already exists (generate() skips finished shards)")
+    with staged_dir(final) as partial:
+        episodes_meta, affordances = _record_episodes(config, shard, runner, partial, position)
+        sidecar = _shard_sidecar(config, shard, runner, episodes_meta, affordances)
+        (partial / SIDECAR).write_text(dumps(sidecar))
+        write_card(partial, sidecar, affordances)
+    return {"name": shard.name, "worker": shard.worker, "index": shard.index,
+            "episodes": [e["episode"] for e in episodes_meta], "seeds": [e["seed"] for e in episodes_meta],
+            "towns": sidecar["towns"], "densities": sidecar["densities"], "frames": len(affordances)}
+
+
+def _record_episodes(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, root: Path,
+                     position: int) -> tuple[list[dict], np.ndarray]:
+    """Drive and record the shard's episodes into a new LeRobot root; returns the episode entries and affordances."""
     import av
     from lerobot.configs import RGBEncoderConfig
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from data_engine.dataset.card import write_card
-
     av.logging.set_level(av.logging.PANIC)  # libx264 prints per-file statistics otherwise
     out = Path(config.out)
-    final = out / shard.name
-    partial = out / (shard.name + PARTIAL_SUFFIX)
-    if final.exists():
-        raise FileExistsError(f"{final}: shard already exists (generate() skips finished shards)")
-    if partial.exists():
-        shutil.rmtree(partial)
     features = build_features(config.camera, config.lidar)
-    dataset = LeRobotDataset.create(repo_id_for(shard.name), fps=config.fps, features=features, root=partial,
+    dataset = LeRobotDataset.create(repo_id_for(shard.name), fps=config.fps, features=features, root=root,
                                     robot_type=ROBOT_TYPE, use_videos=True, video_backend="pyav",
                                     rgb_encoder=RGBEncoderConfig(vcodec=config.vcodec, crf=config.crf, g=2,
                                                                  preset=config.preset),
@@ -83,7 +96,6 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
     affordances: list[np.ndarray] = []
     total = len(shard.episodes) * config.frames_per_episode
     bar = tqdm(total=total, desc=shard.name, unit="frame", position=position, leave=False, mininterval=1.0)
-    ok = False
     try:
         for k, spec in enumerate(shard.episodes):
             mcap_writer = None
@@ -108,17 +120,20 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
             dataset.save_episode(parallel_encoding=config.workers == 1)
             meta["episode_index"] = k
             episodes_meta.append(meta)
-        ok = True
     finally:
         bar.close()
         dataset.finalize()  # always: parquet footers are only written here
-    if not ok:
-        return {}
-    staging = partial / "images"  # LeRobot's PNG staging area, empty once the videos are encoded
+    staging = root / "images"  # LeRobot's PNG staging area, empty once the videos are encoded
     if staging.is_dir() and not any(p.is_file() for p in staging.rglob("*")):
         shutil.rmtree(staging)
+    return episodes_meta, np.array(affordances)
+
+
+def _shard_sidecar(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, episodes_meta: list[dict],
+                   affordances: np.ndarray) -> dict[str, Any]:
+    """``meta/mtarl.json``: provenance, episodes, maps, sensors, the affordance spec and the class balance."""
     world, rig, _ = runner.get(shard.episodes[0].town, shard.episodes[0].vehicles)
-    sidecar = {
+    return {
         "code_version": data_engine.__version__,
         "generator": "mtarl-data generate",
         "shard": shard.name, "worker": shard.worker, "index": shard.index,
@@ -131,34 +146,8 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
         "sensors": rig.metadata(),
         "affordance_spec": spec_as_dict(),
         "generate_config": config.to_dict(),
-        "class_balance": class_balance(np.array(affordances)),
+        "class_balance": class_balance(affordances),
     }
-    (partial / SIDECAR).write_text(json.dumps(sidecar, indent=2, default=_json_default))
-    write_card(partial, sidecar, np.array(affordances))
-    os.replace(partial, final)
-    return {"name": shard.name, "worker": shard.worker, "index": shard.index,
-            "episodes": [e["episode"] for e in episodes_meta], "seeds": [e["seed"] for e in episodes_meta],
-            "towns": sidecar["towns"], "densities": sidecar["densities"], "frames": len(affordances)}
-
-
-def _json_default(obj: Any) -> Any:
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
-
-
-def class_balance(affordances: np.ndarray) -> dict[str, dict[str, float | int]]:
-    """Positives / negatives / positive fraction for the three categorical affordances."""
-    out = {}
-    if affordances.size == 0:
-        return out
-    for name in ("red_light", "stop_sign", "hazard_stop"):
-        col = affordances[:, AFFORDANCE_NAMES.index(name)] > 0.5
-        out[name] = {"positive": int(col.sum()), "negative": int((~col).sum()),
-                     "positive_fraction": round(float(col.mean()), 4)}
-    return out
 
 
 # ---------------------------------------------------------------------- orchestration
@@ -203,10 +192,6 @@ def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int,
         runner.close()
 
 
-def _shard_complete(path: Path) -> bool:
-    return (path / SIDECAR).is_file() and (path / "meta" / "info.json").is_file()
-
-
 def generate(config: GenerateConfig) -> dict:
     """Run (this slice of) a generation; returns the manifest."""
     out = Path(config.out)
@@ -227,7 +212,7 @@ def generate(config: GenerateConfig) -> dict:
     for stale in out.glob(f"shard-*{PARTIAL_SUFFIX}"):
         if any(stale.name == s.name + PARTIAL_SUFFIX for s in plan):
             shutil.rmtree(stale)  # interrupted earlier: redo it from scratch
-    todo = [s for s in plan if not _shard_complete(out / s.name)]
+    todo = [s for s in plan if not shard_complete(out / s.name)]
     for s in todo:
         if (out / s.name).exists():
             shutil.rmtree(out / s.name)
@@ -286,7 +271,7 @@ def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
         previous = json.loads(manifest_path.read_text()) if manifest_path.exists() else {}
         shards = []
         for path in list_shards(out):
-            if not _shard_complete(path):
+            if not shard_complete(path):
                 continue
             side = json.loads((path / SIDECAR).read_text())
             shards.append({"name": path.name, "worker": side["worker"], "index": side["index"],
@@ -305,9 +290,7 @@ def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
             "episodes": sum(len(s["episodes"]) for s in shards),
             "frames": sum(s["frames"] for s in shards),
         }
-        tmp = manifest_path.with_suffix(".json.tmp")
-        tmp.write_text(json.dumps(manifest, indent=2, default=_json_default))
-        os.replace(tmp, manifest_path)
+        write_json(manifest_path, manifest)
         fcntl.flock(lock, fcntl.LOCK_UN)
     return manifest
 

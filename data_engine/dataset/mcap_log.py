@@ -34,7 +34,6 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from enum import Enum
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -43,6 +42,7 @@ from mcap.writer import CompressionType, Writer
 
 import data_engine
 from data_engine.affordances import AFFORDANCE_NAMES, AFFORDANCES
+from data_engine.dataset.files import TMP_SUFFIX, dumps
 from data_engine.dataset.plan import EpisodeSpec
 from data_engine.dataset.schema import (
     ACTION_NAMES,
@@ -60,7 +60,6 @@ from data_engine.sensors.lidar import LidarConfig
 LIBRARY = "mta-rl"
 CHUNK_SIZE = 4 * 1024 * 1024  # ~4 MB ZSTD chunks: good compression, still seekable per chunk
 JPEG_QUALITY = 90
-TMP_SUFFIX = ".tmp"
 
 MAP_FRAME = "map"
 EGO_FRAME = "ego"
@@ -355,23 +354,8 @@ def events_message(record: FrameRecord) -> dict[str, Any]:
             "events": [dict(e) for e in record.events or ()]}
 
 
-def _jsonable(value: Any) -> Any:
-    """numpy scalars/arrays, enums and tuples to JSON types; NaN / inf to null (not valid JSON)."""
-    if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple | np.ndarray):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, Enum):
-        return _jsonable(value.value)
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def encode(message: Mapping[str, Any]) -> bytes:
-    return json.dumps(_jsonable(message), separators=(",", ":"), allow_nan=False).encode("utf-8")
+    return dumps(message, compact=True).encode("utf-8")
 
 
 # ---------------------------------------------------------------------- the writer

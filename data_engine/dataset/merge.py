@@ -3,16 +3,15 @@
 from __future__ import annotations
 
 import contextlib
-import json
-import shutil
 from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 
 from data_engine.dataset.card import write_card
-from data_engine.dataset.generate import _json_default, class_balance
-from data_engine.dataset.schema import LIDAR_KEY, PARTIAL_SUFFIX, SIDECAR, find_shards, repo_id_for
+from data_engine.dataset.columns import class_balance, read_affordances
+from data_engine.dataset.files import dumps, staged_dir
+from data_engine.dataset.schema import LIDAR_KEY, SIDECAR, find_shards, read_json, repo_id_for
 
 
 def merge_shards(sources: list[Path], out: Path, repo_id: str | None = None) -> Path:
@@ -22,28 +21,25 @@ def merge_shards(sources: list[Path], out: Path, repo_id: str | None = None) -> 
     roots = find_shards(sources)
     if out.exists():
         raise FileExistsError(f"{out}: already exists; choose a new --out for the merged dataset")
-    partial = out.with_name(out.name + PARTIAL_SUFFIX)
-    if partial.exists():
-        shutil.rmtree(partial)
     repo_id = repo_id or repo_id_for(out.name)
-    with _typed_array_parquet(roots[0]):
-        # concatenate_data=False: one data file per source file (the pandas concat path breaks on 2-D arrays).
-        aggregate_datasets([repo_id_for(r.name) for r in roots], repo_id, roots=roots, aggr_root=partial,
-                           concatenate_data=False)
-    sidecars = [json.loads((r / SIDECAR).read_text()) for r in roots if (r / SIDECAR).is_file()]
-    episodes = []
-    for side in sidecars:
-        for ep in side.get("episodes", []):
-            episodes.append(dict(ep, episode_index=len(episodes), source_shard=side.get("shard")))
-    affordances = _read_affordances(partial)
-    merged = dict(sidecars[0]) if sidecars else {}
-    merged.update({"shard": out.name, "merged_from": [r.name for r in roots], "episodes": episodes,
-                   "towns": sorted({t for s in sidecars for t in s.get("towns", [])}),
-                   "densities": sorted({d for s in sidecars for d in s.get("densities", [])}),
-                   "class_balance": class_balance(affordances)})
-    (partial / SIDECAR).write_text(json.dumps(merged, indent=2, default=_json_default))
-    write_card(partial, merged, affordances)
-    partial.rename(out)
+    with staged_dir(out) as partial:
+        with _typed_array_parquet(roots[0]):
+            # concatenate_data=False: one data file per source file (the pandas concat path breaks on 2-D arrays).
+            aggregate_datasets([repo_id_for(r.name) for r in roots], repo_id, roots=roots, aggr_root=partial,
+                               concatenate_data=False)
+        sidecars = [read_json(r / SIDECAR) for r in roots if (r / SIDECAR).is_file()]
+        episodes = []
+        for side in sidecars:
+            for ep in side.get("episodes", []):
+                episodes.append(dict(ep, episode_index=len(episodes), source_shard=side.get("shard")))
+        affordances = read_affordances(partial)
+        merged = dict(sidecars[0]) if sidecars else {}
+        merged.update({"shard": out.name, "merged_from": [r.name for r in roots], "episodes": episodes,
+                       "towns": sorted({t for s in sidecars for t in s.get("towns", [])}),
+                       "densities": sorted({d for s in sidecars for d in s.get("densities", [])}),
+                       "class_balance": class_balance(affordances)})
+        (partial / SIDECAR).write_text(dumps(merged))
+        write_card(partial, merged, affordances)
     return out
 
 
@@ -86,13 +82,3 @@ def _typed_array_parquet(root: Path) -> Iterator[None]:
         yield
     finally:
         aggregate.to_parquet_one_row_group_per_episode = original
-
-
-def _read_affordances(root: Path) -> np.ndarray:
-    import pyarrow.parquet as pq
-
-    parts = []
-    for path in sorted((root / "data").rglob("*.parquet")):
-        table = pq.read_table(path, columns=["observation.affordances"])
-        parts.append(np.asarray(table.column(0).to_pylist(), dtype=np.float32))
-    return np.concatenate(parts) if parts else np.zeros((0, 9), np.float32)

@@ -20,6 +20,11 @@ ROBOT_TYPE = "mtarl_ego"
 REPO_PREFIX = "mtarl"
 SIDECAR = "meta/mtarl.json"
 MANIFEST = "manifest.json"
+MANIFEST_FORMAT = "mtarl-generation/1"
+INFO = "meta/info.json"
+TASKS = "meta/tasks.parquet"
+EPISODES_GLOB = "meta/episodes/chunk-*/file-*.parquet"
+DATA_GLOB = "data/chunk-*/file-*.parquet"
 CARD = "README.md"
 PARTIAL_SUFFIX = ".partial"  # a shard that did not finish: never valid, removed by --resume
 SHARD_RE = re.compile(r"^shard-(?P<worker>\d{3})-(?P<index>\d{4})$")
@@ -30,6 +35,9 @@ ROUTE_NAMES = ("target_x", "target_y", "command")
 ACTION_NAMES = ("steer", "long")
 CAMERA_KEYS = tuple(f"observation.images.{name}" for name in CameraConfig().names)
 LIDAR_KEY = "observation.lidar.range"
+# Columns LeRobot adds to every dataset (name -> dtype), all of shape [1].
+DEFAULT_FEATURES: dict[str, str] = {"timestamp": "float32", "frame_index": "int64", "episode_index": "int64",
+                                    "index": "int64", "task_index": "int64"}
 
 
 def shard_name(worker: int, index: int) -> str:
@@ -70,7 +78,22 @@ def list_shards(root: Path) -> list[Path]:
 
 
 def is_dataset_root(path: Path) -> bool:
-    return (path / "meta" / "info.json").is_file()
+    return (path / INFO).is_file()
+
+
+def shard_complete(path: Path) -> bool:
+    """A finished shard: LeRobot's info.json and our sidecar (both written before the rename from .partial)."""
+    return (path / SIDECAR).is_file() and (path / INFO).is_file()
+
+
+def is_generation(path: Path) -> bool:
+    if not path.is_dir():
+        return False
+    if (path / MANIFEST).is_file():
+        return True
+    return not is_dataset_root(path) and any(
+        p.is_dir() and (SHARD_RE.match(p.name) or SHARD_RE.match(p.name.removesuffix(PARTIAL_SUFFIX)))
+        for p in path.iterdir())
 
 
 def find_shards(paths: list[str | Path]) -> list[Path]:
@@ -81,7 +104,7 @@ def find_shards(paths: list[str | Path]) -> list[Path]:
         if is_dataset_root(path):
             roots.append(path)
         elif path.is_dir():
-            found = [p for p in list_shards(path) if (p / SIDECAR).is_file()]
+            found = [p for p in list_shards(path) if shard_complete(p)]
             if not found:
                 raise FileNotFoundError(f"{path}: no finished shards (shard-*/meta/mtarl.json) found")
             roots.extend(found)

@@ -15,7 +15,8 @@ import pytest
 
 from data_engine.affordances import AFFORDANCE_INDEX
 from data_engine.dataset.generate import generate, tiny_config
-from data_engine.dataset.validate import dataset_info, format_info, validate, validate_report
+from data_engine.dataset.info import dataset_info, format_info
+from data_engine.dataset.validate import validate, validate_report
 
 SHARD0 = "shard-000-0000"
 SHARD1 = "shard-000-0001"
