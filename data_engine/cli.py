@@ -58,10 +58,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from data_engine.demo import run_full_demo, run_world_demo
 
     if args.world_only:
-        summary = run_world_demo(Path(args.out), town=args.town, vehicles=args.vehicles, seconds=args.seconds,
+        vehicles = 60 if args.vehicles is None else args.vehicles
+        summary = run_world_demo(Path(args.out), town=args.town, vehicles=vehicles, seconds=args.seconds,
                                  seed=args.seed)
     else:
-        result = run_full_demo(Path(args.out))
+        result = run_full_demo(Path(args.out), town=args.town, vehicles=args.vehicles, seconds=args.seconds,
+                               seed=args.seed)
         summary = result["world"]
     bg = summary["background"]
     print(f"top-down view: {summary['topdown_png']}")
@@ -217,10 +219,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_export_mcap)
     p = sub.add_parser("demo", help="the main job: traffic run, sensor snapshot, small validated town03 dataset")
     p.add_argument("--out", default="out/demo")
-    p.add_argument("--town", default="town03")
-    p.add_argument("--vehicles", type=int, default=60)
-    p.add_argument("--seconds", type=float, default=60.0)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--town", default="town03", help="town of the world run, the snapshot and the dataset")
+    p.add_argument("--vehicles", type=int, default=None,
+                   help="background vehicles of the world run and snapshot (default 60 / 40) and, when given, the "
+                        "dataset's one density (default: 20 and 40)")
+    p.add_argument("--seconds", type=float, default=60.0, help="sim seconds of the world run")
+    p.add_argument("--seed", type=int, default=0, help="seed of the world run, the snapshot and the dataset")
     p.add_argument("--world-only", action="store_true", help="only the traffic run (PNG + JSON summary)")
     p.set_defaults(func=_cmd_demo)
     return parser

@@ -55,22 +55,30 @@ def run_world_demo(out: Path, town: str = "town03", vehicles: int = 60, seconds:
     return summary
 
 
-def run_full_demo(out: Path, episodes: int = 4, frames_per_episode: int = 40, workers: int = 2) -> dict:
-    """``make demo``: the world run, a sensor snapshot, then a small town03 dataset that is validated."""
+def run_full_demo(out: Path, town: str = "town03", vehicles: int | None = None, seconds: float = 60.0, seed: int = 0,
+                  episodes: int = 4, frames_per_episode: int = 40, workers: int = 2) -> dict:
+    """``make demo``: the world run, a sensor snapshot, then a small dataset that is validated.
+
+    ``town`` and ``seed`` apply to all three parts; ``seconds`` to the world run; ``vehicles`` to the
+    world run and the snapshot (60 and 40 when None) and, when given, is the dataset's one density
+    (else the dataset mixes 20 and 40 vehicles).
+    """
     from data_engine.dataset.generate import GenerateConfig, generate
     from data_engine.dataset.validate import validate
     from data_engine.sensors.snapshot import write_snapshot
 
-    world = run_world_demo(out / "world")
-    snapshot = write_snapshot(out / "frame.png", town="town03", seed=0)
+    world = run_world_demo(out / "world", town=town, vehicles=60 if vehicles is None else vehicles, seconds=seconds,
+                           seed=seed)
+    snapshot = write_snapshot(out / "frame.png", town=town, seed=seed, vehicles=40 if vehicles is None else vehicles)
     dataset_dir = out / "dataset"
     if dataset_dir.exists():
         import shutil
 
         shutil.rmtree(dataset_dir)  # the demo always regenerates its small dataset
-    manifest = generate(GenerateConfig(out=str(dataset_dir), towns=("town03",), episodes=episodes,
-                                       frames_per_episode=frames_per_episode, vehicles=(20, 40), workers=workers,
-                                       episodes_per_shard=max(1, episodes // workers), mcap=True))
+    manifest = generate(GenerateConfig(out=str(dataset_dir), towns=(town,), episodes=episodes,
+                                       frames_per_episode=frames_per_episode,
+                                       vehicles=(20, 40) if vehicles is None else (vehicles,), workers=workers,
+                                       episodes_per_shard=max(1, episodes // workers), seed=seed, mcap=True))
     problems = validate(dataset_dir)
     card = dataset_dir / manifest["shards"][0]["name"] / "README.md"
     return {"world": world, "snapshot": snapshot["png"], "dataset": str(dataset_dir), "frames": manifest["frames"],

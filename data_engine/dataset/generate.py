@@ -16,13 +16,17 @@ and ``--shard-index i --num-shards n`` runs slice i of the same plan on another 
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import json
 import logging
 import multiprocessing as mp
+import multiprocessing.queues
 import os
+import queue
 import shutil
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -158,6 +162,29 @@ def _single_threaded_libraries() -> None:
     torch.set_num_threads(1)
 
 
+THREAD_ENV_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def single_threaded_env() -> Iterator[None]:
+    """Set the BLAS / OpenMP thread counts to 1 (where unset) while workers are started, then restore them.
+
+    The variables must be in the environment a worker starts with (the libraries read them when they
+    load, before any worker code runs), but the caller's own process keeps the environment it had.
+    """
+    saved = {var: os.environ.get(var) for var in THREAD_ENV_VARS}
+    for var in THREAD_ENV_VARS:
+        os.environ.setdefault(var, "1")
+    try:
+        yield
+    finally:
+        for var, value in saved.items():
+            if value is None:
+                os.environ.pop(var, None)
+            else:
+                os.environ[var] = value
+
+
 def _exit_when_orphaned(parent_pid: int, period_s: float = 1.0) -> None:
     """Daemon thread: end this worker when its parent is gone (killed with SIGTERM / SIGKILL).
 
@@ -175,7 +202,7 @@ def _exit_when_orphaned(parent_pid: int, period_s: float = 1.0) -> None:
     threading.Thread(target=watch, name="orphan-watch", daemon=True).start()
 
 
-def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, queue,
+def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, results: mp.queues.Queue,
                  parent_pid: int | None = None) -> None:
     logging.basicConfig(level=logging.WARNING)
     if parent_pid is not None:
@@ -184,9 +211,9 @@ def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int,
     runner = EpisodeRunner(config)
     try:
         for shard in shards:
-            queue.put(("done", write_shard(config, shard, runner, position)))
+            results.put(("done", write_shard(config, shard, runner, position)))
     except BaseException as exc:  # report, then let the process die
-        queue.put(("error", f"{type(exc).__name__}: {exc}"))
+        results.put(("error", f"{type(exc).__name__}: {exc}"))
         raise
     finally:
         runner.close()
@@ -231,19 +258,18 @@ def generate(config: GenerateConfig) -> dict:
             runner.close()
     else:
         ctx = mp.get_context("spawn")  # one pybullet client per process; no forked state
-        queue = ctx.Queue()
-        for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
-            os.environ.setdefault(var, "1")  # inherited by the spawned workers
-        procs = [ctx.Process(target=_worker_main, args=(config, shards, pos, queue, os.getpid()), daemon=False)
+        results = ctx.Queue()
+        procs = [ctx.Process(target=_worker_main, args=(config, shards, pos, results, os.getpid()), daemon=False)
                  for pos, shards in enumerate(by_worker.values())]
-        for proc in procs:
-            proc.start()
+        with single_threaded_env():  # a spawned process copies os.environ when it starts
+            for proc in procs:
+                proc.start()
         remaining = len(todo)
         try:
             while remaining and any(p.is_alive() for p in procs):
                 try:
-                    kind, payload = queue.get(timeout=1.0)
-                except Exception:  # queue.Empty
+                    kind, payload = results.get(timeout=1.0)
+                except queue.Empty:
                     continue
                 if kind == "error":
                     errors.append(payload)
