@@ -80,18 +80,11 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _generate_config(args: argparse.Namespace):
-    from dataclasses import replace
-
+    from data_engine.config_cli import config_from_args
     from data_engine.dataset.generate import GenerateConfig, tiny_config
 
-    fields = dict(towns=tuple(args.town), episodes=args.episodes, frames_per_episode=args.frames_per_episode,
-                  vehicles=tuple(args.vehicles), pedestrian_rate=args.pedestrian_rate, weather=args.weather,
-                  record_every=args.record_every, workers=args.workers, episodes_per_shard=args.episodes_per_shard,
-                  seed=args.seed, mcap=args.mcap, resume=args.resume, shard_index=args.shard_index,
-                  num_shards=args.num_shards)
-    if args.tiny:
-        return tiny_config(args.out, **fields)
-    return replace(GenerateConfig(out=args.out), **fields)
+    base = tiny_config(args.out) if args.tiny else GenerateConfig(out=args.out)
+    return config_from_args(GenerateConfig, args, base=base)
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:
@@ -161,6 +154,9 @@ def _cmd_export_mcap(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from data_engine.config_cli import add_config_arguments
+    from data_engine.dataset.config import GenerateConfig
+
     parser = argparse.ArgumentParser(prog="mtarl-data", description="mta-rl data engine")
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -183,21 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="frame.png")
     p.set_defaults(func=_cmd_snapshot)
     p = sub.add_parser("generate", help="expert driving -> sharded LeRobot v3.0 datasets")
-    p.add_argument("--town", nargs="+", default=["town03"], help="towns: built-in, procedural[:seed] or a path")
-    p.add_argument("--episodes", type=int, default=20)
-    p.add_argument("--frames-per-episode", type=int, default=100, help="recorded frames per episode")
-    p.add_argument("--vehicles", type=int, nargs="+", default=[20, 40, 60], help="background vehicle densities")
-    p.add_argument("--pedestrian-rate", type=float, default=2.0, help="crossings ahead of the ego per minute")
-    p.add_argument("--weather", choices=["random", "fixed"], default="random")
-    p.add_argument("--record-every", type=int, default=5, help="record every k-th 10 Hz control step")
-    p.add_argument("--workers", type=int, default=1)
-    p.add_argument("--episodes-per-shard", type=int, default=10)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", required=True)
-    p.add_argument("--mcap", action="store_true", help="also write one .mcap per episode (Foxglove)")
-    p.add_argument("--resume", action="store_true", help="continue an interrupted generation in --out")
-    p.add_argument("--shard-index", type=int, default=0, help="this machine's slice (cluster runs)")
-    p.add_argument("--num-shards", type=int, default=1, help="number of slices of the generation")
+    add_config_arguments(p, GenerateConfig)  # one option per GenerateConfig field
     p.add_argument("--tiny", action="store_true", help="tiny sensors (64x32 cameras, 8x128 LiDAR) for smoke tests")
     p.set_defaults(func=_cmd_generate)
     p = sub.add_parser("validate", help="check a generation or shard: schema, values, files, frame counts")

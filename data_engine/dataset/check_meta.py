@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -48,13 +48,8 @@ def _sensor_configs(sidecar: dict | None) -> tuple[CameraConfig, LidarConfig] | 
     config = sidecar.get("generate_config")
     if not isinstance(config, dict):
         return None
-
-    def build(cls: type, values: Any) -> Any:
-        names = {f.name for f in fields(cls)}
-        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items() if k in names})
-
     try:
-        return build(CameraConfig, config["camera"]), build(LidarConfig, config["lidar"])
+        return CameraConfig.from_dict(config["camera"]), LidarConfig.from_dict(config["lidar"])
     except (KeyError, TypeError, ValueError, AttributeError):
         return None
 

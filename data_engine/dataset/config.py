@@ -6,6 +6,8 @@ import json
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
+from data_engine.config_cli import option
+from data_engine.config_io import DictConfig
 from data_engine.expert import ExpertConfig
 from data_engine.sensors.cameras import CameraConfig
 from data_engine.sensors.lidar import LidarConfig
@@ -13,29 +15,33 @@ from data_engine.sim.world import WorldConfig
 
 
 @dataclass(frozen=True)
-class GenerateConfig:
-    out: str
-    towns: tuple[str, ...] = ("town03",)
-    episodes: int = 20
-    frames_per_episode: int = 100  # recorded frames
-    vehicles: tuple[int, ...] = (20, 40, 60)
-    pedestrian_rate: float = 2.0  # crossings ahead of the ego per minute
-    weather: str = "random"  # random | fixed
-    record_every: int = 5  # control steps per recorded frame (10 Hz control -> 2 Hz, as TransFuser)
-    workers: int = 1
-    episodes_per_shard: int = 10
-    seed: int = 0
-    mcap: bool = False
-    resume: bool = False
-    shard_index: int = 0
-    num_shards: int = 1
+class GenerateConfig(DictConfig):
+    """One generation; ``mtarl-data generate`` options are derived from these fields (``config_cli``)."""
+
+    out: str = option(help="output directory of the generation")
+    towns: tuple[str, ...] = option(("town03",), "towns: built-in, procedural[:seed] or a path", cli="--town")
+    episodes: int = option(20, "episodes in the whole generation")
+    frames_per_episode: int = option(100, "recorded frames per episode")
+    vehicles: tuple[int, ...] = option((20, 40, 60), "background vehicle densities (round robin over episodes)")
+    pedestrian_rate: float = option(2.0, "pedestrian crossings ahead of the ego per minute")
+    weather: str = option("random", "per-episode lighting", choices=("random", "fixed"))
+    # 10 Hz control -> 2 Hz recording by default, as TransFuser
+    record_every: int = option(5, "record every k-th 10 Hz control step")
+    workers: int = option(1, "worker processes (one shard stream each)")
+    episodes_per_shard: int = option(10, "episodes per shard")
+    seed: int = option(0, "seed of the whole plan (episode seeds derive from it)")
+    mcap: bool = option(False, "also write one .mcap per episode (Foxglove)")
+    resume: bool = option(False, "continue an interrupted generation in --out")
+    shard_index: int = option(0, "this machine's slice (cluster runs)")
+    num_shards: int = option(1, "number of slices of the generation")
     camera: CameraConfig = field(default_factory=CameraConfig)
     lidar: LidarConfig = field(default_factory=LidarConfig)
     expert: ExpertConfig = field(default_factory=ExpertConfig)
-    vcodec: str = "h264"  # PyAV encoder for the camera videos (libsvtav1 is smaller but slower)
-    crf: int = 23
-    preset: str | None = "veryfast"  # x264 speed preset (None = the encoder default)
-    warmup_seconds: float = 2.0  # driving before the first recorded frame of an episode
+    # libsvtav1 is smaller but slower
+    vcodec: str = option("h264", "PyAV encoder of the camera videos")
+    crf: int = option(23, "encoder constant rate factor")
+    preset: str | None = option("veryfast", "x264 speed preset", cli=None)  # None = the encoder default
+    warmup_seconds: float = option(2.0, "driving before the first recorded frame of an episode")
 
     def __post_init__(self) -> None:
         if self.episodes < 1:
@@ -75,9 +81,6 @@ class GenerateConfig:
         plan = {k: v for k, v in asdict(self).items() if k in keys} | {"camera": asdict(self.camera),
                                                                         "lidar": asdict(self.lidar)}
         return json.loads(json.dumps(plan))  # the form it has in manifest.json (tuples -> lists)
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
 
 
 def tiny_config(out: str, **overrides: Any) -> GenerateConfig:

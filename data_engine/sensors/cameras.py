@@ -8,6 +8,8 @@ from typing import overload
 
 import numpy as np
 
+from data_engine.config_io import DictConfig
+
 
 @overload
 def carla_yaw_to_ccw(yaw_deg: float) -> float: ...
@@ -31,7 +33,7 @@ def carla_yaw_to_ccw(yaw_deg: float | np.ndarray) -> float | np.ndarray:
 
 
 @dataclass(frozen=True)
-class CameraConfig:
+class CameraConfig(DictConfig):
     """Three cameras at yaw -60 / 0 / +60 deg (CARLA's sign convention: + is to the right).
 
     In the world's counter-clockwise frame cam_left therefore looks at +60 deg. Each image is

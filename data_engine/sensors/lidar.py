@@ -37,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 import open3d as o3d  # Embree rays, ~15x pybullet.rayTestBatch (see the module docstring)
 
+from data_engine.config_io import DictConfig
 from data_engine.sensors.shapes import BoxSet, TriangleMesh
 
 _INVALID_ID = int(o3d.t.geometry.RaycastingScene.INVALID_ID)  # 2**32 - 1 (uint32) for a miss
@@ -47,7 +48,7 @@ _MIN_RELATIVE_RESOLUTION = 1e-6
 
 
 @dataclass(frozen=True)
-class LidarConfig:
+class LidarConfig(DictConfig):
     """Intrinsics, mount and noise of the spinning LiDAR (defaults: a 32-beam automotive sensor)."""
 
     channels: int = 32

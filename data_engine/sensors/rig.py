@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import logging
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from data_engine.config_io import DictConfig
 from data_engine.sensors.cameras import CameraConfig, composite
 from data_engine.sensors.lidar import Lidar, LidarConfig, LidarScan
 from data_engine.sensors.scene_geometry import StaticScene, build_static_scene, dynamic_boxes, lamp_states
@@ -18,7 +19,7 @@ logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
-class SensorConfig:
+class SensorConfig(DictConfig):
     cameras: bool = True
     lidar: bool = True
     camera: CameraConfig = field(default_factory=CameraConfig)
@@ -29,9 +30,6 @@ class SensorConfig:
     def __post_init__(self) -> None:
         if self.tile_size <= 0:
             raise ValueError(f"SensorConfig.tile_size must be > 0, got {self.tile_size}")
-
-    def to_dict(self) -> dict:
-        return asdict(self)
 
 
 @dataclass

@@ -7,9 +7,11 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from data_engine.config_io import DictConfig
+
 
 @dataclass(frozen=True)
-class WeatherConfig:
+class WeatherConfig(DictConfig):
     """Ranges sampled once per episode from the sensor seed; ``randomize=False`` uses the midpoints."""
 
     randomize: bool = True

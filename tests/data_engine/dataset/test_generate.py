@@ -12,7 +12,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from data_engine.affordances import AFFORDANCE_NAMES
-from data_engine.dataset.generate import EpisodeRunner, generate, plan_shards, tiny_config
+from data_engine.dataset.generate import EpisodeRunner, GenerateConfig, generate, plan_shards, tiny_config
 from data_engine.dataset.merge import merge_shards
 from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, PARTIAL_SUFFIX, SIDECAR
 
@@ -65,6 +65,9 @@ def test_round_trip_through_lerobot(generation):
         assert frames == 20
     side = json.loads((root / SIDECAR).read_text())
     assert [e["episode"] for e in side["episodes"]] == [0, 1]
+    # The run reloads from what it saved: the manifest's and the sidecar's config are this config.
+    assert GenerateConfig.from_dict(json.loads((out / "manifest.json").read_text())["config"]) == config
+    assert GenerateConfig.from_dict(side["generate_config"]) == config
     assert len(side["sensors"]["lidar"]["elevations_rad"]) == config.lidar.channels
     assert (root / "README.md").read_text().count("Class balance") == 1
     assert (root / "meta" / "affordance_histograms.png").stat().st_size > 5000

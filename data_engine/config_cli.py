@@ -1,0 +1,83 @@
+"""argparse options derived from a config dataclass, so a CLI does not re-list every field by hand.
+
+Each init field with a plain type becomes ``--field-name`` (or ``metadata["cli"]``), with the
+field's type, ``metadata["help"]``, ``metadata["choices"]`` and its default shown in the help;
+``tuple[X, ...]`` fields take one or more values, ``bool`` fields are flags. Nested configs and
+fields marked ``metadata["cli"] = None`` are left out. Options not given on the command line are
+absent from the namespace (``argparse.SUPPRESS``), so :func:`config_from_args` applies only what
+the user typed on top of a base config (e.g. the ``--tiny`` preset keeps its own sizes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import types
+import typing
+from collections.abc import Collection
+from typing import Any
+
+from data_engine.config_io import config_from_dict
+
+_SCALARS = (int, float, str)
+
+
+def option(default: Any = dataclasses.MISSING, help: str = "", **metadata: Any) -> Any:
+    """A dataclass field with CLI metadata: ``towns: tuple[str, ...] = option(("town03",), "towns", cli="--town")``."""
+    return dataclasses.field(default=default, metadata={"help": help, **metadata})
+
+
+def _scalar(hint: Any) -> type | None:
+    """The scalar type a command-line value is parsed as (``str | None`` -> ``str``), or None if none fits."""
+    if typing.get_origin(hint) in (typing.Union, types.UnionType):
+        options = [a for a in typing.get_args(hint) if a is not type(None)]
+        return options[0] if len(options) == 1 and options[0] in _SCALARS else None
+    return hint if hint in _SCALARS else None
+
+
+def cli_fields(cls: type) -> list[tuple[dataclasses.Field, str, Any]]:
+    """(field, option string, type hint) of every field of ``cls`` that has a command-line option."""
+    hints = typing.get_type_hints(cls)
+    out = []
+    for f in dataclasses.fields(cls):
+        flag = f.metadata.get("cli", "--" + f.name.replace("_", "-"))
+        if not f.init or flag is None or (isinstance(hints[f.name], type) and dataclasses.is_dataclass(hints[f.name])):
+            continue
+        out.append((f, flag, hints[f.name]))
+    return out
+
+
+def add_config_arguments(parser: argparse.ArgumentParser, cls: type, exclude: Collection[str] = ()) -> None:
+    """Add one option per command-line field of the dataclass ``cls`` (see the module docstring)."""
+    for f, flag, hint in cli_fields(cls):
+        if f.name in exclude:
+            continue
+        default = f.default_factory() if f.default_factory is not dataclasses.MISSING else f.default
+        required = default is dataclasses.MISSING
+        text = f.metadata.get("help", "")
+        kwargs: dict[str, Any] = {"dest": f.name, "default": argparse.SUPPRESS}
+        if hint is not bool:
+            kwargs["metavar"] = flag.lstrip("-").upper().replace("-", "_")
+        if hint is bool:
+            kwargs["action"] = "store_true" if default is False else argparse.BooleanOptionalAction
+        elif typing.get_origin(hint) is tuple and _scalar(typing.get_args(hint)[0]) is not None:
+            kwargs |= {"nargs": "+", "type": _scalar(typing.get_args(hint)[0])}
+            default = " ".join(str(v) for v in default) if not required else default
+        elif _scalar(hint) is not None:
+            kwargs["type"] = _scalar(hint)
+        else:
+            raise TypeError(f"{cls.__name__}.{f.name}: no command-line form for type {hint}; mark it cli=None")
+        if "choices" in f.metadata:
+            kwargs["choices"] = f.metadata["choices"]
+        if required:
+            kwargs["required"] = True
+        elif hint is not bool:
+            text = f"{text} (default: {default})" if text else f"default: {default}"
+        parser.add_argument(flag, help=text or None, **kwargs)
+
+
+def config_from_args[T](cls: type[T], args: argparse.Namespace, base: T | None = None) -> T:
+    """``base`` (or the defaults) with the options given on the command line applied; ValueError names a bad field."""
+    given = {f.name: getattr(args, f.name) for f, _, _ in cli_fields(cls) if hasattr(args, f.name)}
+    values = (dataclasses.asdict(base) if base is not None else {}) | given  # type: ignore[call-overload]
+    return config_from_dict(cls, values, where="command line")
