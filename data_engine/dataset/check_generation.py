@@ -17,6 +17,7 @@ from data_engine.dataset.schema import (
     read_json,
     shard_complete,
 )
+from data_engine.dataset.sidecar import sensor_mismatch
 
 
 def check_generation(out: Path, col: Collector) -> None:
@@ -43,9 +44,18 @@ def check_generation(out: Path, col: Collector) -> None:
         if partial.name not in listed and base not in listed:
             col.warning(partial, "unfinished shard (interrupted generation; not part of the dataset, --resume redoes "
                                  "it)")
-    for shard in on_disk:
-        if shard_complete(shard):  # incomplete ones are reported above; their contents are not the dataset
-            check_shard(shard, col, expected_name=shard.name)
+    finished = [shard for shard in on_disk if shard_complete(shard)]
+    sidecars = []
+    for shard in finished:
+        try:
+            sidecars.append((shard / SIDECAR, read_json(shard / SIDECAR)))
+        except (OSError, ValueError):
+            pass  # reported by the shard check
+    mismatch = sensor_mismatch(sidecars)
+    if mismatch is not None:
+        col.problem(out, mismatch)
+    for shard in finished:  # incomplete ones are reported above; their contents are not the dataset
+        check_shard(shard, col, expected_name=shard.name)
 
 
 def _check_manifest(out: Path, path: Path, manifest: dict, col: Collector) -> list[str]:

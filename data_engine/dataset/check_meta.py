@@ -11,6 +11,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE
+from data_engine.config_io import config_from_dict
 from data_engine.dataset.report import Collector, short_error
 from data_engine.dataset.schema import (
     CODEBASE_VERSION,
@@ -22,8 +23,10 @@ from data_engine.dataset.schema import (
     TASKS,
     build_features,
 )
+from data_engine.dataset.sidecar import differing_fields
 from data_engine.sensors.cameras import CameraConfig
 from data_engine.sensors.lidar import LidarConfig
+from data_engine.sim.world import WorldConfig
 
 EPISODE_COLUMNS = ("episode_index", "length", "dataset_from_index", "dataset_to_index", "data/chunk_index",
                    "data/file_index")
@@ -222,6 +225,13 @@ def check_sidecar(shard: ShardContext, sidecar: dict, episodes: list[dict] | Non
                        ("densities", sorted({e.get("vehicles") for e in side_eps if e.get("vehicles") is not None}))):
         if sidecar.get(key) != value:
             col.problem(path, f"{key} is {sidecar.get(key)!r}, expected {value} (from its episodes)")
+    _check_episode_worlds(path, side_eps, col)
+    towns = sorted({e.get("town") for e in side_eps if isinstance(e.get("town"), str)})
+    maps = sidecar.get("map")
+    if not isinstance(maps, dict) or sorted(maps) != towns:
+        col.problem(path, f"map describes {sorted(maps) if isinstance(maps, dict) else maps!r}, expected one entry per "
+                          f"town of its episodes {towns}")
+    _check_sensor_config(path, sidecar, col)
     spec = sidecar.get("affordance_spec")
     if not isinstance(spec, dict):
         col.problem(path, "'affordance_spec' is missing")
@@ -232,3 +242,33 @@ def check_sidecar(shard: ShardContext, sidecar: dict, episodes: list[dict] | Non
     if spec.get("lookahead_distance") != LOOKAHEAD_DISTANCE:
         col.problem(path, f"affordance_spec lookahead_distance is {spec.get('lookahead_distance')!r}, expected "
                           f"{LOOKAHEAD_DISTANCE}")
+
+
+def _check_episode_worlds(path: Path, side_eps: list[dict], col: Collector) -> None:
+    """Each episode carries the WorldConfig that drove it, matching the episode's town and density."""
+    for k, e in enumerate(side_eps):
+        where = f"episodes[{k}].world"
+        try:
+            world = config_from_dict(WorldConfig, e["world"], where)
+        except KeyError:
+            col.problem(path, f"{where} is missing (expected the WorldConfig of each episode)")
+            continue
+        except (TypeError, ValueError) as exc:
+            col.problem(path, f"{where} is not a valid WorldConfig ({exc})")
+            continue
+        if world.town != e.get("town") or world.traffic.num_vehicles != e.get("vehicles"):
+            col.problem(path, f"{where} has town {world.town!r} with {world.traffic.num_vehicles} vehicles, expected "
+                              f"the episode's {e.get('town')!r} with {e.get('vehicles')!r}")
+
+
+def _check_sensor_config(path: Path, sidecar: dict, col: Collector) -> None:
+    """The rig's recorded configs are the generate_config's camera / lidar (what the features were built from)."""
+    recorded = (sidecar.get("sensors") or {}).get("config")
+    config = sidecar.get("generate_config")
+    if not isinstance(recorded, dict) or not isinstance(config, dict):
+        col.problem(path, "sensors.config / generate_config missing (expected the SensorConfig of the rig)")
+        return
+    for ours, theirs in (("camera", "camera"), ("lidar_config", "lidar")):
+        diff = differing_fields(recorded.get(ours), config.get(theirs))
+        if diff:
+            col.problem(path, f"sensors.config.{ours} differs from generate_config.{theirs} in {diff[:8]}")

@@ -136,7 +136,9 @@ def _record_episodes(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRu
 def _shard_sidecar(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, episodes_meta: list[dict],
                    affordances: np.ndarray) -> dict[str, Any]:
     """``meta/mtarl.json``: provenance, episodes, maps, sensors, the affordance spec and the class balance."""
-    world, rig, _ = runner.get(shard.episodes[0].town, shard.episodes[0].vehicles)
+    # One rig for the whole shard (the sensors come from the config, whatever the town and density);
+    # the world differs per episode, so each episode entry carries its own world config.
+    _, rig, _ = runner.get(shard.episodes[0].town, shard.episodes[0].vehicles)
     return {
         "code_version": data_engine.__version__,
         "generator": "mtarl-data generate",
@@ -145,7 +147,6 @@ def _shard_sidecar(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunn
         "towns": sorted({e["town"] for e in episodes_meta}),
         "densities": sorted({e["vehicles"] for e in episodes_meta}),
         "fps": config.fps, "record_every": config.record_every,
-        "world": world.config.to_dict(),
         "map": {name: load_town(name).summary() for name in sorted({e["town"] for e in episodes_meta})},
         "sensors": rig.metadata(),
         "affordance_spec": spec_as_dict(),

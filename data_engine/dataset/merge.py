@@ -12,6 +12,7 @@ from data_engine.dataset.card import write_card
 from data_engine.dataset.columns import class_balance, read_affordances
 from data_engine.dataset.files import dumps, staged_dir
 from data_engine.dataset.schema import LIDAR_KEY, SIDECAR, find_shards, read_json, repo_id_for
+from data_engine.dataset.sidecar import sensor_mismatch, union_maps
 
 
 def merge_shards(sources: list[Path], out: Path, repo_id: str | None = None) -> Path:
@@ -21,13 +22,18 @@ def merge_shards(sources: list[Path], out: Path, repo_id: str | None = None) -> 
     roots = find_shards(sources)
     if out.exists():
         raise FileExistsError(f"{out}: already exists; choose a new --out for the merged dataset")
+    located = [(r / SIDECAR, read_json(r / SIDECAR)) for r in roots]
+    mismatch = sensor_mismatch(located)
+    if mismatch is not None:
+        raise ValueError(mismatch)
+    maps = union_maps(located)  # before any work: a conflict is an error
+    sidecars = [side for _, side in located]
     repo_id = repo_id or repo_id_for(out.name)
     with staged_dir(out) as partial:
         with _typed_array_parquet(roots[0]):
             # concatenate_data=False: one data file per source file (the pandas concat path breaks on 2-D arrays).
             aggregate_datasets([repo_id_for(r.name) for r in roots], repo_id, roots=roots, aggr_root=partial,
                                concatenate_data=False)
-        sidecars = [read_json(r / SIDECAR) for r in roots if (r / SIDECAR).is_file()]
         episodes = []
         for side in sidecars:
             for ep in side.get("episodes", []):
@@ -37,6 +43,7 @@ def merge_shards(sources: list[Path], out: Path, repo_id: str | None = None) -> 
         merged.update({"shard": out.name, "merged_from": [r.name for r in roots], "episodes": episodes,
                        "towns": sorted({t for s in sidecars for t in s.get("towns", [])}),
                        "densities": sorted({d for s in sidecars for d in s.get("densities", [])}),
+                       "map": maps,
                        "class_balance": class_balance(affordances)})
         (partial / SIDECAR).write_text(dumps(merged))
         write_card(partial, merged, affordances)
