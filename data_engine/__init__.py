@@ -1,3 +1,7 @@
 """mta-rl data engine: embedded urban driving world, sensors, expert driver and dataset recording."""
 
-__version__ = "0.1.0"
+from data_engine.version import code_version, package_version
+
+__version__ = package_version()
+
+__all__ = ["__version__", "code_version"]

@@ -140,7 +140,7 @@ def _shard_sidecar(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunn
     # the world differs per episode, so each episode entry carries its own world config.
     _, rig, _ = runner.get(shard.episodes[0].town, shard.episodes[0].vehicles)
     return {
-        "code_version": data_engine.__version__,
+        "code_version": data_engine.code_version(),
         "generator": "mtarl-data generate",
         "shard": shard.name, "worker": shard.worker, "index": shard.index,
         "episodes": episodes_meta,
@@ -308,7 +308,7 @@ def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
                            "frames": sum(e["frames"] for e in side["episodes"])})
         manifest = {
             "format": "mtarl-generation/1",
-            "code_version": data_engine.__version__,
+            "code_version": data_engine.code_version(),
             "plan": config.plan_dict() if config is not None else previous.get("plan"),
             "config": config.to_dict() if config is not None else previous.get("config"),
             "shards": shards,

@@ -386,7 +386,7 @@ class EpisodeMcapWriter:
         self.frames = 0
         self._writer.add_metadata("episode", {
             "episode": str(spec.episode), "town": str(spec.town), "vehicles": str(spec.vehicles),
-            "seed": str(spec.seed), "fps": f"{fps:g}", "code_version": data_engine.__version__, "source": source})
+            "seed": str(spec.seed), "fps": f"{fps:g}", "code_version": data_engine.code_version(), "source": source})
 
     # -- shared by live writing and export
     def write_record(self, record: FrameRecord) -> None:

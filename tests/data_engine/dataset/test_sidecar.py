@@ -14,6 +14,7 @@ from data_engine.dataset.schema import SIDECAR
 from data_engine.dataset.sidecar import differing_fields
 from data_engine.dataset.validate import validate
 from data_engine.sensors.lidar import LidarConfig
+from data_engine.version import code_version, package_version
 
 
 @pytest.fixture(scope="module")
@@ -37,6 +38,8 @@ def _sidecar(root: Path) -> dict:
 
 def test_each_episode_carries_its_own_world_config(generations: dict[str, Path]) -> None:
     side = _sidecar(generations["mixed"] / "shard-000-0000")
+    assert side["code_version"] == code_version() and side["code_version"].startswith(package_version())
+    assert json.loads((generations["mixed"] / "manifest.json").read_text())["code_version"] == code_version()
     assert side["densities"] == [2, 3] and "world" not in side
     assert [e["vehicles"] for e in side["episodes"]] == [2, 3]
     assert [e["world"]["traffic"]["num_vehicles"] for e in side["episodes"]] == [2, 3]
