@@ -135,8 +135,7 @@ def test_bev_from_range_image_unprojects_then_bins() -> None:
     assert _hits(bev) == [(1, 165, 127)]
 
 
-def test_ransac_ground_follows_fitted_plane() -> None:
-    pytest.importorskip("open3d")
+def test_ransac_ground_follows_fitted_plane() -> None:  # open3d is a hard dependency: a broken install fails here
     rng = np.random.default_rng(0)
     ground = np.c_[rng.uniform(1, 30, (4000, 2)) - [0, 15], np.full(4000, 0.5)]  # ground 0.5 m up (mount error)
     obstacle = np.array([[10.0, 3.0, 1.6]] * 3)  # 1.1 m above that plane

@@ -130,11 +130,11 @@ def test_report_replaces_previous_report_but_not_other_dirs(tmp_path: Path):
     (other / "keep.txt").write_text("x")
     with pytest.raises(FileExistsError):
         write_report(other, acc2.compute(), None, META)
-    assert (other / "keep.txt").exists()
+    assert [p.name for p in other.iterdir()] == ["keep.txt"] and (other / "keep.txt").read_text() == "x"
     empty = tmp_path / "empty"
     empty.mkdir()
     write_report(empty, acc2.compute(), None, META)
-    assert (empty / "metrics.json").exists()
+    assert read_metrics(empty) == acc2.compute()
 
 
 def test_failed_report_leaves_nothing(tmp_path: Path):

@@ -1,3 +1,4 @@
+import csv
 import json
 from pathlib import Path
 
@@ -115,8 +116,13 @@ def test_loss_decreases_and_checkpoint_round_trip(tiny_data, tmp_path):
     losses = result["losses"]
     assert len(losses) == 30 and np.mean(losses[-5:]) < np.mean(losses[:5])
     run = tmp_path / "run"
-    for name in ("last.pt", "best.pt", "config.json", "metrics.csv"):
-        assert (run / name).exists()
+    saved = json.loads((run / "config.json").read_text())
+    assert saved["train"]["out"] == str(run) and saved["train"]["max_steps"] == 30
+    with open(run / "metrics.csv", newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["split"] == "train"]
+    assert [int(r["step"]) for r in rows][-1] == 30
+    assert float(rows[-1]["loss"]) == pytest.approx(losses[-1], rel=1e-5, abs=1e-6)
+    assert 1 <= load_checkpoint(run / "best.pt")["step"] <= 30
     state = load_checkpoint(run / "last.pt")
     assert state["step"] == 30 and state["affordance_spec"]["lookahead_distance"] == 30.0
     predictor = Predictor.from_checkpoint(run / "last.pt")

@@ -69,8 +69,15 @@ def test_round_trip_through_lerobot(generation):
     assert GenerateConfig.from_dict(json.loads((out / "manifest.json").read_text())["config"]) == config
     assert GenerateConfig.from_dict(side["generate_config"]) == config
     assert len(side["sensors"]["lidar"]["elevations_rad"]) == config.lidar.channels
-    assert (root / "README.md").read_text().count("Class balance") == 1
-    assert (root / "meta" / "affordance_histograms.png").stat().st_size > 5000
+    card = (root / "README.md").read_text()
+    for name, row in side["class_balance"].items():  # the card shows the sidecar's balance of these 20 frames
+        assert row["positive"] + row["negative"] == 20
+        assert f"| {name} | {row['positive']} | {row['negative']} | {row['positive_fraction']:.3f} |" in card
+    assert "| episodes | 2 |" in card and "| frames | 20 at 2 fps" in card
+    import matplotlib.image
+
+    histograms = matplotlib.image.imread(root / "meta" / "affordance_histograms.png")
+    assert histograms.shape[:2] == (640, 880) and histograms.std() > 0.05  # 11 x 8 in at 80 dpi, not blank
 
 
 def test_shard_opens_in_lerobot_dataset_viz(generation, tmp_path):
@@ -142,14 +149,12 @@ def test_two_cluster_slices_share_one_directory(tmp_path):
 
 
 def test_plan_slices_partition_the_episodes():
-    config = tiny_config("/unused", episodes=11, workers=2, episodes_per_shard=2, num_shards=3)
     seen = []
     for i in range(3):
         for shard in plan_shards(tiny_config("/unused", episodes=11, workers=2, episodes_per_shard=2, num_shards=3,
                                              shard_index=i)):
             seen += [e.episode for e in shard.episodes]
     assert sorted(seen) == list(range(11))
-    del config
 
 
 @pytest.mark.slow
@@ -171,7 +176,9 @@ def test_sigkill_mid_shard_then_resume(tmp_path):
         pytest.fail("generation did not reach the second shard in time")
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    assert (out / "shard-000-0000" / SIDECAR).exists()
+    from data_engine.dataset.validate import validate
+
+    assert validate(out / "shard-000-0000") == []  # the finished shard survives the kill intact
     assert not (out / "shard-000-0001").exists()  # the unfinished shard is only ever a .partial
     resumed = subprocess.run([*cmd, "--resume"], env=env, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
@@ -179,9 +186,39 @@ def test_sigkill_mid_shard_then_resume(tmp_path):
     episodes = sorted(e for s in manifest["shards"] for e in s["episodes"])
     assert episodes == [0, 1, 2, 3]
     assert not list(out.glob(f"*{PARTIAL_SUFFIX}"))
+    assert validate(out) == []
+
+
+def _episode_columns(out: Path, name: str) -> dict[int, np.ndarray]:
+    """Episode id of the generation -> that episode's rows of one column, over all shards."""
+    by_episode = {}
+    for shard in sorted(p for p in out.iterdir() if p.name.startswith("shard-")):
+        side = json.loads((shard / SIDECAR).read_text())
+        values = _columns(shard, name)
+        index = _columns(shard, "episode_index").ravel().astype(int)
+        for e in side["episodes"]:
+            by_episode[e["episode"]] = values[index == e["episode_index"]]
+    return by_episode
+
+
+@pytest.mark.slow
+def test_two_workers_generate_a_valid_dataset_with_the_same_episodes(tmp_path, monkeypatch):
     from data_engine.dataset.validate import validate
 
-    assert validate(out) == []
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
+    config = dict(towns=TOWN, episodes=2, frames_per_episode=3, vehicles=(3,), episodes_per_shard=1, seed=2)
+    two = generate(tiny_config(str(tmp_path / "two"), workers=2, **config))
+    assert [(s["name"], s["episodes"]) for s in two["shards"]] == [("shard-000-0000", [0]), ("shard-001-0000", [1])]
+    assert two["episodes"] == 2 and two["frames"] == 6
+    assert validate(tmp_path / "two") == []
+    assert "OMP_NUM_THREADS" not in os.environ  # set for the workers only
+    # The same episodes (seeded per episode, not per worker) as one worker writes them.
+    generate(tiny_config(str(tmp_path / "one"), workers=1, **config))
+    for column in ("observation.affordances", "action", "observation.pose"):
+        one, both = _episode_columns(tmp_path / "one", column), _episode_columns(tmp_path / "two", column)
+        assert sorted(one) == sorted(both) == [0, 1]
+        for episode in one:
+            np.testing.assert_array_equal(one[episode], both[episode])
 
 
 @pytest.mark.slow

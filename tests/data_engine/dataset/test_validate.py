@@ -173,11 +173,17 @@ def test_dataset_info(generation: Path) -> None:
     assert info["fps"] == 2 and info["towns"] == ["procedural:1"] and info["densities"] == [3]
     assert info["cameras"] == {name: [32, 64, 3] for name in ("cam_left", "cam_front", "cam_right")}
     assert info["lidar_shape"] == [8, 128] and info["size_mb"] > 0
-    for row in info["class_balance"].values():
-        assert row["positive"] + row["negative"] == info["frames"]
-        assert 0.0 <= row["positive_fraction"] <= 1.0
+    # Recomputed from the parquet files; equal to what the generator counted in memory (the sidecars).
+    sidecars = [json.loads((generation / shard / "meta" / "mtarl.json").read_text()) for shard in (SHARD0, SHARD1)]
+    for name, row in info["class_balance"].items():
+        positive = sum(side["class_balance"][name]["positive"] for side in sidecars)
+        assert (row["positive"], row["negative"]) == (positive, info["frames"] - positive)
+        assert row["positive_fraction"] == round(positive / info["frames"], 4)
     single = dataset_info(generation / SHARD0)
     assert (single["frames"], single["episodes"], single["shards"]) == (5, 1, 1)
     assert sum(single["class_balance"]["hazard_stop"][k] for k in ("positive", "negative")) == 5
-    text = format_info(info)
-    assert "frames" in text and "hazard_stop" in text and "8x128" in text
+    lines = format_info(info).splitlines()
+    assert "frames     10" in lines and "lidar      8x128" in lines and "towns      procedural:1" in lines
+    hazard = info["class_balance"]["hazard_stop"]
+    assert any(line.split() == ["hazard_stop", str(hazard["positive"]), str(hazard["negative"]),
+                                f"{hazard['positive_fraction']:.4f}"] for line in lines)

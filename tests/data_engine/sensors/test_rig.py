@@ -79,7 +79,10 @@ def test_snapshot_png(tmp_path):
     summary = write_snapshot(out, town="procedural:1", seed=0, vehicles=8, warmup_steps=20,
                              sensor_config=SensorConfig(lidar_config=SMALL_LIDAR))
     assert out.stat().st_size > 50_000 and summary["lidar_points"] > 100
-    assert (tmp_path / "frame.json").exists()
+    import json
+
+    saved = json.loads((tmp_path / "frame.json").read_text())
+    assert saved["lidar_points"] == summary["lidar_points"] and saved["png"] == str(out)
 
 
 def test_bench_with_sensors_prints_one_json_object(capsys):
