@@ -121,8 +121,8 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    from data_engine.dataset.files import dumps
     from data_engine.dataset.info import dataset_info, format_info
+    from data_engine.jsonio import dumps
 
     info = dataset_info(Path(args.path))
     print(dumps(info) if args.json else format_info(info))

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from data_engine.dataset.files import write_json
+from data_engine.jsonio import write_json
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import World, WorldConfig

@@ -1,56 +1,17 @@
-"""Writing the data engine's files: JSON sanitising, atomic JSON writes and ``.partial`` staging (one place each).
-
-Nothing half-written ever carries a final name: a JSON file goes to ``<name>.tmp`` and is moved
-over the final path with ``os.replace``; a shard or merged dataset is built in ``<name>.partial``
-and renamed when complete, so an interrupted one stays visibly unfinished (``--resume`` redoes it).
-"""
+"""``.partial`` staging of dataset directories (one place): a shard or merged dataset is built in
+``<name>.partial`` and renamed when complete, so an interrupted one stays visibly unfinished
+(``--resume`` redoes it) and nothing half-written ever carries a final name. JSON files go through
+``data_engine.jsonio.write_json`` (a temporary file, then ``os.replace``)."""
 
 from __future__ import annotations
 
 import contextlib
-import json
-import math
 import os
 import shutil
-from collections.abc import Iterator, Mapping
-from enum import Enum
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 from data_engine.dataset.schema import PARTIAL_SUFFIX
-
-TMP_SUFFIX = ".tmp"
-
-
-def jsonable(value: Any) -> Any:
-    """numpy scalars / arrays, enums and tuples as JSON types; NaN / inf as null (they are not valid JSON)."""
-    if isinstance(value, Mapping):
-        return {str(k): jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [jsonable(v) for v in value]
-    if isinstance(value, Enum):
-        return jsonable(value.value)
-    if hasattr(value, "tolist") and not isinstance(value, str):  # numpy arrays and scalars
-        return jsonable(value.tolist())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
-def dumps(value: Any, *, compact: bool = False) -> str:
-    """Strict JSON text of ``value`` (through :func:`jsonable`): indented, or compact for log messages."""
-    if compact:
-        return json.dumps(jsonable(value), separators=(",", ":"), allow_nan=False)
-    return json.dumps(jsonable(value), indent=2, allow_nan=False)
-
-
-def write_json(path: Path, value: Any) -> Path:
-    """Write ``value`` as indented JSON to ``path`` atomically (a temporary file, then ``os.replace``)."""
-    path = Path(path)
-    tmp = path.with_name(path.name + TMP_SUFFIX)
-    tmp.write_text(dumps(value))
-    os.replace(tmp, path)
-    return path
 
 
 def partial_path(final: Path) -> Path:

@@ -38,7 +38,7 @@ from data_engine.affordances import spec_as_dict
 from data_engine.dataset.columns import class_balance
 from data_engine.dataset.config import GenerateConfig, tiny_config
 from data_engine.dataset.episode import EpisodeRunner, frame_vectors, mcap_record
-from data_engine.dataset.files import dumps, staged_dir, write_json
+from data_engine.dataset.files import staged_dir
 from data_engine.dataset.mcap_log import EpisodeMcapWriter, SensorLayout
 from data_engine.dataset.plan import EpisodeSpec, ShardSpec, plan_shards
 from data_engine.dataset.schema import (
@@ -51,6 +51,7 @@ from data_engine.dataset.schema import (
     repo_id_for,
     shard_complete,
 )
+from data_engine.jsonio import dumps, write_json
 from data_engine.sim.towns import load_town, town_label
 
 logger = logging.getLogger(__name__)

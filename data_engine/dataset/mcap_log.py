@@ -42,7 +42,6 @@ from mcap.writer import CompressionType, Writer
 
 import data_engine
 from data_engine.affordances import AFFORDANCE_NAMES, AFFORDANCES
-from data_engine.dataset.files import TMP_SUFFIX, dumps
 from data_engine.dataset.plan import EpisodeSpec
 from data_engine.dataset.schema import (
     ACTION_NAMES,
@@ -54,6 +53,7 @@ from data_engine.dataset.schema import (
     STATE_NAMES,
     read_json,
 )
+from data_engine.jsonio import TMP_SUFFIX, dumps
 from data_engine.sensors.cameras import CameraConfig, carla_yaw_to_ccw
 from data_engine.sensors.lidar import LidarConfig
 

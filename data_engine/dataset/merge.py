@@ -10,9 +10,10 @@ import numpy as np
 
 from data_engine.dataset.card import write_card
 from data_engine.dataset.columns import class_balance, read_affordances
-from data_engine.dataset.files import dumps, staged_dir
+from data_engine.dataset.files import staged_dir
 from data_engine.dataset.schema import LIDAR_KEY, SIDECAR, find_shards, read_json, repo_id_for
 from data_engine.dataset.sidecar import sensor_mismatch, union_maps
+from data_engine.jsonio import dumps
 
 
 def merge_shards(sources: list[Path], out: Path, repo_id: str | None = None) -> Path:

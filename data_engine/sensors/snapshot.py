@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
 from data_engine.affordances import AFFORDANCES
+from data_engine.jsonio import write_json
 from data_engine.sensors.rig import SensorConfig, SensorFrame, SensorRig
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl
@@ -92,5 +92,5 @@ def write_snapshot(out: Path, town: str = "town03", seed: int = 0, vehicles: int
     plt.close(fig)
     summary = {"png": str(out), "town": town, "seed": seed, "step": frame.step, "affordances": aff.as_dict(),
                "weather": frame.weather.as_dict(), "lidar_points": n_points}
-    out.with_suffix(".json").write_text(json.dumps(summary, indent=2, default=float))
+    write_json(out.with_suffix(".json"), summary)
     return summary
