@@ -1,4 +1,3 @@
-import csv
 import json
 from pathlib import Path
 
@@ -116,6 +115,8 @@ def test_loss_decreases_and_checkpoint_round_trip(tiny_data, tmp_path):
     losses = result["losses"]
     assert len(losses) == 30 and np.mean(losses[-5:]) < np.mean(losses[:5])
     run = tmp_path / "run"
+    import csv
+
     saved = json.loads((run / "config.json").read_text())
     assert saved["train"]["out"] == str(run) and saved["train"]["max_steps"] == 30
     with open(run / "metrics.csv", newline="") as f:
