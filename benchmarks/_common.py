@@ -22,8 +22,12 @@ def cpu_model() -> str:
 
 
 def run_header() -> dict[str, Any]:
-    """Date, command line and machine of this run (recorded with every result)."""
+    """Date, code version (git SHA), command line, machine and load of this run (recorded with every result)."""
+    from data_engine import code_version
+
     return {"date": datetime.now().isoformat(timespec="seconds"),
+            "code_version": code_version(),
+            "load_average_1_5_15min": [round(v, 2) for v in os.getloadavg()],
             "command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]),
             "machine": {"processor": platform.processor() or cpu_model(), "machine": platform.machine(),
                         "cpu_count": os.cpu_count(), "platform": platform.platform(),

@@ -1,9 +1,10 @@
 """A spinning LiDAR ray-cast against the scene geometry with open3d's Embree ``RaycastingScene``.
 
-Why open3d and not pybullet for the rays: open3d's Embree-backed ``RaycastingScene.cast_rays`` was
-measured at ~7.6 M rays/s single-threaded, against ~0.5 M rays/s for ``pybullet.rayTestBatch`` over
-the same rays and geometry; ``benchmarks/lidar_speed.py`` repeats the comparison (a whole 32 x 1024
-``Lidar.scan`` with 60 moving vehicles takes ~9 ms there, ``rayTestBatch`` ~80-130 ms on the same rays).
+Why open3d and not pybullet for the rays: open3d's Embree-backed ``RaycastingScene.cast_rays`` casts
+about 10x the rays per second of ``pybullet.rayTestBatch`` over the same rays and geometry, with
+identical hits, single-threaded. The figures come from ``benchmarks/sensor_speed.py`` (town03, 60
+vehicles, whole ``Lidar.scan`` calls) and ``benchmarks/lidar_speed.py`` (synthetic grid, 32 x 1024
+and 64 x 2048); their JSON is in ``benchmarks/results/`` and the table in BENCHMARKS.md.
 The pybullet scene is still what the cameras render (another module); the LiDAR only shares the
 geometry containers of ``data_engine.sensors.shapes``.
 
@@ -35,7 +36,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import open3d as o3d  # Embree rays, ~15x pybullet.rayTestBatch (see the module docstring)
+import open3d as o3d  # Embree rays, ~10x pybullet.rayTestBatch (see the module docstring)
 
 from data_engine.config_io import DictConfig
 from data_engine.sensors.shapes import BoxSet, TriangleMesh
