@@ -26,9 +26,9 @@ import os
 import queue
 import shutil
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from tqdm import tqdm
@@ -164,6 +164,10 @@ def _single_threaded_libraries() -> None:
     torch.set_num_threads(1)
 
 
+class QueueLike(Protocol):
+    def get(self, block: bool = True, timeout: float | None = None) -> Any: ...
+
+
 THREAD_ENV_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
 
 
@@ -221,6 +225,31 @@ def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int,
         runner.close()
 
 
+class _Process(Protocol):
+    def is_alive(self) -> bool: ...
+
+
+def collect_results(results: QueueLike, procs: Sequence[_Process], expected: int, poll_s: float = 1.0) -> list[str]:
+    """Wait for ``expected`` shard reports from the workers (or until none is alive); returns their errors.
+
+    Only an empty poll is retried: anything else (a malformed report, a broken queue) raises, so a
+    worker problem is never swallowed while the loop waits.
+    """
+    errors: list[str] = []
+    remaining = expected
+    while remaining and any(p.is_alive() for p in procs):
+        try:
+            kind, payload = results.get(timeout=poll_s)
+        except queue.Empty:
+            continue
+        if kind == "error":
+            errors.append(payload)
+        elif kind != "done":
+            raise ValueError(f"unexpected worker report {kind!r}")
+        remaining -= 1
+    return errors
+
+
 def generate(config: GenerateConfig) -> dict:
     """Run (this slice of) a generation; returns the manifest."""
     out = Path(config.out)
@@ -266,20 +295,14 @@ def generate(config: GenerateConfig) -> dict:
         with single_threaded_env():  # a spawned process copies os.environ when it starts
             for proc in procs:
                 proc.start()
-        remaining = len(todo)
         try:
-            while remaining and any(p.is_alive() for p in procs):
-                try:
-                    kind, payload = results.get(timeout=1.0)
-                except queue.Empty:
-                    continue
-                if kind == "error":
-                    errors.append(payload)
-                remaining -= 1
-        finally:  # Ctrl-C / an error here: no worker outlives the generation
+            errors += collect_results(results, procs, len(todo))
+        except BaseException:  # Ctrl-C / an error here: no worker outlives the generation
             for proc in procs:
-                if proc.is_alive() and remaining:
+                if proc.is_alive():
                     proc.terminate()
+            raise
+        finally:
             for proc in procs:
                 proc.join()
         errors += [f"worker exited with code {p.exitcode}" for p in procs if p.exitcode not in (0, None)]

@@ -56,3 +56,30 @@ def test_single_threaded_env_is_restored(monkeypatch: pytest.MonkeyPatch) -> Non
     with pytest.raises(KeyError), single_threaded_env():
         raise KeyError("worker start failed")
     assert "OMP_NUM_THREADS" not in os.environ
+
+
+class _Alive:
+    def __init__(self, polls: int) -> None:
+        self.polls = polls  # is_alive() answers True this many times
+
+    def is_alive(self) -> bool:
+        self.polls -= 1
+        return self.polls >= 0
+
+
+def test_collect_results_retries_only_empty_polls() -> None:
+    import queue
+
+    from data_engine.dataset.generate import collect_results
+
+    results: queue.Queue = queue.Queue()
+    for report in (("done", {}), ("error", "RuntimeError: boom"), ("done", {})):
+        results.put(report)
+    assert collect_results(results, [_Alive(10)], expected=3, poll_s=0.01) == ["RuntimeError: boom"]
+    assert collect_results(results, [_Alive(3)], expected=1, poll_s=0.01) == []  # empty polls until the worker ends
+    results.put("not a (kind, payload) pair")
+    with pytest.raises(ValueError, match="unpack"):  # was swallowed by `except Exception: continue`
+        collect_results(results, [_Alive(10)], expected=1, poll_s=0.01)
+    results.put(("finished", None))
+    with pytest.raises(ValueError, match="unexpected worker report 'finished'"):
+        collect_results(results, [_Alive(10)], expected=1, poll_s=0.01)
