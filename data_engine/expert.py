@@ -1,10 +1,11 @@
 """Privileged rule-based expert driver (the CARLA autopilot's role in data collection).
 
-It reads ground truth from the world (affordances, lead-vehicle speed, junction
-reservations), follows its route with pure pursuit, keeps speed limits and slows for
+It reads ground truth from the world's public oracle queries (affordances, lead-vehicle
+speed, desired speed, junction reservations), follows its route with pure pursuit, keeps speed limits and slows for
 curves, car-follows with IDM, stops for red/yellow lights, makes full stops at stop
 signs, yields to pedestrians and to background vehicles holding a conflicting junction
-movement, and replans a new route at the destination.
+movement, and replans a new route at the destination (``replan=False``: keeps its route and
+stops at its end, for fixed evaluation routes).
 
 Noise injection (short, temporally correlated steering/throttle perturbations with natural
 recovery, as in CIL/TransFuser data collection) makes lateral offsets and heading errors
@@ -43,6 +44,7 @@ class ExpertConfig:
     noise_junction_margin: float = 20.0
     pedestrian_caution: float = 4.5  # m from the route centre: walkers this close ahead are yielded to
     replan_min_length: float = 250.0
+    replan: bool = True  # False: never replace the route (fixed evaluation routes); brake to a stop at its end
     # Scenario mix: probability that a (re)planned route is forced through a stop-sign approach
     # or a signalised approach, so the rare categorical affordances get enough positives.
     via_stop_sign_probability: float = 0.5
@@ -85,7 +87,7 @@ class ExpertDriver:
         world, cfg = self.world, self.config
         ego = world.ego
         route = world.route
-        s_centre = world.route_progress
+        s_centre = world.route_frame().s
         lookahead = max(4.0, 2.0 + cfg.lookahead_time * ego.speed)
         # Pure pursuit from the rear axle toward the route point ``lookahead`` ahead.
         rear = ego.cfg.wheelbase / 2.0
@@ -99,35 +101,17 @@ class ExpertDriver:
         angle = math.atan(ego.cfg.wheelbase * curvature)
         return max(-1.0, min(1.0, angle / ego.cfg.max_steer))
 
-    def _curve_speed(self) -> float:
-        world, cfg = self.world, self.config
-        route = world.route
-        s0 = world.route_progress
-        speeds = [cfg.max_speed]
-        for ahead in (5.0, 10.0, 15.0, 20.0):
-            a = route.index_at(s0 + ahead)
-            b = route.index_at(s0 + ahead + 6.0)
-            if b <= a:
-                continue
-            dh = abs(math.remainder(float(route.heading[b] - route.heading[a]), 2 * math.pi))
-            ds = float(route.s[b] - route.s[a])
-            curvature = dh / max(ds, 1e-3)
-            if curvature > 1e-3:
-                # Allow braking down to the curve speed over the distance to it.
-                v_curve = math.sqrt(cfg.lateral_accel / curvature)
-                speeds.append(math.sqrt(v_curve ** 2 + 2 * cfg.comfort_decel * max(ahead - 5.0, 0.0)))
-        return min(speeds)
-
     def _longitudinal(self, dt: float) -> float:
         world, cfg = self.world, self.config
         ego = world.ego
         aff = world.affordances()
         v = ego.speed
-        v0 = max(1.0, min(aff.speed_limit * cfg.speed_factor, self._curve_speed()))
+        v0 = world.desired_speed(speed_factor=cfg.speed_factor, max_speed=cfg.max_speed,
+                                 lateral_accel=cfg.lateral_accel, comfort_decel=cfg.comfort_decel)
         D = LOOKAHEAD_DISTANCE
         obstacles: list[tuple[float, float]] = []  # (gap from the front bumper, obstacle speed)
         if aff.vehicle_distance < D:
-            obstacles.append((aff.vehicle_distance, world.lead_vehicle_speed))
+            obstacles.append((aff.vehicle_distance, world.lead_vehicle_speed()))
         if aff.pedestrian_distance < D:
             obstacles.append((aff.pedestrian_distance, 0.0))
         wide = world.pedestrian_near_path(cfg.pedestrian_caution)
@@ -155,6 +139,12 @@ class ExpertDriver:
             dist = world.next_connector_distance()
             if dist is not None and dist > 0.5:
                 obstacles.append((max(dist - cfg.stop_margin, 0.0), 0.0))
+        if not cfg.replan:
+            # Fixed route: a virtual standing obstacle placed so the car's centre stops ~1 m before the end.
+            half = ego.cfg.length / 2.0
+            to_end = world.route.length - world.route_frame().s - half
+            if to_end < D:
+                obstacles.append((max(to_end + half + cfg.min_gap - 1.0, 0.0), 0.0))
         accel = cfg.max_accel * (1.0 - (v / v0) ** 4)
         for gap, speed in obstacles:
             s_star = cfg.min_gap + max(0.0, v * cfg.time_headway + v * (v - speed) / (
@@ -187,31 +177,55 @@ class ExpertDriver:
         return self._noise_left > 0.0
 
     def plan_route(self, start_lane: int | None = None, start_s: float = 0.0):
-        """A route following the scenario mix (through a stop sign / light with some probability)."""
+        """A route following the scenario mix, with explicit probability bands per town.
+
+        One uniform draw ``u`` picks the scenario from fixed bands: ``[0, p_stop)`` a stop-sign
+        approach, ``[p_stop, p_stop + p_light)`` a signalised approach, the rest a random route. A band
+        whose feature the town lacks gives a random route; it does not shift the other band, so a town
+        without stop signs (CARLA Town01/02) gets p_light (20 %) light routes, not p_stop + p_light.
+        What happened is recorded for the episode metadata: ``last_scenario`` = ``{"scenario"
+        (drawn: stop_sign / traffic_light / random), "route" (what was built), "fallback" (None or why
+        the forced route could not be built), "u"}``, and since the last plan without ``start_lane``
+        (an episode's first route) ``scenario_log`` (every plan) and ``scenario_fallbacks`` (count).
+        """
         world, cfg = self.world, self.config
         net = world.network
         stop_lanes = sorted(net.stop_sign_lanes)
         light_lanes = sorted({ln.from_lane for ln in net.lanes if ln.is_connector and ln.tl_id is not None})
-        u = self.rng.random()
-        via = None
-        if stop_lanes and u < cfg.via_stop_sign_probability:
-            via = stop_lanes
-        elif light_lanes and u < cfg.via_stop_sign_probability + cfg.via_traffic_light_probability:
-            via = light_lanes
+        if start_lane is None or not hasattr(self, "scenario_log"):  # an episode's first route
+            self.scenario_log: list[dict] = []
+            self.scenario_fallbacks = 0
+        u = float(self.rng.random())
+        p_stop, p_light = cfg.via_stop_sign_probability, cfg.via_traffic_light_probability
+        scenario, via = "random", None
+        if u < p_stop:
+            if stop_lanes:
+                scenario, via = "stop_sign", stop_lanes
+        elif u < p_stop + p_light:
+            if light_lanes:
+                scenario, via = "traffic_light", light_lanes
+        record = {"scenario": scenario, "route": "random", "fallback": None, "u": round(u, 6)}
+        self.last_scenario = record
+        self.scenario_log.append(record)
         if via is not None:
             try:
-                return world.planner.route_via(self.rng, via, cfg.replan_min_length, start_lane=start_lane,
-                                               start_s=start_s)
-            except RouteError:
-                pass
+                route = world.planner.route_via(self.rng, via, cfg.replan_min_length, start_lane=start_lane,
+                                                start_s=start_s)
+                record["route"] = scenario
+                return route
+            except RouteError as exc:  # counted and recorded, then a random route as before
+                record["fallback"] = f"RouteError: {exc}"
+                self.scenario_fallbacks += 1
         if start_lane is None:
             return world.planner.random_route(self.rng, cfg.replan_min_length)
         return world.planner.random_route_from(start_lane, self.rng, cfg.replan_min_length, start_s=start_s)
 
     def _maybe_replan(self) -> None:
+        if not self.config.replan:
+            return
         world = self.world
         route = world.route
-        if route.length - world.route_progress > 15.0:
+        if route.length - world.route_frame().s > 15.0:
             return
         lane = int(route.lanes[-1])
         pos = world.network.project_to_lane(lane, world.ego.x, world.ego.y)
