@@ -25,7 +25,16 @@ from torch.utils.data import Dataset
 from tqdm import tqdm
 
 from data_engine.affordances import AFFORDANCE_NAMES, normalise_vector
-from data_engine.dataset.schema import CAMERA_KEYS, LIDAR_KEY, SIDECAR, STATE_NAMES, find_shards
+from data_engine.dataset.schema import (
+    CAMERA_KEYS,
+    LIDAR_KEY,
+    MANIFEST,
+    SIDECAR,
+    STATE_NAMES,
+    is_dataset_root,
+    list_shards,
+)
+from data_engine.dataset.schema import find_shards as _find_generation_shards
 from perception.config import ModelConfig
 from perception.episodes import EpisodeInfo, shard_episodes, shard_fingerprint
 
@@ -33,6 +42,20 @@ logger = logging.getLogger(__name__)
 CACHE_VERSION = 2  # 2: content-keyed entries, frame_index and speed arrays
 __all__ = ["AffordanceDataset", "build_cache", "episode_split", "find_shards", "load_shard", "preprocess_shard"]
 EpisodeFilter = Callable[[EpisodeInfo], bool]
+
+
+def find_shards(paths: list[str | Path]) -> list[Path]:
+    """Finished shard roots of shard roots, generation directories, or a data root holding generations
+    (e.g. ``data/paper`` of a plan: every subdirectory with a ``manifest.json``, sorted)."""
+    expanded: list[Path] = []
+    for raw in paths:
+        path = Path(raw)
+        if path.is_dir() and not is_dataset_root(path) and not list_shards(path):
+            generations = sorted(p for p in path.iterdir() if p.is_dir() and (p / MANIFEST).is_file())
+            expanded.extend(generations or [path])
+        else:
+            expanded.append(path)
+    return _find_generation_shards(expanded)
 
 
 def _read_column(files: list[Path], name: str) -> np.ndarray:
@@ -282,7 +305,7 @@ class AffordanceDataset(Dataset):
     def frame_table(self) -> dict[str, np.ndarray]:
         """Per kept sample, in dataset order: ``episode_id``, ``frame_index``, ``town``, ``vehicles``, ``speed``
         (m/s), ``fps`` (recorded frames per second), the episode's weather (``weather.<field>`` for its scalar
-        fields) and ``affordances`` (N, 9, physical units as recorded)."""
+        fields, and ``weather.sun_elevation_deg``) and ``affordances`` (N, 9, physical units as recorded)."""
         cols: dict[str, list] = {"episode_id": [], "frame_index": [], "town": [], "vehicles": [], "speed": [],
                                  "fps": []}
         weather: dict[str, list] = {}
@@ -299,6 +322,10 @@ class AffordanceDataset(Dataset):
             for name, value in ep.weather.items():
                 if isinstance(value, int | float):
                     weather.setdefault(f"weather.{name}", []).append(float(value))
+            sun = ep.weather.get("sun_direction")
+            if isinstance(sun, list | tuple) and len(sun) == 3:  # unit vector toward the sun: z = sin(elevation)
+                elevation = float(np.degrees(np.arcsin(np.clip(float(sun[2]), -1.0, 1.0))))
+                weather.setdefault("weather.sun_elevation_deg", []).append(elevation)
             affordances.append(np.asarray(part["affordances"][k]))
         out = {k: np.asarray(v) for k, v in cols.items()}
         out |= {k: np.asarray(v, dtype=np.float64) for k, v in weather.items() if len(v) == len(self.index)}

@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances
-from data_engine.sim.events import Event, EventDetector, EventKind, StepResult
+from data_engine.sim.events import Event, EventDetector, EventKind, StepResult, StopLines
 from data_engine.sim.geometry import box_corners
 from data_engine.sim.oracle import PEDESTRIAN_CORRIDOR, VEHICLE_CORRIDOR, Oracle, StoppingConstraint
 from data_engine.sim.pedestrians import Pedestrians, plan_crossing
@@ -25,6 +25,7 @@ from data_engine.sim.planner import Route, RoutePlanner
 from data_engine.sim.props import PropKind, PropsConfig, StaticProps, generate_props
 from data_engine.sim.road_network import LaneKind, RoadNetwork
 from data_engine.sim.signals import SignalController
+from data_engine.sim.snapshot import Snapshot
 from data_engine.sim.towns import load_town
 from data_engine.sim.traffic import Traffic, TrafficConfig
 from data_engine.sim.vehicle import EgoControl, EgoVehicle, EgoVehicleConfig
@@ -35,6 +36,7 @@ _NO_MARKS = np.zeros(0, dtype=np.int64)
 NO_PROGRESS_MIN_GAIN = 0.5  # m of route progress that resets the no-progress counter
 PROGRESS_RATE_LIMIT = 1.25  # route progress gained per step <= this x the distance driven + PROGRESS_SLACK
 PROGRESS_SLACK = 0.02  # m per step (the route bends under a car on the inside of a curve)
+DESTINATION_DISTANCE = 5.0  # m from the front bumper to the route's end: destination reached
 ROUTE_CONTINUATION = 2.0 * LOOKAHEAD_DISTANCE  # m of lane graph followed past the route end (see extended_route)
 
 # Re-exported: event records and the corridor widths used to live here.
@@ -98,18 +100,6 @@ class RouteFrame(NamedTuple):
     distance: float  # Euclidean distance to the route polyline (> |lateral| only past its ends)
 
 
-@dataclass(frozen=True)
-class Snapshot:
-    """All actor poses at one step (what a renderer needs)."""
-
-    step: int
-    time: float
-    ego: np.ndarray  # x, y, yaw, speed, length, width, height
-    vehicles: np.ndarray  # (N, 8): x, y, yaw, speed, length, width, height, color
-    pedestrians: np.ndarray  # (P, 4): x, y, heading, speed
-    light_states: dict[str, str]
-
-
 class World:
     """Ego + background traffic + pedestrians + signals; see DESIGN.md "The world".
 
@@ -134,7 +124,7 @@ class World:
         self.extra_static = StaticProps()  # placed by scenarios / tests (parked cars in lanes, ...)
         self.events = EventDetector(self)
         self.oracle = Oracle(self)
-        lines = self.events.lines  # kept under the old names for the sensor rig (stop-line paint)
+        lines = self.events.lines  # old names of World.stop_lines' arrays (tests of the sensor package)
         self._line_xy, self._line_dir, self._line_half = lines.xy, lines.direction, lines.half_width
         self._prop_grid_dirty = True
         self._static_near_key: tuple[float, float] | None = None
@@ -164,7 +154,12 @@ class World:
             self._prop_grid_dirty = False
         return self._static
 
-    _all_static = all_static  # old name, still read by the sensor rig and the renderer
+    _all_static = all_static  # old name (tests of the sensor package still use it)
+
+    @property
+    def stop_lines(self) -> StopLines:
+        """Every stop line (lights and stop signs) of the network: position, direction, half width."""
+        return self.events.lines
 
     def static_near_ego(self) -> tuple[np.ndarray, np.ndarray]:
         """(indices of static props within ~60 m of the ego, every prop's bounding radius).
@@ -294,7 +289,7 @@ class World:
         self.time = self.step_count * self.dt
         self.signals.step(self.time)
         self._maybe_spawn_pedestrians()
-        self.pedestrians.step(self.dt)
+        self.pedestrians.step(self.dt, blocker=(ego.x, ego.y, ego.yaw, ego.cfg.length, ego.cfg.width))
         self._frame_cache = None
         # Where the car is: the nearest waypoint within -3..+25 (a local search: SUMO connector shapes
         # can kink back, which a tighter window gets stuck on). What it earned: _advance_progress.
@@ -320,14 +315,23 @@ class World:
             detector.background_collisions()
         detector.stop_lines(events)
         detector.surface(events)
-        if not self._destination_done and self.route_progress >= self.route.length - 3.0 and math.hypot(
-                ego.x - self.route.xy[-1, 0], ego.y - self.route.xy[-1, 1]) < 5.0:
+        if not self._destination_done and self._at_destination():
             self._destination_done = True
             events.append(Event(EventKind.DESTINATION, self.step_count))
         if self._track_progress and self.step_count % self.config.control_interval == 0:
             self._count_progress()
         return StepResult(self.step_count, self.time, tuple(events), self.route_index, self.route_progress,
                           self.route.length, detector.off_road, detector.off_lane, distance)
+
+    def _at_destination(self) -> bool:
+        """The front bumper is within DESTINATION_DISTANCE of the route's end, along the route and as the
+        crow flies (a route ending at a stop line is done standing at its red light, front ~4 m short)."""
+        front_progress = self._progress + self.ego.cfg.length / 2.0
+        if front_progress < self.route.length - DESTINATION_DISTANCE:
+            return False
+        fx, fy = self.ego.front
+        end = self.route.xy[-1]
+        return math.hypot(fx - end[0], fy - end[1]) < DESTINATION_DISTANCE
 
     def _advance_progress(self, distance: float) -> None:
         s = min(self.route_frame().s, self.route.length)
@@ -395,7 +399,9 @@ class World:
 
     @property
     def route_completion(self) -> float:
-        """``route_progress / route.length`` clipped to [0, 1]."""
+        """``route_progress / route.length`` clipped to [0, 1]; 1.0 once the destination is reached."""
+        if self._destination_done:
+            return 1.0
         length = self.route.length
         return min(max(self.route_progress / length, 0.0), 1.0) if length > 0 else 1.0
 
@@ -604,6 +610,7 @@ class World:
         return h.hexdigest()
 
     def render_topdown(self, path: str | Path, **kwargs: Any) -> Path:
-        from data_engine.sim.render import render_topdown
+        """Top-down PNG of the current state (see :func:`data_engine.sim.render.render_topdown`)."""
+        from data_engine.sim.render import render_topdown  # matplotlib only when asked for
 
-        return render_topdown(self, Path(path), **kwargs)
+        return render_topdown(Path(path), self.network, self.all_static(), self.snapshot(), self.route, **kwargs)

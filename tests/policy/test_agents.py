@@ -9,19 +9,10 @@ import pytest
 
 from data_engine.sim.planner import RoadOption
 from policy.agents import Agent, CALConfig, ExpertAgent, RandomAgent, RuleBasedAgent, SACAgent, load_agent
-from policy.env import DrivingEnv, EnvConfig, build_observation
-from tests.policy.conftest import TINY
+from policy.env import DrivingEnv, EnvConfig
+from tests.policy.helpers import TINY, obs_of
 
-FREE = dict(lateral_distance=0.0, relative_angle=0.0, vehicle_distance=30.0, traffic_light_distance=30.0,
-            stop_sign_distance=30.0, pedestrian_distance=30.0, red_light=0, stop_sign=0, hazard_stop=0)
-NAMES = tuple(FREE)
 STRAIGHT = {"command": int(RoadOption.LANEFOLLOW)}
-
-
-def obs_of(speed: float, **aff: float) -> np.ndarray:
-    values = FREE | aff
-    return build_observation(np.array([values[n] for n in NAMES], dtype=np.float64), speed,
-                             np.zeros(2, dtype=np.float32))
 
 
 def act(agent: RuleBasedAgent, speed: float, info: dict | None = None, **aff: float) -> np.ndarray:
@@ -160,3 +151,10 @@ def test_load_agent_specs(tmp_path) -> None:
     action = agent.act(obs, info)
     expected, _ = model.predict(obs, deterministic=True)
     assert action.shape == (2,) and np.allclose(action, expected)
+
+
+def test_cal_config_validation() -> None:
+    with pytest.raises(ValueError, match="dt"):
+        CALConfig(dt=0.0)
+    with pytest.raises(ValueError, match="stanley_k"):
+        CALConfig(stanley_k=(1.0, 2.0))  # type: ignore[arg-type]

@@ -13,7 +13,7 @@ from policy.cli import main
 from policy.env import EnvConfig
 from policy.quick_eval import run_episodes, summarise
 from policy.train import CSV_COLUMNS, ResumeError, TrainConfig, latest_checkpoint, train
-from tests.policy.conftest import TINY
+from tests.policy.helpers import TINY
 
 TINY_ENV = EnvConfig(**TINY, num_vehicles=0, pedestrians=False, max_episode_steps=200)
 
@@ -115,7 +115,7 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys) -> None:
 
 
 def test_cli_fit_error_model_and_evaluate_quick(tmp_path, capsys) -> None:
-    from tests.policy.conftest import predictions_table
+    from tests.policy.helpers import predictions_table
 
     parquet = tmp_path / "predictions.parquet"
     predictions_table().to_parquet(parquet)
@@ -134,7 +134,7 @@ def test_cli_fit_error_model_and_evaluate_quick(tmp_path, capsys) -> None:
 
 
 def test_cli_compare_sources_noisy_vs_predicted(tmp_path, tiny_checkpoint) -> None:
-    from tests.policy.conftest import predictions_table
+    from tests.policy.helpers import predictions_table
 
     parquet = tmp_path / "predictions.parquet"
     predictions_table().to_parquet(parquet)
@@ -177,3 +177,36 @@ def test_sbx_backend_trains_resumes_and_loads(tmp_path) -> None:
     action = agent.act(obs, info)
     assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
     assert type(agent.model).__module__.startswith("sbx")
+
+
+@pytest.mark.slow
+def test_resume_is_deterministic_and_workers_keep_one_update_per_step(tmp_path) -> None:
+    import shutil
+
+    import torch
+    from stable_baselines3 import SAC
+
+    base = tmp_path / "base"
+    train(tiny_train(base, 300, learning_starts=100, checkpoint_every=300, workers=2))
+    state = json.loads((latest_checkpoint(base) / "state.json").read_text())
+    assert state["num_timesteps"] == 300 and state["n_updates"] == 200  # 2 envs: 2 updates per vector step
+    finals = []
+    for name in ("a", "b"):
+        shutil.copytree(base, tmp_path / name)
+        train(tiny_train(tmp_path / name, 400, learning_starts=100, checkpoint_every=300, workers=2), resume=True)
+        finals.append(SAC.load(tmp_path / name / "final.zip").policy.state_dict())
+    for key, value in finals[0].items():
+        assert torch.equal(value, finals[1][key]), key  # same checkpoint, same continuation
+
+
+def test_demo_trains_and_compares_agents(tmp_path, capsys) -> None:
+    from policy.demo import PolicyDemoConfig, run_policy_demo
+
+    with pytest.raises(ValueError, match="learning_starts"):
+        PolicyDemoConfig(out=str(tmp_path), steps=100, learning_starts=100)
+    summary = run_policy_demo(PolicyDemoConfig(out=str(tmp_path), steps=300, learning_starts=100, episodes=1,
+                                               episode_steps=40))
+    assert set(summary["agents"]) == {"sac", "rule", "expert", "random"}
+    assert json.loads((tmp_path / "policy_demo.json").read_text())["seeds"] == summary["seeds"]
+    assert (tmp_path / "sac" / "final.zip").is_file() and (tmp_path / "sac" / "reward_curve.png").is_file()
+    assert summary["agents"]["expert"]["mean_distance_m"] > summary["agents"]["random"]["mean_distance_m"]
