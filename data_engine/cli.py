@@ -58,10 +58,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from data_engine.demo import run_full_demo, run_world_demo
 
     if args.world_only:
-        summary = run_world_demo(Path(args.out), town=args.town, vehicles=args.vehicles, seconds=args.seconds,
+        vehicles = 60 if args.vehicles is None else args.vehicles
+        summary = run_world_demo(Path(args.out), town=args.town, vehicles=vehicles, seconds=args.seconds,
                                  seed=args.seed)
     else:
-        result = run_full_demo(Path(args.out))
+        result = run_full_demo(Path(args.out), town=args.town, vehicles=args.vehicles, seconds=args.seconds,
+                               seed=args.seed)
         summary = result["world"]
     bg = summary["background"]
     print(f"top-down view: {summary['topdown_png']}")
@@ -78,18 +80,11 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _generate_config(args: argparse.Namespace):
-    from dataclasses import replace
-
+    from data_engine.config_cli import config_from_args
     from data_engine.dataset.generate import GenerateConfig, tiny_config
 
-    fields = dict(towns=tuple(args.town), episodes=args.episodes, frames_per_episode=args.frames_per_episode,
-                  vehicles=tuple(args.vehicles), pedestrian_rate=args.pedestrian_rate, weather=args.weather,
-                  record_every=args.record_every, workers=args.workers, episodes_per_shard=args.episodes_per_shard,
-                  seed=args.seed, mcap=args.mcap, resume=args.resume, shard_index=args.shard_index,
-                  num_shards=args.num_shards)
-    if args.tiny:
-        return tiny_config(args.out, **fields)
-    return replace(GenerateConfig(out=args.out), **fields)
+    base = tiny_config(args.out) if args.tiny else GenerateConfig(out=args.out)
+    return config_from_args(GenerateConfig, args, base=base)
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:
@@ -126,10 +121,11 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    from data_engine.dataset.validate import dataset_info, format_info
+    from data_engine.dataset.info import dataset_info, format_info
+    from data_engine.jsonio import dumps
 
     info = dataset_info(Path(args.path))
-    print(json.dumps(info, indent=2, default=str) if args.json else format_info(info))
+    print(dumps(info) if args.json else format_info(info))
     return 0
 
 
@@ -158,6 +154,9 @@ def _cmd_export_mcap(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from data_engine.config_cli import add_config_arguments
+    from data_engine.dataset.config import GenerateConfig
+
     parser = argparse.ArgumentParser(prog="mtarl-data", description="mta-rl data engine")
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -180,21 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="frame.png")
     p.set_defaults(func=_cmd_snapshot)
     p = sub.add_parser("generate", help="expert driving -> sharded LeRobot v3.0 datasets")
-    p.add_argument("--town", nargs="+", default=["town03"], help="towns: built-in, procedural[:seed] or a path")
-    p.add_argument("--episodes", type=int, default=20)
-    p.add_argument("--frames-per-episode", type=int, default=100, help="recorded frames per episode")
-    p.add_argument("--vehicles", type=int, nargs="+", default=[20, 40, 60], help="background vehicle densities")
-    p.add_argument("--pedestrian-rate", type=float, default=2.0, help="crossings ahead of the ego per minute")
-    p.add_argument("--weather", choices=["random", "fixed"], default="random")
-    p.add_argument("--record-every", type=int, default=5, help="record every k-th 10 Hz control step")
-    p.add_argument("--workers", type=int, default=1)
-    p.add_argument("--episodes-per-shard", type=int, default=10)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", required=True)
-    p.add_argument("--mcap", action="store_true", help="also write one .mcap per episode (Foxglove)")
-    p.add_argument("--resume", action="store_true", help="continue an interrupted generation in --out")
-    p.add_argument("--shard-index", type=int, default=0, help="this machine's slice (cluster runs)")
-    p.add_argument("--num-shards", type=int, default=1, help="number of slices of the generation")
+    add_config_arguments(p, GenerateConfig)  # one option per GenerateConfig field
     p.add_argument("--tiny", action="store_true", help="tiny sensors (64x32 cameras, 8x128 LiDAR) for smoke tests")
     p.set_defaults(func=_cmd_generate)
     p = sub.add_parser("validate", help="check a generation or shard: schema, values, files, frame counts")
@@ -216,10 +201,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_export_mcap)
     p = sub.add_parser("demo", help="the main job: traffic run, sensor snapshot, small validated town03 dataset")
     p.add_argument("--out", default="out/demo")
-    p.add_argument("--town", default="town03")
-    p.add_argument("--vehicles", type=int, default=60)
-    p.add_argument("--seconds", type=float, default=60.0)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--town", default="town03", help="town of the world run, the snapshot and the dataset")
+    p.add_argument("--vehicles", type=int, default=None,
+                   help="background vehicles of the world run and snapshot (default 60 / 40) and, when given, the "
+                        "dataset's one density (default: 20 and 40)")
+    p.add_argument("--seconds", type=float, default=60.0, help="sim seconds of the world run")
+    p.add_argument("--seed", type=int, default=0, help="seed of the world run, the snapshot and the dataset")
     p.add_argument("--world-only", action="store_true", help="only the traffic run (PNG + JSON summary)")
     p.set_defaults(func=_cmd_demo)
     return parser

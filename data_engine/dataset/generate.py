@@ -16,22 +16,31 @@ and ``--shard-index i --num-shards n`` runs slice i of the same plan on another 
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import json
 import logging
 import multiprocessing as mp
+import multiprocessing.queues
 import os
+import queue
 import shutil
 import time
-from dataclasses import asdict, dataclass, field, replace
+from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from tqdm import tqdm
 
 import data_engine
-from data_engine.affordances import AFFORDANCE_NAMES, spec_as_dict
+from data_engine.affordances import spec_as_dict
+from data_engine.dataset.columns import class_balance
+from data_engine.dataset.config import GenerateConfig, tiny_config
+from data_engine.dataset.episode import EpisodeRunner, frame_vectors, mcap_record
+from data_engine.dataset.files import staged_dir
+from data_engine.dataset.mcap_log import EpisodeMcapWriter, SensorLayout
+from data_engine.dataset.plan import EpisodeSpec, ShardSpec, plan_shards
 from data_engine.dataset.schema import (
     MANIFEST,
     PARTIAL_SUFFIX,
@@ -40,203 +49,12 @@ from data_engine.dataset.schema import (
     build_features,
     list_shards,
     repo_id_for,
-    shard_name,
+    shard_complete,
 )
-from data_engine.expert import ExpertConfig, ExpertDriver
-from data_engine.sensors.cameras import CameraConfig
-from data_engine.sensors.lidar import LidarConfig
-from data_engine.sensors.rig import SensorConfig, SensorRig
-from data_engine.sensors.weather import WeatherConfig
+from data_engine.jsonio import dumps, write_json
 from data_engine.sim.towns import load_town, town_label
-from data_engine.sim.traffic import TrafficConfig
-from data_engine.sim.world import World, WorldConfig
 
 logger = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class GenerateConfig:
-    out: str
-    towns: tuple[str, ...] = ("town03",)
-    episodes: int = 20
-    frames_per_episode: int = 100  # recorded frames
-    vehicles: tuple[int, ...] = (20, 40, 60)
-    pedestrian_rate: float = 2.0  # crossings ahead of the ego per minute
-    weather: str = "random"  # random | fixed
-    record_every: int = 5  # control steps per recorded frame (10 Hz control -> 2 Hz, as TransFuser)
-    workers: int = 1
-    episodes_per_shard: int = 10
-    seed: int = 0
-    mcap: bool = False
-    resume: bool = False
-    shard_index: int = 0
-    num_shards: int = 1
-    camera: CameraConfig = field(default_factory=CameraConfig)
-    lidar: LidarConfig = field(default_factory=LidarConfig)
-    expert: ExpertConfig = field(default_factory=ExpertConfig)
-    vcodec: str = "h264"  # PyAV encoder for the camera videos (libsvtav1 is smaller but slower)
-    crf: int = 23
-    preset: str | None = "veryfast"  # x264 speed preset (None = the encoder default)
-    warmup_seconds: float = 2.0  # driving before the first recorded frame of an episode
-
-    def __post_init__(self) -> None:
-        if self.episodes < 1:
-            raise ValueError(f"--episodes must be >= 1, got {self.episodes}")
-        if self.frames_per_episode < 1:
-            raise ValueError(f"--frames-per-episode must be >= 1, got {self.frames_per_episode}")
-        if not self.towns:
-            raise ValueError("--town needs at least one town")
-        if not self.vehicles or any(v < 0 for v in self.vehicles):
-            raise ValueError(f"--vehicles must be non-negative integers, got {self.vehicles}")
-        if self.record_every < 1:
-            raise ValueError(f"--record-every must be >= 1, got {self.record_every}")
-        control_hz = WorldConfig().control_hz
-        if abs(control_hz / self.record_every - round(control_hz / self.record_every)) > 1e-9:
-            raise ValueError(f"--record-every {self.record_every} must divide the {control_hz:g} Hz control rate "
-                             "(LeRobot needs an integer fps)")
-        if self.workers < 1:
-            raise ValueError(f"--workers must be >= 1, got {self.workers}")
-        if self.episodes_per_shard < 1:
-            raise ValueError(f"--episodes-per-shard must be >= 1, got {self.episodes_per_shard}")
-        if self.weather not in ("random", "fixed"):
-            raise ValueError(f"--weather must be 'random' or 'fixed', got {self.weather!r}")
-        if self.pedestrian_rate < 0:
-            raise ValueError(f"--pedestrian-rate must be >= 0, got {self.pedestrian_rate}")
-        if not 0 <= self.shard_index < self.num_shards:
-            raise ValueError(f"--shard-index must be in [0, --num-shards), got {self.shard_index} of "
-                             f"{self.num_shards}")
-
-    @property
-    def fps(self) -> int:
-        return round(WorldConfig().control_hz / self.record_every)
-
-    def plan_dict(self) -> dict[str, Any]:
-        """The parts of the config that define which episodes go where (checked on --resume)."""
-        keys = ("towns", "episodes", "frames_per_episode", "vehicles", "pedestrian_rate", "weather", "record_every",
-                "workers", "episodes_per_shard", "seed", "num_shards")
-        plan = {k: v for k, v in asdict(self).items() if k in keys} | {"camera": asdict(self.camera),
-                                                                        "lidar": asdict(self.lidar)}
-        return json.loads(json.dumps(plan))  # the form it has in manifest.json (tuples -> lists)
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-
-@dataclass(frozen=True)
-class EpisodeSpec:
-    episode: int  # global episode id of the generation
-    town: str
-    vehicles: int
-    seed: int
-
-
-@dataclass(frozen=True)
-class ShardSpec:
-    name: str
-    worker: int
-    index: int
-    episodes: tuple[EpisodeSpec, ...]
-
-
-def plan_shards(config: GenerateConfig) -> list[ShardSpec]:
-    """Deterministic plan: episode -> (slice, worker) round robin -> shards of episodes_per_shard."""
-    seeds = np.random.SeedSequence(config.seed).generate_state(config.episodes, dtype=np.uint32)
-    episodes = [EpisodeSpec(e, config.towns[e % len(config.towns)], config.vehicles[(e // len(config.towns))
-                                                                                 % len(config.vehicles)],
-                            int(seeds[e])) for e in range(config.episodes)]
-    mine = [ep for ep in episodes if ep.episode % config.num_shards == config.shard_index]
-    shards = []
-    for w in range(config.workers):
-        worker_id = config.shard_index * config.workers + w
-        eps = mine[w:: config.workers]
-        for k in range(0, len(eps), config.episodes_per_shard):
-            index = k // config.episodes_per_shard
-            shards.append(ShardSpec(shard_name(worker_id, index), worker_id, index,
-                                    tuple(eps[k: k + config.episodes_per_shard])))
-    return shards
-
-
-# ---------------------------------------------------------------------- per-frame vectors
-def frame_vectors(world: World, clean_action: tuple[float, float]) -> dict[str, np.ndarray]:
-    ego = world.ego
-    aff = world.affordances()
-    prev = ego.prev_control
-    return {
-        "observation.state": np.array([ego.speed, ego.yaw_rate, ego.accel, prev.steer, prev.long], np.float32),
-        "observation.pose": np.array([ego.x, ego.y, 0.0, ego.yaw], np.float32),
-        "observation.route": np.array([aff.target_point[0], aff.target_point[1], aff.command], np.float32),
-        "observation.affordances": aff.as_array(),
-        "action": np.array(clean_action, np.float32),
-    }
-
-
-class EpisodeRunner:
-    """One worker's world / sensors / expert per (town, density), reused across episodes."""
-
-    def __init__(self, config: GenerateConfig) -> None:
-        self.config = config
-        self._cache: dict[tuple[str, int], tuple[World, SensorRig, ExpertDriver]] = {}
-
-    def get(self, town: str, vehicles: int) -> tuple[World, SensorRig, ExpertDriver]:
-        key = (town, vehicles)
-        if key not in self._cache:
-            cfg = self.config
-            world_cfg = WorldConfig(town=town, traffic=TrafficConfig(num_vehicles=vehicles),
-                                    pedestrian_crossings_per_minute=cfg.pedestrian_rate)
-            world = World(world_cfg, load_town(town))
-            weather = WeatherConfig(randomize=cfg.weather == "random")
-            rig = SensorRig(world, SensorConfig(camera=cfg.camera, lidar_config=cfg.lidar, weather=weather))
-            self._cache[key] = (world, rig, ExpertDriver(world, cfg.expert))
-        return self._cache[key]
-
-    def close(self) -> None:
-        for _, rig, _ in self._cache.values():
-            rig.close()
-        self._cache.clear()
-
-    def run(self, spec: EpisodeSpec, on_frame, progress=None) -> dict:
-        """Drive one episode; ``on_frame(frame_dict, sensor_frame, world, events)`` is called per recorded frame."""
-        cfg = self.config
-        world, rig, expert = self.get(spec.town, spec.vehicles)
-        seeds = np.random.SeedSequence(spec.seed).spawn(3)
-        expert.reset(np.random.default_rng(seeds[2]))
-        world.reset(int(seeds[0].generate_state(1)[0]), route=expert.plan_route())
-        rig.reset(int(seeds[1].generate_state(1)[0]))
-        control_dt = 1.0 / world.config.control_hz
-        events: dict[str, int] = {}
-        pending: list[dict] = []  # events since the last recorded frame (for mcap logs)
-
-        def advance(control) -> None:
-            for _ in range(world.config.control_interval):
-                for event in world.step(control).events:
-                    events[str(event.kind)] = events.get(str(event.kind), 0) + 1
-                    pending.append(event.as_dict())
-
-        def control_step() -> None:
-            advance(expert.act(control_dt)[1])
-
-        for _ in range(round(cfg.warmup_seconds * world.config.control_hz)):
-            control_step()
-        pending.clear()
-        distance0 = world.odometer
-        for _ in range(cfg.frames_per_episode):
-            sensors = rig.read()  # observation at time t ...
-            clean, executed = expert.act(control_dt)  # ... the expert's action at t
-            frame = frame_vectors(world, (clean.steer, clean.long))
-            for name, image in sensors.images.items():
-                frame[f"observation.images.{name}"] = image
-            frame["observation.lidar.range"] = sensors.lidar.range_image
-            on_frame(frame, sensors, world, list(pending))
-            pending.clear()
-            advance(executed)
-            for _ in range(cfg.record_every - 1):
-                control_step()
-            if progress is not None:
-                progress.update(1)
-        return {"episode": spec.episode, "town": spec.town, "vehicles": spec.vehicles, "seed": spec.seed,
-                "frames": cfg.frames_per_episode, "events": events, "weather": rig.weather.as_dict(),
-                "distance_m": round(world.odometer - distance0, 2), "replans": expert.replans,
-                "noise_events": expert.noise_events}
 
 
 # ---------------------------------------------------------------------- shards
@@ -245,23 +63,33 @@ def _task_text(spec: EpisodeSpec) -> str:
 
 
 def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, position: int = 0) -> dict:
-    """Record one shard under ``<name>.partial`` and rename it when complete."""
+    """Record one shard under ``<name>.partial`` and rename it when complete; returns its manifest entry."""
+    from data_engine.dataset.card import write_card
+
+    final = Path(config.out) / shard.name
+    if final.exists():
+        raise FileExistsError(f"{final}: shard already exists (generate() skips finished shards)")
+    with staged_dir(final) as partial:
+        episodes_meta, affordances = _record_episodes(config, shard, runner, partial, position)
+        sidecar = _shard_sidecar(config, shard, runner, episodes_meta, affordances)
+        (partial / SIDECAR).write_text(dumps(sidecar))
+        write_card(partial, sidecar, affordances)
+    return {"name": shard.name, "worker": shard.worker, "index": shard.index,
+            "episodes": [e["episode"] for e in episodes_meta], "seeds": [e["seed"] for e in episodes_meta],
+            "towns": sidecar["towns"], "densities": sidecar["densities"], "frames": len(affordances)}
+
+
+def _record_episodes(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, root: Path,
+                     position: int) -> tuple[list[dict], np.ndarray]:
+    """Drive and record the shard's episodes into a new LeRobot root; returns the episode entries and affordances."""
     import av
     from lerobot.configs import RGBEncoderConfig
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from data_engine.dataset.card import write_card
-
     av.logging.set_level(av.logging.PANIC)  # libx264 prints per-file statistics otherwise
     out = Path(config.out)
-    final = out / shard.name
-    partial = out / (shard.name + PARTIAL_SUFFIX)
-    if final.exists():
-        raise FileExistsError(f"{final}: shard already exists (generate() skips finished shards)")
-    if partial.exists():
-        shutil.rmtree(partial)
     features = build_features(config.camera, config.lidar)
-    dataset = LeRobotDataset.create(repo_id_for(shard.name), fps=config.fps, features=features, root=partial,
+    dataset = LeRobotDataset.create(repo_id_for(shard.name), fps=config.fps, features=features, root=root,
                                     robot_type=ROBOT_TYPE, use_videos=True, video_backend="pyav",
                                     rgb_encoder=RGBEncoderConfig(vcodec=config.vcodec, crf=config.crf, g=2,
                                                                  preset=config.preset),
@@ -273,13 +101,10 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
     affordances: list[np.ndarray] = []
     total = len(shard.episodes) * config.frames_per_episode
     bar = tqdm(total=total, desc=shard.name, unit="frame", position=position, leave=False, mininterval=1.0)
-    ok = False
     try:
         for k, spec in enumerate(shard.episodes):
             mcap_writer = None
             if config.mcap:
-                from data_engine.dataset.mcap_log import EpisodeMcapWriter, SensorLayout
-
                 mcap_writer = EpisodeMcapWriter(out / "mcap" / f"episode-{spec.episode:06d}.mcap", spec, config.fps,
                                                 layout=SensorLayout.from_configs(config.camera, config.lidar))
             task = _task_text(spec)
@@ -288,7 +113,7 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
                 frame["task"] = task
                 affordances.append(frame["observation.affordances"])
                 if mcap_writer is not None:
-                    mcap_writer.write(frame, sensors, world, events=events)
+                    mcap_writer.write_record(mcap_record(frame, sensors, world, mcap_writer.frames, events))
                 dataset.add_frame(frame)
 
             try:
@@ -300,57 +125,35 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
             dataset.save_episode(parallel_encoding=config.workers == 1)
             meta["episode_index"] = k
             episodes_meta.append(meta)
-        ok = True
     finally:
         bar.close()
         dataset.finalize()  # always: parquet footers are only written here
-    if not ok:
-        return {}
-    staging = partial / "images"  # LeRobot's PNG staging area, empty once the videos are encoded
+    staging = root / "images"  # LeRobot's PNG staging area, empty once the videos are encoded
     if staging.is_dir() and not any(p.is_file() for p in staging.rglob("*")):
         shutil.rmtree(staging)
-    world, rig, _ = runner.get(shard.episodes[0].town, shard.episodes[0].vehicles)
-    sidecar = {
-        "code_version": data_engine.__version__,
+    return episodes_meta, np.array(affordances)
+
+
+def _shard_sidecar(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, episodes_meta: list[dict],
+                   affordances: np.ndarray) -> dict[str, Any]:
+    """``meta/mtarl.json``: provenance, episodes, maps, sensors, the affordance spec and the class balance."""
+    # One rig for the whole shard (the sensors come from the config, whatever the town and density);
+    # the world differs per episode, so each episode entry carries its own world config.
+    _, rig, _ = runner.get(shard.episodes[0].town, shard.episodes[0].vehicles)
+    return {
+        "code_version": data_engine.code_version(),
         "generator": "mtarl-data generate",
         "shard": shard.name, "worker": shard.worker, "index": shard.index,
         "episodes": episodes_meta,
         "towns": sorted({e["town"] for e in episodes_meta}),
         "densities": sorted({e["vehicles"] for e in episodes_meta}),
         "fps": config.fps, "record_every": config.record_every,
-        "world": world.config.to_dict(),
         "map": {name: load_town(name).summary() for name in sorted({e["town"] for e in episodes_meta})},
         "sensors": rig.metadata(),
         "affordance_spec": spec_as_dict(),
         "generate_config": config.to_dict(),
-        "class_balance": class_balance(np.array(affordances)),
+        "class_balance": class_balance(affordances),
     }
-    (partial / SIDECAR).write_text(json.dumps(sidecar, indent=2, default=_json_default))
-    write_card(partial, sidecar, np.array(affordances))
-    os.replace(partial, final)
-    return {"name": shard.name, "worker": shard.worker, "index": shard.index,
-            "episodes": [e["episode"] for e in episodes_meta], "seeds": [e["seed"] for e in episodes_meta],
-            "towns": sidecar["towns"], "densities": sidecar["densities"], "frames": len(affordances)}
-
-
-def _json_default(obj: Any) -> Any:
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
-
-
-def class_balance(affordances: np.ndarray) -> dict[str, dict[str, float | int]]:
-    """Positives / negatives / positive fraction for the three categorical affordances."""
-    out = {}
-    if affordances.size == 0:
-        return out
-    for name in ("red_light", "stop_sign", "hazard_stop"):
-        col = affordances[:, AFFORDANCE_NAMES.index(name)] > 0.5
-        out[name] = {"positive": int(col.sum()), "negative": int((~col).sum()),
-                     "positive_fraction": round(float(col.mean()), 4)}
-    return out
 
 
 # ---------------------------------------------------------------------- orchestration
@@ -359,6 +162,33 @@ def _single_threaded_libraries() -> None:
     import torch
 
     torch.set_num_threads(1)
+
+
+class QueueLike(Protocol):
+    def get(self, block: bool = True, timeout: float | None = None) -> Any: ...
+
+
+THREAD_ENV_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def single_threaded_env() -> Iterator[None]:
+    """Set the BLAS / OpenMP thread counts to 1 (where unset) while workers are started, then restore them.
+
+    The variables must be in the environment a worker starts with (the libraries read them when they
+    load, before any worker code runs), but the caller's own process keeps the environment it had.
+    """
+    saved = {var: os.environ.get(var) for var in THREAD_ENV_VARS}
+    for var in THREAD_ENV_VARS:
+        os.environ.setdefault(var, "1")
+    try:
+        yield
+    finally:
+        for var, value in saved.items():
+            if value is None:
+                os.environ.pop(var, None)
+            else:
+                os.environ[var] = value
 
 
 def _exit_when_orphaned(parent_pid: int, period_s: float = 1.0) -> None:
@@ -378,7 +208,7 @@ def _exit_when_orphaned(parent_pid: int, period_s: float = 1.0) -> None:
     threading.Thread(target=watch, name="orphan-watch", daemon=True).start()
 
 
-def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, queue,
+def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, results: mp.queues.Queue,
                  parent_pid: int | None = None) -> None:
     logging.basicConfig(level=logging.WARNING)
     if parent_pid is not None:
@@ -387,16 +217,37 @@ def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int,
     runner = EpisodeRunner(config)
     try:
         for shard in shards:
-            queue.put(("done", write_shard(config, shard, runner, position)))
+            results.put(("done", write_shard(config, shard, runner, position)))
     except BaseException as exc:  # report, then let the process die
-        queue.put(("error", f"{type(exc).__name__}: {exc}"))
+        results.put(("error", f"{type(exc).__name__}: {exc}"))
         raise
     finally:
         runner.close()
 
 
-def _shard_complete(path: Path) -> bool:
-    return (path / SIDECAR).is_file() and (path / "meta" / "info.json").is_file()
+class _Process(Protocol):
+    def is_alive(self) -> bool: ...
+
+
+def collect_results(results: QueueLike, procs: Sequence[_Process], expected: int, poll_s: float = 1.0) -> list[str]:
+    """Wait for ``expected`` shard reports from the workers (or until none is alive); returns their errors.
+
+    Only an empty poll is retried: anything else (a malformed report, a broken queue) raises, so a
+    worker problem is never swallowed while the loop waits.
+    """
+    errors: list[str] = []
+    remaining = expected
+    while remaining and any(p.is_alive() for p in procs):
+        try:
+            kind, payload = results.get(timeout=poll_s)
+        except queue.Empty:
+            continue
+        if kind == "error":
+            errors.append(payload)
+        elif kind != "done":
+            raise ValueError(f"unexpected worker report {kind!r}")
+        remaining -= 1
+    return errors
 
 
 def generate(config: GenerateConfig) -> dict:
@@ -419,7 +270,7 @@ def generate(config: GenerateConfig) -> dict:
     for stale in out.glob(f"shard-*{PARTIAL_SUFFIX}"):
         if any(stale.name == s.name + PARTIAL_SUFFIX for s in plan):
             shutil.rmtree(stale)  # interrupted earlier: redo it from scratch
-    todo = [s for s in plan if not _shard_complete(out / s.name)]
+    todo = [s for s in plan if not shard_complete(out / s.name)]
     for s in todo:
         if (out / s.name).exists():
             shutil.rmtree(out / s.name)
@@ -438,27 +289,20 @@ def generate(config: GenerateConfig) -> dict:
             runner.close()
     else:
         ctx = mp.get_context("spawn")  # one pybullet client per process; no forked state
-        queue = ctx.Queue()
-        for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
-            os.environ.setdefault(var, "1")  # inherited by the spawned workers
-        procs = [ctx.Process(target=_worker_main, args=(config, shards, pos, queue, os.getpid()), daemon=False)
+        results = ctx.Queue()
+        procs = [ctx.Process(target=_worker_main, args=(config, shards, pos, results, os.getpid()), daemon=False)
                  for pos, shards in enumerate(by_worker.values())]
-        for proc in procs:
-            proc.start()
-        remaining = len(todo)
-        try:
-            while remaining and any(p.is_alive() for p in procs):
-                try:
-                    kind, payload = queue.get(timeout=1.0)
-                except Exception:  # queue.Empty
-                    continue
-                if kind == "error":
-                    errors.append(payload)
-                remaining -= 1
-        finally:  # Ctrl-C / an error here: no worker outlives the generation
+        with single_threaded_env():  # a spawned process copies os.environ when it starts
             for proc in procs:
-                if proc.is_alive() and remaining:
+                proc.start()
+        try:
+            errors += collect_results(results, procs, len(todo))
+        except BaseException:  # Ctrl-C / an error here: no worker outlives the generation
+            for proc in procs:
+                if proc.is_alive():
                     proc.terminate()
+            raise
+        finally:
             for proc in procs:
                 proc.join()
         errors += [f"worker exited with code {p.exitcode}" for p in procs if p.exitcode not in (0, None)]
@@ -478,7 +322,7 @@ def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
         previous = json.loads(manifest_path.read_text()) if manifest_path.exists() else {}
         shards = []
         for path in list_shards(out):
-            if not _shard_complete(path):
+            if not shard_complete(path):
                 continue
             side = json.loads((path / SIDECAR).read_text())
             shards.append({"name": path.name, "worker": side["worker"], "index": side["index"],
@@ -488,7 +332,7 @@ def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
                            "frames": sum(e["frames"] for e in side["episodes"])})
         manifest = {
             "format": "mtarl-generation/1",
-            "code_version": data_engine.__version__,
+            "code_version": data_engine.code_version(),
             "plan": config.plan_dict() if config is not None else previous.get("plan"),
             "config": config.to_dict() if config is not None else previous.get("config"),
             "shards": shards,
@@ -497,16 +341,10 @@ def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
             "episodes": sum(len(s["episodes"]) for s in shards),
             "frames": sum(s["frames"] for s in shards),
         }
-        tmp = manifest_path.with_suffix(".json.tmp")
-        tmp.write_text(json.dumps(manifest, indent=2, default=_json_default))
-        os.replace(tmp, manifest_path)
+        write_json(manifest_path, manifest)
         fcntl.flock(lock, fcntl.LOCK_UN)
     return manifest
 
 
-def tiny_config(out: str, **overrides: Any) -> GenerateConfig:
-    """Small sensors for tests and smoke runs (same code path, tiny sizes)."""
-    base = GenerateConfig(out=out, camera=CameraConfig(width=64, height=32, composite_width=140),
-                          lidar=LidarConfig(channels=8, azimuth_steps=128), warmup_seconds=0.5)
-    return replace(base, **overrides)
-
+__all__ = ["EpisodeRunner", "EpisodeSpec", "GenerateConfig", "ShardSpec", "frame_vectors", "generate", "plan_shards",
+           "tiny_config", "update_manifest", "write_shard"]

@@ -21,9 +21,9 @@ Topics (log time = publish time = sim time in ns, monotonic)::
 Frames: ``map`` is the world frame (x, y ground plane, z up); ``ego`` the ego frame (x forward,
 y left, z up). Camera frames are body frames (x along the optical axis, y left, z up) rotated by
 the camera yaw; CARLA's yaw sign (+ is to the right) is converted, so cam_left is +60 deg
-counter-clockwise. The live writer and :func:`export_episode_to_mcap` both reduce a frame to a
-:class:`FrameRecord` and go through :meth:`EpisodeMcapWriter.write_record`, so both produce the
-same messages.
+counter-clockwise. The generator (``episode.mcap_record``) and :func:`export_episode_to_mcap` both
+reduce a frame to a :class:`FrameRecord` and go through :meth:`EpisodeMcapWriter.write_record`, so
+both produce the same messages; this module knows nothing of the world or the sensor rig.
 """
 
 from __future__ import annotations
@@ -34,15 +34,15 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from enum import Enum
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, BinaryIO, Protocol
+from typing import Any, BinaryIO
 
 import numpy as np
 from mcap.writer import CompressionType, Writer
 
 import data_engine
 from data_engine.affordances import AFFORDANCE_NAMES, AFFORDANCES
+from data_engine.dataset.plan import EpisodeSpec
 from data_engine.dataset.schema import (
     ACTION_NAMES,
     LIDAR_KEY,
@@ -53,17 +53,13 @@ from data_engine.dataset.schema import (
     STATE_NAMES,
     read_json,
 )
-from data_engine.sensors.cameras import CameraConfig
+from data_engine.jsonio import TMP_SUFFIX, dumps
+from data_engine.sensors.cameras import CameraConfig, carla_yaw_to_ccw
 from data_engine.sensors.lidar import LidarConfig
-
-if TYPE_CHECKING:
-    from data_engine.sensors.rig import SensorFrame
-    from data_engine.sim.world import World
 
 LIBRARY = "mta-rl"
 CHUNK_SIZE = 4 * 1024 * 1024  # ~4 MB ZSTD chunks: good compression, still seekable per chunk
 JPEG_QUALITY = 90
-TMP_SUFFIX = ".tmp"
 
 MAP_FRAME = "map"
 EGO_FRAME = "ego"
@@ -257,15 +253,6 @@ class FrameRecord:
     events: Sequence[Mapping[str, Any]] | None = None
 
 
-class EpisodeInfo(Protocol):
-    """What the writer needs of ``generate.EpisodeSpec`` (structural, so exports need no generator import)."""
-
-    episode: int
-    town: str
-    vehicles: int
-    seed: int
-
-
 # ---------------------------------------------------------------------- message builders
 def stamp(time_ns: int) -> dict[str, int]:
     sec, nsec = divmod(int(time_ns), 1_000_000_000)
@@ -367,23 +354,8 @@ def events_message(record: FrameRecord) -> dict[str, Any]:
             "events": [dict(e) for e in record.events or ()]}
 
 
-def _jsonable(value: Any) -> Any:
-    """numpy scalars/arrays, enums and tuples to JSON types; NaN / inf to null (not valid JSON)."""
-    if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple | np.ndarray):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, Enum):
-        return _jsonable(value.value)
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def encode(message: Mapping[str, Any]) -> bytes:
-    return json.dumps(_jsonable(message), separators=(",", ":"), allow_nan=False).encode("utf-8")
+    return dumps(message, compact=True).encode("utf-8")
 
 
 # ---------------------------------------------------------------------- the writer
@@ -395,7 +367,7 @@ class EpisodeMcapWriter:
     what was written is a valid log and the most useful thing to look at. :meth:`abort` discards.
     """
 
-    def __init__(self, path: Path | str, spec: EpisodeInfo, fps: float, *, layout: SensorLayout | None = None,
+    def __init__(self, path: Path | str, spec: EpisodeSpec, fps: float, *, layout: SensorLayout | None = None,
                  source: str = "mtarl-data generate") -> None:
         self.path = Path(path)
         self.spec = spec
@@ -414,24 +386,7 @@ class EpisodeMcapWriter:
         self.frames = 0
         self._writer.add_metadata("episode", {
             "episode": str(spec.episode), "town": str(spec.town), "vehicles": str(spec.vehicles),
-            "seed": str(spec.seed), "fps": f"{fps:g}", "code_version": data_engine.__version__, "source": source})
-
-    # -- live
-    def write(self, frame: Mapping[str, Any], sensors: SensorFrame, world: World,
-              events: list[dict] | None = None) -> None:
-        """Log one generator frame (``frame_vectors`` dict + the rig's SensorFrame + the world at that frame)."""
-        lidar = sensors.lidar
-        self.write_record(FrameRecord(
-            time_ns=round(float(sensors.time) * 1e9), frame_index=self.frames, images=sensors.images,
-            points=lidar.points if lidar is not None else None,
-            point_labels=lidar.point_labels if lidar is not None else None,
-            state=self._vector(frame, "observation.state"), pose=self._vector(frame, "observation.pose"),
-            action=self._vector(frame, "action"), affordances=world.affordances().as_dict(), events=events))
-
-    def _vector(self, frame: Mapping[str, Any], key: str) -> np.ndarray:
-        if key not in frame:
-            raise ValueError(f"{self.path}: frame {self.frames} has no {key!r} (keys: {sorted(frame)})")
-        return np.asarray(frame[key])
+            "seed": str(spec.seed), "fps": f"{fps:g}", "code_version": data_engine.code_version(), "source": source})
 
     # -- shared by live writing and export
     def write_record(self, record: FrameRecord) -> None:
@@ -475,8 +430,7 @@ class EpisodeMcapWriter:
             if cam is None:
                 raise ValueError(f"camera {name!r} is not in the sensor layout "
                                  f"{[c.name for c in self.layout.cameras]}")
-            # CARLA yaw (+ right) -> counter-clockwise yaw in the ego frame.
-            self._publish(TF_TOPIC, frame_transform_message(EGO_FRAME, name, cam.mount, -math.radians(cam.yaw_deg),
+            self._publish(TF_TOPIC, frame_transform_message(EGO_FRAME, name, cam.mount, carla_yaw_to_ccw(cam.yaw_deg),
                                                             t), t)
 
     def _channel(self, topic: str) -> int:
@@ -573,7 +527,6 @@ def export_episode_to_mcap(dataset_root: Path, episode_index: int, out: Path) ->
     """
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from data_engine.dataset.generate import EpisodeSpec
     from data_engine.sensors.lidar import range_image_to_points
 
     root = Path(dataset_root)
