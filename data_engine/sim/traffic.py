@@ -61,6 +61,45 @@ class TrafficConfig:
             raise ValueError(f"TrafficConfig.speed_factor_range must satisfy 0 < lo <= hi <= 1.5, got {lo, hi}")
 
 
+def idm_acceleration(cfg: TrafficConfig, v: np.ndarray, v0: np.ndarray, gap: np.ndarray, leader_speed: np.ndarray,
+                     dt: float) -> np.ndarray:
+    """Intelligent Driver Model acceleration (m/s^2) for every vehicle, vectorised.
+
+    ``a = a_max (1 - (v / v0)^delta - (s* / gap)^2)`` with the desired gap
+    ``s* = s0 + max(0, v T + v (v - v_leader) / (2 sqrt(a_max b)))``, clipped to
+    ``[-max_decel, max_accel]``; ``gap = inf`` means a free road (no interaction term). A vehicle
+    already at the bumper of an obstacle (gap < 0.3 m, v < 0.5 m/s) brakes to a stand within ``dt``
+    instead of creeping into it.
+    """
+    free = 1.0 - (v / v0) ** cfg.delta
+    dv = v - leader_speed
+    s_star = cfg.min_gap + np.maximum(0.0, v * cfg.time_headway + v * dv / (2.0 * math.sqrt(cfg.max_accel
+                                                                                             * cfg.comfort_decel)))
+    safe_gap = np.maximum(gap, 0.05)
+    interaction = np.where(np.isfinite(gap), (s_star / safe_gap) ** 2, 0.0)
+    accel = cfg.max_accel * (free - interaction)
+    accel = np.clip(accel, -cfg.max_decel, cfg.max_accel)
+    creeping = (gap < 0.3) & (v < 0.5)
+    accel[creeping] = np.minimum(accel[creeping], -v[creeping] / dt)
+    return accel
+
+
+def movement_free(conflicts: np.ndarray | None, held_count: np.ndarray, ego_claim: int) -> bool:
+    """Whether a junction movement may be entered: no connector that crosses or merges with it
+    (``conflicts``) is held by a background vehicle (``held_count`` > 0) or claimed by the ego."""
+    if conflicts is None or len(conflicts) == 0:
+        return True
+    if held_count[conflicts].any():
+        return False
+    return not (ego_claim >= 0 and bool(np.any(conflicts == ego_claim)))
+
+
+def chain_passable(signals: np.ndarray, chain: list[int]) -> bool:
+    """Connectors after the first of a chain entered together must all show a passable signal
+    (none, green, minor green, off): the vehicle cannot stop between them."""
+    return len(chain) == 1 or all(signals[c] in _PASSABLE for c in chain[1:])
+
+
 VEHICLE_TYPES = np.array([  # length, width, height (m): compact, sedan, SUV, van, truck
     [3.9, 1.75, 1.45], [4.6, 1.85, 1.45], [4.8, 1.95, 1.75], [5.2, 2.0, 2.1], [7.5, 2.4, 3.0]])
 VEHICLE_TYPE_PROB = np.array([0.25, 0.35, 0.2, 0.12, 0.08])
@@ -493,19 +532,7 @@ class Traffic:
         speed_limit = np.minimum(net.lane_speed[net.wp_lane[ahead_gid[:, 0]]],
                                  net.lane_speed[net.wp_lane[ahead_gid[:, 12]]])
         v0 = np.maximum(speed_limit * self.speed_factor, 1.0)
-        v = self.speed
-        free = 1.0 - (v / v0) ** cfg.delta
-        dv = v - leader_speed
-        s_star = cfg.min_gap + np.maximum(0.0, v * cfg.time_headway + v * dv / (2.0 * math.sqrt(cfg.max_accel
-                                                                                                 * cfg.comfort_decel)))
-        safe_gap = np.maximum(gap, 0.05)
-        interaction = np.where(np.isfinite(gap), (s_star / safe_gap) ** 2, 0.0)
-        accel = cfg.max_accel * (free - interaction)
-        accel = np.clip(accel, -cfg.max_decel, cfg.max_accel)
-        # Never creep into an obstacle that is already at the bumper.
-        creeping = (gap < 0.3) & (v < 0.5)
-        accel[creeping] = np.minimum(accel[creeping], -v[creeping] / self.dt)
-        self.accel = accel
+        self.accel = idm_acceleration(cfg, self.speed, v0, gap, leader_speed, self.dt)
 
         # ---------------- bookkeeping: rows, respawns, lane changes
         interval = cfg.decision_interval * self.dt
@@ -571,8 +598,8 @@ class Traffic:
         for i in order:
             i = int(i)
             chain = self.chain[i]
-            later_ok = len(chain) == 1 or all(self._signal[c] in _PASSABLE for c in chain[1:])
-            if later_ok and all(self._can_enter(i, c) for c in chain) and self._exit_room(i, chain[-1]):
+            if chain_passable(self._signal, chain) and all(self._can_enter(i, c) for c in chain) and \
+                    self._exit_room(i, chain[-1]):
                 for c, start in zip(chain, self.chain_starts[i], strict=True):
                     self.held[i].append(c)
                     self.held_end[i].append(start + net.lane_length[c] + 0.5)
@@ -593,13 +620,7 @@ class Traffic:
         return bool(self._held_count[connectors].any())
 
     def _can_enter(self, i: int, c: int) -> bool:
-        conflicts = self.net.conflicts.get(c)
-        if conflicts is not None and len(conflicts):
-            if self._held_count[conflicts].any():
-                return False
-            if self.ego_claim >= 0 and np.any(conflicts == self.ego_claim):
-                return False
-        return True
+        return movement_free(self.net.conflicts.get(c), self._held_count, self.ego_claim)
 
     def _exit_room(self, i: int, c: int) -> bool:
         """The first metres of the exit lane must be free of standing traffic (don't block the box)."""

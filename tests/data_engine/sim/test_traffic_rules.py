@@ -1,0 +1,67 @@
+"""The background traffic's decision rules as pure functions: IDM and junction reservations."""
+
+import math
+
+import numpy as np
+import pytest
+
+from data_engine.sim.road_network import Signal
+from data_engine.sim.traffic import TrafficConfig, chain_passable, idm_acceleration, movement_free
+
+CFG = TrafficConfig()
+
+
+def _idm(v, v0, gap, lead, dt=0.1):
+    return idm_acceleration(CFG, np.array([v], float), np.array([v0], float), np.array([gap], float),
+                            np.array([lead], float), dt)[0]
+
+
+def test_idm_free_road_accelerates_from_rest_and_holds_the_desired_speed():
+    assert _idm(0.0, 10.0, math.inf, 0.0) == pytest.approx(CFG.max_accel)
+    assert _idm(10.0, 10.0, math.inf, 0.0) == pytest.approx(0.0, abs=1e-12)
+    assert _idm(12.0, 10.0, math.inf, 0.0) < 0.0  # above the desired speed: slow down
+
+
+def test_idm_matches_the_formula_behind_a_leader():
+    v, v0, gap, lead = 8.0, 12.0, 20.0, 5.0
+    s_star = CFG.min_gap + max(0.0, v * CFG.time_headway + v * (v - lead) / (2 * math.sqrt(CFG.max_accel
+                                                                                         * CFG.comfort_decel)))
+    expected = CFG.max_accel * (1 - (v / v0) ** CFG.delta - (s_star / gap) ** 2)
+    assert _idm(v, v0, gap, lead) == pytest.approx(expected)
+
+
+def test_idm_brakes_hard_when_closing_in_and_never_creeps_into_an_obstacle():
+    assert _idm(10.0, 12.0, 3.0, 0.0) == -CFG.max_decel  # clipped to the hardest braking
+    a = _idm(0.3, 12.0, 0.2, 0.0, dt=0.1)  # at the bumper, rolling slowly: stop within one step
+    assert a <= -0.3 / 0.1 + 1e-12
+    # Following at equal speed exactly at the desired gap with no speed limit: steady state.
+    v = 6.0
+    s_star = CFG.min_gap + v * CFG.time_headway
+    assert _idm(v, 1e9, s_star, v) == pytest.approx(0.0, abs=1e-9)  # free term 1, interaction term 1
+
+
+def test_idm_is_vectorised_per_vehicle():
+    v = np.array([0.0, 5.0, 10.0])
+    out = idm_acceleration(CFG, v, np.full(3, 10.0), np.array([np.inf, 10.0, 2.0]), np.zeros(3), 0.1)
+    assert out.shape == (3,) and out[0] > out[1] > out[2]
+
+
+def test_movement_free_only_without_held_or_ego_claimed_conflicts():
+    held = np.zeros(10, dtype=np.int64)
+    conflicts = np.array([2, 5])
+    assert movement_free(None, held, -1) and movement_free(np.zeros(0, np.int64), held, 5)
+    assert movement_free(conflicts, held, -1)
+    assert not movement_free(conflicts, held, 5)  # the ego claims a crossing movement
+    assert movement_free(conflicts, held, 7)  # ... a non-conflicting one is fine
+    held[5] = 1
+    assert not movement_free(conflicts, held, -1)
+    held[5], held[3] = 0, 2  # holds elsewhere do not matter
+    assert movement_free(conflicts, held, -1)
+
+
+def test_a_chain_is_entered_only_if_every_later_signal_is_passable():
+    signals = np.array([Signal.RED, Signal.GREEN, Signal.NONE, Signal.YELLOW, Signal.GREEN_MINOR, Signal.OFF])
+    assert chain_passable(signals, [0])  # the first connector's own signal is checked at the line
+    assert chain_passable(signals, [0, 1, 2, 4, 5])
+    assert not chain_passable(signals, [1, 3])
+    assert not chain_passable(signals, [1, 0])
