@@ -418,7 +418,8 @@ class World:
         """
         if not self._track_progress:
             self._track_progress = True
-            self._reset_progress()
+            self._progress_anchor = self._progress
+            self._no_progress = 0
         return self._no_progress
 
     @property
