@@ -65,7 +65,9 @@ class ModelConfig:
     # network input (its width is image_width), 0 = no strip. A lamp (0.32 m) 30 m ahead is 3.0 x 3.0 px in the
     # 320x160 camera (fx = 277 px); in the network input it is 1.5 x 1.2 px with the cpu preset's 64x352
     # composite, 2.4 x 2.4 px at --image-size 128x576, and 3.3 x 3.0 px in a 64-row signal view of rows
-    # (0, 0.4) (scale 352/320 x 64/64); the paper preset's 160x704 keeps 3.0 x 3.0 px.
+    # (0, 0.4) (scale 352/320 x 64/64); the paper preset's 160x704 keeps 3.0 x 3.0 px. Measured
+    # (benchmarks/perception_lamp_pixels.py, town03, lamps ~28 m ahead): 12.2 lit pixels in the camera, 2.2 in
+    # the cpu composite, 4.7 at 96x448, 7.8 at 128x576, 13.2 in the signal view strip.
     signal_view_height: int = 0
     signal_view_rows: tuple[float, float] = (0.0, 0.4)
 
