@@ -157,8 +157,11 @@ class Oracle:
         pedestrian_distance = D
         peds = world.pedestrians.positions()
         if len(peds):
-            s_p = along_route(peds, PEDESTRIAN_CORRIDOR + PEDESTRIAN_RADIUS) - PEDESTRIAN_RADIUS - s_front
-            s_p = s_p[(s_p > -half) & np.isfinite(s_p)]
+            # Only walkers whose centre is ahead of the front bumper: one beside the body cannot be
+            # driven into by going forward, and holding the car for it deadlocks with a walker that
+            # waits for the car (it walks on once the car has moved).
+            s_c = along_route(peds, PEDESTRIAN_CORRIDOR + PEDESTRIAN_RADIUS) - s_front
+            s_p = s_c[(s_c > 0.0) & np.isfinite(s_c)] - PEDESTRIAN_RADIUS
             if len(s_p):
                 pedestrian_distance = float(min(max(s_p.min(), 0.0), D))
         # Lights and stop signs along the route (connector entries).
@@ -275,7 +278,11 @@ class Oracle:
         return conflicts is not None and self.world.traffic.holds_any(conflicts)
 
     def pedestrian_near_path(self, corridor: float, max_distance: float = LOOKAHEAD_DISTANCE) -> float:
-        """Along-route distance to the nearest pedestrian within ``corridor`` m of the route (inf if none)."""
+        """Along-route distance to the nearest pedestrian within ``corridor`` m of the route (inf if none).
+
+        Only walkers ahead of the ego's front bumper count (nearest route waypoint past it), as
+        for the ``pedestrian_distance`` affordance.
+        """
         return self._cached(("pedestrian_near_path", corridor, max_distance),
                             lambda: self._compute_pedestrian_near_path(corridor, max_distance))
 
@@ -292,9 +299,10 @@ class Oracle:
         d = np.sqrt(((peds[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2))
         k = d.argmin(axis=1)
         near = d[np.arange(len(peds)), k] <= corridor
-        if not near.any():
+        ahead = near & (route.s[lo + k] > s_front)  # beside the body does not count (see affordances)
+        if not ahead.any():
             return math.inf
-        return float(max((route.s[lo + k[near]] - s_front).min(), 0.0))
+        return float(max((route.s[lo + k[ahead]] - s_front).min(), 0.0))
 
     # ------------------------------------------------------------------ stopping constraints
     def stopping_constraint(self) -> StoppingConstraint | None:
@@ -304,7 +312,8 @@ class Oracle:
           stop before the line at 3.5 m/s^2; distance to the stop line.
         * ``STOP_SIGN``: a stop sign whose full stop is not yet done; distance to its line.
         * ``PEDESTRIAN``: a walker in the path corridor (the affordance) or within 4.5 m of the
-          route ahead (about to step in, the expert yields to them); distance to the walker.
+          route ahead (about to step in, the expert yields to them); distance to the walker. Only
+          walkers ahead of the front bumper count: one beside the body never holds the car.
         * ``VEHICLE``: the lead background vehicle in the corridor moves slower than 1 m/s (a
           queue, a car waiting at a light); distance = the gap to its rear. Parked cars do not
           count: nothing ever releases them, so the no-progress rule must be able to end the episode.

@@ -1,0 +1,56 @@
+"""Regression tests for the world holes a red team found by driving the env adversarially."""
+
+import math
+
+import numpy as np
+
+from data_engine.affordances import LOOKAHEAD_DISTANCE
+from data_engine.sim.vehicle import EgoControl
+from data_engine.sim.world import EventKind
+from tests.data_engine.sim.helpers import find_connector, quiet_world, route_through
+
+HOLD = EgoControl(0.0, -1.0)
+
+
+def _drive_expert(world, control_steps):
+    from data_engine.expert import ExpertConfig, ExpertDriver
+
+    expert = ExpertDriver(world, ExpertConfig(noise_rate=0.0, replan=False))
+    kinds = []
+    for _ in range(control_steps):
+        control = expert.act(0.1)[1]
+        for _ in range(world.config.control_interval):
+            kinds.extend(e.kind for e in world.step(control).events)
+    return kinds
+
+
+def test_a_walker_beside_the_front_half_does_not_hold_the_car():
+    """Old: walkers were measured from the car's centre and clamped to 0, so one beside the front
+    half held the car (PEDESTRIAN, distance 0) while it waited for the car: a deadlock."""
+    world = quiet_world("procedural:3")
+    net = world.network
+    world.reset(0, route=route_through(net, find_connector(net, light=False)))
+    world.place_ego(20.0)
+    ego = world.ego
+    c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+    # 0.8 m behind the front bumper, 1.6 m right of the axis, walking towards the car's side.
+    along, right = ego.cfg.length / 2 - 0.8, 1.6
+    px, py = ego.x + c * along + s * right, ego.y + s * along - c * right
+    ped = world.pedestrians.spawn(px, py, ego.yaw + math.pi / 2, 1.4, 10.0)
+    world.step(HOLD)
+    assert world.affordances().pedestrian_distance == LOOKAHEAD_DISTANCE
+    assert world.pedestrian_near_path(4.5) == math.inf
+    assert world.stopping_constraint() is None
+    # The same walker ahead of the bumper does count.
+    ped.x, ped.y = ego.x + c * (ego.cfg.length / 2 + 3.0), ego.y + s * (ego.cfg.length / 2 + 3.0)
+    world.invalidate()
+    assert 2.0 < world.affordances().pedestrian_distance < 3.0
+    assert world.stopping_constraint().kind == "pedestrian"
+    # With the walker back beside the car, the expert drives on and nobody is hit.
+    ped.x, ped.y = px, py
+    world.invalidate()
+    start = world.odometer
+    kinds = _drive_expert(world, 60)
+    assert EventKind.COLLISION_PEDESTRIAN not in kinds
+    assert world.odometer - start > 10.0
+    assert np.isfinite(world.route_progress)
