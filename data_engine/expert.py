@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE
+from data_engine.sim.oracle import STOP_SPEED
 from data_engine.sim.planner import RouteError
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import World
@@ -131,7 +132,7 @@ class ExpertDriver:
         if aff.stop_sign and aff.stop_sign_distance < D:
             obstacles.append((max(aff.stop_sign_distance - cfg.stop_margin, 0.0), 0.0))
             self._stopped_for = 0.0
-        elif aff.stop_sign_distance < 10.0 and self._stopped_for < cfg.stop_sign_wait and v < 0.1:
+        elif aff.stop_sign_distance < 10.0 and self._stopped_for < cfg.stop_sign_wait and v < STOP_SPEED:
             # The stop is complete: wait a moment at the line before going.
             obstacles.append((0.0, 0.0))
             self._stopped_for += dt

@@ -41,6 +41,7 @@ MIN_DESIRED_SPEED = 1.0  # m/s floor of the desired speed (a lane's limit never 
 PEDESTRIAN_CAUTION = 4.5  # m from the route centre: walkers this close ahead are yielded to
 JUNCTION_YIELD_DISTANCE = 12.0  # m: a conflicting held movement within this of the entry makes the ego wait
 SLOW_LEAD_SPEED = 1.0  # m/s: a lead vehicle slower than this (a queue, a stopped car) holds the ego
+STOP_SPEED = 0.1  # m/s: the ego stands still below this (a completed stop at a stop sign; the reward uses it too)
 
 
 class ConstraintKind(StrEnum):

@@ -19,7 +19,7 @@ import numpy as np
 from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances
 from data_engine.sim.events import Event, EventDetector, EventKind, StepResult, StopLines
 from data_engine.sim.geometry import box_corners
-from data_engine.sim.oracle import PEDESTRIAN_CORRIDOR, VEHICLE_CORRIDOR, Oracle, StoppingConstraint
+from data_engine.sim.oracle import PEDESTRIAN_CORRIDOR, STOP_SPEED, VEHICLE_CORRIDOR, Oracle, StoppingConstraint
 from data_engine.sim.pedestrians import Pedestrians, plan_crossing
 from data_engine.sim.planner import Route, RoutePlanner
 from data_engine.sim.props import PropKind, PropsConfig, StaticProps, generate_props
@@ -304,7 +304,7 @@ class World:
             ego_marks, ped_marks = _NO_MARKS, []
         self.traffic.ego_state = (ego.x, ego.y, ego.yaw, ego.speed)
         self.traffic.step(self.rng_traffic, ped_marks, ego_marks, ego.speed)
-        if ego.speed < 0.1:
+        if ego.speed < STOP_SPEED:
             self._last_stop_odometer = self._odometer
             self._last_stop_route_s = self.route_frame().s + ego.cfg.length / 2.0
         events: list[Event] = []
@@ -355,12 +355,12 @@ class World:
 
     @property
     def last_stop_odometer(self) -> float:
-        """Odometer reading when the ego last stood still (speed < 0.1 m/s); -1e9 if never."""
+        """Odometer reading when the ego last stood still (speed < ``oracle.STOP_SPEED`` = 0.1 m/s); -1e9 if never."""
         return self._last_stop_odometer
 
     @property
     def last_stop_route_s(self) -> float:
-        """Route s of the ego front when it last stood still on the current route; -1e9 if never."""
+        """Route s of the ego front when it last stood still (< ``STOP_SPEED``) on the current route; -1e9 if never."""
         return self._last_stop_route_s
 
     @property

@@ -54,3 +54,18 @@ def test_a_walker_beside_the_front_half_does_not_hold_the_car():
     assert EventKind.COLLISION_PEDESTRIAN not in kinds
     assert world.odometer - start > 10.0
     assert np.isfinite(world.route_progress)
+
+
+def test_stop_speed_is_public_and_is_the_worlds_stop_threshold():
+    from data_engine.sim.oracle import STOP_SPEED
+
+    assert STOP_SPEED == 0.1
+    world = quiet_world("procedural:3")
+    net = world.network
+    world.reset(0, route=route_through(net, find_connector(net, light=False)))
+    for speed, stops in ((1.2 * STOP_SPEED, False), (0.9 * STOP_SPEED, True)):
+        world.place_ego(10.0, speed=speed)
+        world._last_stop_odometer = -1e9
+        for _ in range(5):  # coasting keeps the speed within 1 %
+            world.step(EgoControl(0.0, 0.0))
+        assert (world.last_stop_odometer > -1e9) == stops, speed
