@@ -33,7 +33,6 @@ from data_engine.sim.vehicle import EgoControl, EgoVehicle, EgoVehicleConfig
 logger = logging.getLogger(__name__)
 
 _NO_MARKS = np.zeros(0, dtype=np.int64)
-NO_PROGRESS_MIN_GAIN = 0.5  # m of route progress that resets the no-progress counter
 PROGRESS_RATE_LIMIT = 1.25  # route progress gained per step <= this x the distance driven + PROGRESS_SLACK
 PROGRESS_SLACK = 0.02  # m per step (the route bends under a car on the inside of a curve)
 DESTINATION_DISTANCE = 5.0  # m from the front bumper to the route's end: destination reached
@@ -60,6 +59,9 @@ class WorldConfig:
     max_pedestrians: int = 8
     route_min_length: float = 300.0
     ego_traffic_claim_distance: float = 6.0  # ego within this of a junction entry claims its movement
+    # m of route progress that reset the no-progress counter: with the env's 50-step limit a car must
+    # average >= 0.5 m/s whenever nothing holds it (creeping at 0.1 m/s for ever is "no progress").
+    no_progress_min_advance: float = 2.5
 
     def __post_init__(self) -> None:
         if not 0.0 < self.dt <= 0.2:
@@ -70,6 +72,8 @@ class WorldConfig:
         for name in ("pedestrian_crossings_per_minute", "ambient_pedestrians_per_minute", "route_min_length"):
             if getattr(self, name) < 0:
                 raise ValueError(f"WorldConfig.{name} must be >= 0, got {getattr(self, name)}")
+        if not self.no_progress_min_advance > 0:
+            raise ValueError(f"WorldConfig.no_progress_min_advance must be > 0 m, got {self.no_progress_min_advance}")
         if self.max_pedestrians < 0:
             raise ValueError(f"WorldConfig.max_pedestrians must be >= 0, got {self.max_pedestrians}")
 
@@ -341,7 +345,7 @@ class World:
     def _count_progress(self) -> None:
         """No-progress bookkeeping, once per control step (the oracle is only asked when the car stalls)."""
         progress = self.route_progress
-        if progress >= self._progress_anchor + NO_PROGRESS_MIN_GAIN:
+        if progress >= self._progress_anchor + self.config.no_progress_min_advance:
             self._progress_anchor = progress
             self._no_progress = 0
         elif self.stopping_constraint() is None:
@@ -407,9 +411,11 @@ class World:
 
     @property
     def no_progress_steps(self) -> int:
-        """Control steps (10 Hz) since route progress last advanced by >= 0.5 m.
+        """Control steps (10 Hz) since route progress last advanced by >= ``no_progress_min_advance``.
 
-        Not counted while :meth:`stopping_constraint` holds the car (red light, stop sign,
+        ``WorldConfig.no_progress_min_advance`` defaults to 2.5 m: with the env's limit of 50 steps
+        a car that nothing holds must average 0.5 m/s, so creeping (0.1-0.4 m/s) ends the episode
+        like standing does. Not counted while :meth:`stopping_constraint` holds the car (red light, stop sign,
         pedestrian, a queue, a junction yield); reset by ``reset``, ``set_route`` and ``place_ego``.
 
         Counting needs the oracle at every stalled control step, so a world only counts once this

@@ -69,3 +69,30 @@ def test_stop_speed_is_public_and_is_the_worlds_stop_threshold():
         for _ in range(5):  # coasting keeps the speed within 1 %
             world.step(EgoControl(0.0, 0.0))
         assert (world.last_stop_odometer > -1e9) == stops, speed
+
+
+def _max_no_progress(world, speed, control_steps):
+    from tests.data_engine.sim.helpers import follow_control
+
+    assert world.no_progress_steps == 0  # switches counting on
+    worst = 0
+    for _ in range(control_steps):
+        control = follow_control(world, speed)
+        for _ in range(world.config.control_interval):
+            world.step(control)
+        worst = max(worst, world.no_progress_steps)
+    return worst
+
+
+def test_creeping_is_no_progress_but_slow_driving_is_not():
+    """Old: 0.5 m of progress reset the counter, so creeping at 0.12 m/s never reached 50 steps."""
+    world = quiet_world("procedural:3")
+    net = world.network
+    world.reset(0, route=route_through(net, find_connector(net, light=False, min_from_length=60.0)))
+    assert world.config.no_progress_min_advance == 2.5
+    assert _max_no_progress(world, 0.12, 80) >= 50  # creeping ends the episode (the env's limit: 50)
+    world.place_ego(5.0)
+    assert world.stopping_constraint() is None
+    assert _max_no_progress(world, 1.0, 80) < 50  # 1 m/s: 2.5 m every ~25 steps
+    world.place_ego(5.0)
+    assert _max_no_progress(world, 0.3, 80) >= 50
