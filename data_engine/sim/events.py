@@ -254,6 +254,8 @@ class EventDetector:
     # ------------------------------------------------------------------ surface
     def surface(self, events: list[Event]) -> None:
         """Off-road: no lane surface under the car's centre (0.25 m margin) outside junction areas.
+        Parking lanes and shoulders (``LaneKind.PARKING``) do not count as surface: a car whose
+        centre is on one is off-road (driving along town03's parking lanes used to fire nothing).
 
         Off-lane (wrong way or in the oncoming lane, DESIGN.md): a probe point of the car's body
         lies on a driving lane or connector that runs against the car's heading (more than 120 deg
@@ -273,7 +275,8 @@ class EventDetector:
         off_road = False
         off_lane = False
         if not self._footprint_on_route_lane(frame, route_lane.width / 2.0):
-            if len(net.surface_lanes_at(ego.x, ego.y, margin=0.25)) == 0:
+            under = net.surface_lanes_at(ego.x, ego.y, margin=0.25)
+            if not np.any(net.lane_kind[under] != LaneKind.PARKING):  # parking lanes / shoulders are not road
                 off_road = not self.in_junction_area(ego.x, ego.y)
             else:
                 off_lane = self._in_oncoming_lane(route_lane.index if route_lane.is_connector else None)

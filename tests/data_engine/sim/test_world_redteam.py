@@ -96,3 +96,20 @@ def test_creeping_is_no_progress_but_slow_driving_is_not():
     assert _max_no_progress(world, 1.0, 80) < 50  # 1 m/s: 2.5 m every ~25 steps
     world.place_ego(5.0)
     assert _max_no_progress(world, 0.3, 80) >= 50
+
+
+def test_driving_on_a_parking_lane_is_off_road():
+    """Old: town03's parking lanes counted as road surface and not as a lane: neither event fired."""
+    world = quiet_world("town03")
+    net = world.network
+    driving = next(ln for ln in net.lanes if ln.lane_id == "76_1")  # the parking lane 76_0 is to its right
+    parking = next(ln for ln in net.lanes if ln.lane_id == "76_0")
+    world.reset(0, route=world.planner.build_route([driving.index]))
+    world.place_ego(60.0, lateral=-(driving.width + parking.width) / 2)  # centred on the parking lane
+    lanes = net.surface_lanes_at(world.ego.x, world.ego.y)
+    assert [net.lanes[int(ln)].lane_id for ln in lanes] == ["76_0"]
+    kinds = [e.kind for e in world.step(HOLD).events]
+    assert EventKind.OFF_ROAD in kinds and world.off_road
+    world.place_ego(60.0)  # back in the driving lane: on the road
+    world.step(HOLD)
+    assert not world.off_road and not world.off_lane
