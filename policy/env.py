@@ -16,7 +16,8 @@ events of those sim steps are accumulated; the env step stops early at a termina
 Observation sources: ``ground_truth`` (the world's oracle), ``noisy`` (ground truth through a
 perception error model fitted from a benchmark, :mod:`policy.error_model`), ``predicted`` (the
 sensor rig renders the cameras and LiDAR every control step and the frozen perception
-``Predictor`` in eval mode, no gradients, predicts the affordances: the paper's setting).
+``Predictor`` in eval mode, no gradients, predicts the affordances: the paper's setting; the rig
+uses the sensors the checkpoint's training data was recorded with, see :func:`sensors_of_checkpoint`).
 
 Episodes: a random route between two drivable lanes (the world's planner), or ``options["route"]``.
 Reaching the destination gives +100 and plans a new route from there (not terminal) unless
@@ -102,6 +103,9 @@ class EnvConfig:
     replan_min_length: float = 250.0  # m, routes planned at the destination
     map_seed: int = 0  # props (buildings, parked cars) of the town
     perception_device: str = "cpu"
+    # SensorConfig.to_dict() of the rig for "predicted"; None: the sensors the checkpoint's training data
+    # was recorded with (its shards' meta/mtarl.json), else the rig's defaults (with a warning).
+    sensors: dict[str, Any] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.town, str) or not self.town:
@@ -121,6 +125,9 @@ class EnvConfig:
         for name in ("route_min_length", "replan_min_length"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"EnvConfig.{name} must be > 0 m, got {getattr(self, name)!r}")
+        if self.sensors is not None and not isinstance(self.sensors, dict):
+            raise ValueError(f"EnvConfig.sensors must be a SensorConfig dict or None, got "
+                             f"{type(self.sensors).__name__}")
         if not isinstance(self.reward, RewardConfig):
             raise ValueError(f"EnvConfig.reward must be a RewardConfig, got {type(self.reward).__name__}")
 
@@ -207,8 +214,8 @@ class DrivingEnv(gym.Env):
 
             self._noise_model = ErrorModel.load(Path(config.error_model))  # type: ignore[arg-type]
         if config.observation == "predicted":
-            self._predictor, self._rig = _load_perception(self.world, Path(config.perception_checkpoint),
-                                                          config.perception_device)
+            self._predictor, self._rig, self.sensor_source = _load_perception(
+                self.world, Path(config.perception_checkpoint), config.perception_device, config.sensors)
         self._shield = None
         if config.safety_wrapper:
             from policy.safety import SafetyShield
@@ -384,14 +391,37 @@ class DrivingEnv(gym.Env):
         return info
 
 
-def _load_perception(world: World, checkpoint: Path, device: str):
-    """(Predictor, SensorRig) for ``predicted`` observations; checks the checkpoint against the affordance spec."""
+def sensors_of_checkpoint(state: dict[str, Any]) -> tuple[dict[str, Any] | None, str]:
+    """(SensorConfig dict, sidecar path) the checkpoint's training data was recorded with, or (None, reason)."""
     import json
 
-    import torch
+    data = (state.get("train_config") or {}).get("data") or ()
+    for root in data:
+        root = Path(root)
+        candidates = [root / "meta" / "mtarl.json"] if (root / "meta" / "mtarl.json").is_file() else []
+        if not candidates and root.is_dir():
+            candidates = sorted(root.glob("**/meta/mtarl.json"))[:1]
+        for sidecar in candidates:
+            try:
+                sensors = json.loads(sidecar.read_text())["sensors"]["config"]
+            except (OSError, KeyError, TypeError, json.JSONDecodeError):
+                continue
+            return sensors, str(sidecar)
+    return None, f"no readable training-data sidecar under {list(data)}"
+
+
+def _load_perception(world: World, checkpoint: Path, device: str, sensors: dict[str, Any] | None):
+    """(Predictor, SensorRig, where the sensor config came from) for ``predicted`` observations.
+
+    The checkpoint must carry this code's affordance spec; the rig renders what the network was
+    trained on (``sensors``, else the training data's sidecar, else the rig's defaults).
+    """
+    import dataclasses
+    import json
 
     from data_engine.affordances import spec_as_dict
     from data_engine.sensors.rig import SensorConfig, SensorRig
+    from perception.models import build_model
     from perception.predictor import Predictor
     from perception.train import load_checkpoint
 
@@ -402,14 +432,20 @@ def _load_perception(world: World, checkpoint: Path, device: str):
     if json.loads(json.dumps(spec)) != json.loads(json.dumps(spec_as_dict())):
         raise ValueError(f"{checkpoint}: the checkpoint's affordance spec does not match data_engine.affordances "
                          "(retrain or use a checkpoint of this code version)")
-    from perception.models import build_model
-
     model = build_model(state["model_config"])
     model.load_state_dict(state["model"])
     model.requires_grad_(False)
     predictor = Predictor(model, state["model_config"], device)
-    if torch.get_num_threads() > 1 and device == "cpu":
-        logger.debug("perception on CPU with %d threads", torch.get_num_threads())
-    image_only = state["model_config"].variant == "image_only"
-    rig = SensorRig(world, SensorConfig(lidar=not image_only))
-    return predictor, rig
+    if sensors is not None:
+        source = "EnvConfig.sensors"
+    else:
+        sensors, source = sensors_of_checkpoint(state)
+        if sensors is None:
+            logger.warning("%s: %s; rendering with the default sensors, which may not be what the network "
+                           "was trained on (set EnvConfig.sensors)", checkpoint, source)
+            source = "SensorConfig defaults"
+    config = SensorConfig.from_dict(sensors, where=source) if sensors is not None else SensorConfig()
+    if state["model_config"].variant == "image_only":
+        config = dataclasses.replace(config, lidar=False)  # the image-only ablation needs no LiDAR
+    logger.info("predicted observations: sensors from %s", source)
+    return predictor, SensorRig(world, config), source

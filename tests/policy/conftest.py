@@ -2,11 +2,20 @@
 
 from __future__ import annotations
 
+import json
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 import torch
+
+from data_engine.sensors.cameras import CameraConfig
+from data_engine.sensors.lidar import LidarConfig
+from data_engine.sensors.rig import SensorConfig
+
+# The sensors the tiny checkpoint's "training data" was recorded with (read back from its sidecar).
+TINY_SENSORS = SensorConfig(camera=CameraConfig(width=64, height=32, composite_width=140),
+                            lidar_config=LidarConfig(channels=8, azimuth_steps=128))
 
 
 @pytest.fixture(autouse=True)
@@ -31,7 +40,11 @@ def tiny_checkpoint(tmp_path_factory: pytest.TempPathFactory) -> Path:
     model = build_model(cfg)
     optimizer = torch.optim.SGD(model.parameters(), lr=0.0)
     scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, lambda _: 1.0)
-    path = tmp_path_factory.mktemp("perception") / "tiny.pt"
-    out = path.parent
-    save_checkpoint(path, model, optimizer, scheduler, 0, 0, TrainConfig(data=("none",), out=str(out)), cfg, 0.0, {})
+    root = tmp_path_factory.mktemp("perception")
+    shard = root / "data" / "shard-000-0000"
+    (shard / "meta").mkdir(parents=True)
+    (shard / "meta" / "mtarl.json").write_text(json.dumps({"sensors": {"config": TINY_SENSORS.to_dict()}}))
+    path = root / "tiny.pt"
+    save_checkpoint(path, model, optimizer, scheduler, 0, 0, TrainConfig(data=(str(root / "data"),), out=str(root)),
+                    cfg, 0.0, {})
     return path

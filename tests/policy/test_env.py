@@ -13,6 +13,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 from data_engine.affordances import AFFORDANCE_NAMES, normalise_vector
 from policy.env import DrivingEnv, EnvConfig, Termination, build_observation, decode_observation
 from policy.reward import TERM_NAMES, RewardConfig
+from tests.policy.conftest import TINY_SENSORS
 from tests.policy.helpers import TINY, free_start
 
 INFO_KEYS = {"distance_m", "route_completion", "routes_completed", "termination", "events", "affordances",
@@ -185,6 +186,8 @@ def test_predicted_observations_from_a_frozen_checkpoint(tiny_checkpoint) -> Non
     assert set(np.unique(observed[6:])) <= {0.0, 1.0}
     obs2, *_ = env.step(np.array([0.0, 0.5], dtype=np.float32))
     assert env.observation_space.contains(obs2)
+    # The rig renders what the checkpoint's training data was recorded with (its shard sidecar).
+    assert env._rig.config == TINY_SENSORS and env.sensor_source.endswith("meta/mtarl.json")
     params = env._predictor.model.parameters()
     assert not env._predictor.model.training and not any(p.requires_grad for p in params)
     env.close()
@@ -247,3 +250,24 @@ def test_vectorised_normalisation_equals_the_spec() -> None:
     for row in values:
         obs = build_observation(row, 3.0, np.zeros(2, dtype=np.float32))
         np.testing.assert_allclose(obs[:9], normalise_vector(row), atol=1e-6)
+
+
+def test_predicted_sensors_explicit_or_default(tiny_checkpoint, tmp_path, caplog) -> None:
+    import dataclasses
+
+    import torch
+
+    explicit = dataclasses.replace(TINY_SENSORS, tile_size=30.0).to_dict()
+    env = make(observation="predicted", perception_checkpoint=str(tiny_checkpoint), sensors=explicit)
+    assert env._rig.config.tile_size == 30.0 and env.sensor_source == "EnvConfig.sensors"
+    env.close()
+    state = torch.load(tiny_checkpoint, weights_only=True)
+    train_cfg = json.loads(state["train_config"])
+    train_cfg["data"] = [str(tmp_path / "moved")]
+    state["train_config"] = json.dumps(train_cfg)
+    moved = tmp_path / "moved.pt"
+    torch.save(state, moved)
+    with caplog.at_level("WARNING"):
+        env = make(observation="predicted", perception_checkpoint=str(moved))
+    assert env.sensor_source == "SensorConfig defaults" and "default sensors" in caplog.text
+    env.close()
