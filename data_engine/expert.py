@@ -45,7 +45,8 @@ class ExpertConfig:
     noise_junction_margin: float = 20.0
     pedestrian_caution: float = 4.5  # m from the route centre: walkers this close ahead are yielded to
     replan_min_length: float = 250.0
-    replan: bool = True  # False: never replace the route (fixed evaluation routes); brake to a stop at its end
+    replan: bool = True  # False: never replace the route (fixed evaluation routes) ...
+    stop_at_route_end: bool = True  # ... and (with replan=False) brake to a stop at its end; False: drive on
     # Scenario mix: probability that a (re)planned route is forced through a stop-sign approach
     # or a signalised approach, so the rare categorical affordances get enough positives.
     via_stop_sign_probability: float = 0.5
@@ -140,7 +141,7 @@ class ExpertDriver:
             dist = world.next_connector_distance()
             if dist is not None and dist > 0.5:
                 obstacles.append((max(dist - cfg.stop_margin, 0.0), 0.0))
-        if not cfg.replan:
+        if not cfg.replan and cfg.stop_at_route_end:
             # Fixed route: a virtual standing obstacle placed so the car's centre stops ~1 m before the end.
             half = ego.cfg.length / 2.0
             to_end = world.route.length - world.route_frame().s - half
