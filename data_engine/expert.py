@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE
+from data_engine.config_io import DictConfig
 from data_engine.sim.oracle import STOP_SPEED
 from data_engine.sim.planner import RouteError
 from data_engine.sim.vehicle import EgoControl
@@ -27,7 +28,7 @@ from data_engine.sim.world import World
 
 
 @dataclass(frozen=True)
-class ExpertConfig:
+class ExpertConfig(DictConfig):
     speed_factor: float = 0.9  # fraction of the lane speed limit
     max_speed: float = 12.0  # m/s
     lateral_accel: float = 2.0  # m/s^2 allowed in curves

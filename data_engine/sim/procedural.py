@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from data_engine.config_io import DictConfig
 from data_engine.sim.road_network import (
     Junction,
     Lane,
@@ -46,7 +47,7 @@ CONNECTOR_SAMPLE_SPACING = 1.0
 
 
 @dataclass(frozen=True)
-class ProceduralTownConfig:
+class ProceduralTownConfig(DictConfig):
     """Parameters of a generated grid town; validated eagerly so bad configs fail at construction.
 
     ``blocks_x`` x ``blocks_y`` blocks give ``(blocks_x + 1) x (blocks_y + 1)`` grid nodes.

@@ -13,6 +13,7 @@ from enum import IntEnum
 
 import numpy as np
 
+from data_engine.config_io import DictConfig
 from data_engine.sim.road_network import LaneKind, RoadNetwork
 
 
@@ -69,7 +70,7 @@ class StaticProps:
 
 
 @dataclass(frozen=True)
-class PropsConfig:
+class PropsConfig(DictConfig):
     buildings: bool = True
     sidewalk_width: float = 2.5
     building_setback: tuple[float, float] = (1.0, 4.0)

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from data_engine.config_io import DictConfig
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 
 _PASSABLE = (int(Signal.NONE), int(Signal.GREEN), int(Signal.GREEN_MINOR), int(Signal.OFF))
@@ -33,7 +34,7 @@ EGO_ID_OFFSET = 0  # occupant ids: [0, N) vehicles, N ego, N+1.. pedestrians, th
 
 
 @dataclass(frozen=True)
-class TrafficConfig:
+class TrafficConfig(DictConfig):
     """IDM / behaviour parameters (highway-env / MetaDrive defaults, tuned for towns)."""
 
     num_vehicles: int = 20

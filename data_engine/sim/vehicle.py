@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from data_engine.config_io import DictConfig
 from data_engine.sim.geometry import wrap_angle
 
 
@@ -23,7 +24,7 @@ class EgoControl:
 
 
 @dataclass(frozen=True)
-class EgoVehicleConfig:
+class EgoVehicleConfig(DictConfig):
     length: float = 4.7
     width: float = 1.9
     height: float = 1.5

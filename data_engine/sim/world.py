@@ -10,13 +10,14 @@ from __future__ import annotations
 import hashlib
 import logging
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances
+from data_engine.config_io import DictConfig
 from data_engine.sim.events import Event, EventDetector, EventKind, StepResult, StopLines
 from data_engine.sim.geometry import box_corners
 from data_engine.sim.oracle import PEDESTRIAN_CORRIDOR, STOP_SPEED, VEHICLE_CORRIDOR, Oracle, StoppingConstraint
@@ -44,7 +45,7 @@ __all__ = ["PEDESTRIAN_CORRIDOR", "VEHICLE_CORRIDOR", "Event", "EventKind", "Sna
 
 
 @dataclass(frozen=True)
-class WorldConfig:
+class WorldConfig(DictConfig):
     """Everything that defines a world; saved as JSON next to every output."""
 
     town: str = "town03"
@@ -81,17 +82,6 @@ class WorldConfig:
     def control_interval(self) -> int:
         return round(1.0 / (self.dt * self.control_hz))
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> WorldConfig:
-        data = dict(data)
-        for key, sub in (("traffic", TrafficConfig), ("ego", EgoVehicleConfig), ("props", PropsConfig)):
-            if isinstance(data.get(key), dict):
-                values = {k: tuple(v) if isinstance(v, list) else v for k, v in data[key].items()}
-                data[key] = sub(**values)
-        return cls(**data)
 
 
 class RouteFrame(NamedTuple):
