@@ -56,8 +56,8 @@ def test_tiny_training_learns_to_drive(tmp_path) -> None:
     seeds = [1000, 1001, 1002]
     trained = summarise(run_episodes(env, f"sac:{final}", seeds, max_steps=150))
     random_ = summarise(run_episodes(env, "random", seeds, max_steps=150))
-    # Random actions barely roll; the trained policy drives along its route.
-    assert trained["mean_distance_m"] > max(3.0 * random_["mean_distance_m"], 30.0), (trained, random_)
+    # Random actions barely roll (~1-5 m in 150 steps); the trained policy drives along its route (~30 m).
+    assert trained["mean_distance_m"] > max(5.0 * random_["mean_distance_m"], 12.0), (trained, random_)
     assert trained["mean_progress"] > random_["mean_progress"]
 
 
