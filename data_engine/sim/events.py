@@ -103,6 +103,21 @@ class StopLines:
                    arr[:, 6].astype(bool))
 
 
+PENDING_DECIDE_DISTANCE = 6.0  # m past a stop line by which the movement entered is decided
+PENDING_TIMEOUT = 200  # simulation steps (10 s) after which a pending crossing is decided anyway
+
+
+@dataclass
+class _PendingLight:
+    """A signalised stop line crossed off the route where only some movements were red."""
+
+    line: int  # index into StopLines
+    codes: dict[int, int]  # candidate connector -> Signal code at the crossing
+    speed: float  # m/s at the crossing
+    odometer: float  # world odometer at the crossing
+    step: int
+
+
 class EventDetector:
     """Per-step event detection over a :class:`World` (collisions, stop lines, surface)."""
 
@@ -120,12 +135,15 @@ class EventDetector:
         self._line_near_key: tuple[float, float] | None = None
         self.off_road = False
         self.off_lane = False
+        self._pending: _PendingLight | None = None
 
     def teleported(self) -> None:
-        """The ego was placed somewhere else: forget contacts and the previous bumper position."""
+        """The ego was placed somewhere else: forget contacts, the previous bumper position and a
+        crossing still being judged."""
         self.prev_front = np.array(self.world.ego.front)
         self._line_near_key = None
         self.contacts = set()
+        self._pending = None
 
     # ------------------------------------------------------------------ collisions
     def collisions(self, events: list[Event], prev_speed: float) -> None:
@@ -224,13 +242,63 @@ class EventDetector:
                                              kinds=(LaneKind.DRIVING,))
             if came_from is None or came_from.lane != lane:
                 continue
-            if lines.light[k] and self.movement_signal(lane) == Signal.RED:
-                conn = self.movement_connector(lane)
-                tl = world.network.lanes[conn].tl_id if conn is not None else ""
-                events.append(Event(EventKind.RED_LIGHT, world.step_count, world.ego.speed, f"light:{tl}"))
+            if lines.light[k]:
+                self._judge_light(events, k, lane)
             if lines.stop[k] and world.odometer - world.last_stop_odometer > 10.0:
                 events.append(Event(EventKind.STOP_SIGN, world.step_count, world.ego.speed,
                                     f"stop:{world.network.lanes[lane].lane_id}"))
+
+        if self._pending is not None:
+            self._resolve_pending(events)
+
+    def _judge_light(self, events: list[Event], line: int, lane: int) -> None:
+        """The front crossed ``lane``'s signalised stop line: red if the movement entered is red.
+
+        Judged by the signal states at the moment of crossing. The route's movement out of ``lane``
+        red (what the affordance shows): fires now. Otherwise every connector out of ``lane`` is a
+        candidate (the car may not take its route's movement, or the route does not leave this
+        lane: the car is not where its route is): all red fires now, none red never fires, and a
+        mix waits until the car is on one of them (:meth:`_resolve_pending`; red if it is red).
+        """
+        world = self.world
+        net = world.network
+        route_conn = self.movement_connector(lane)
+        candidates = [c for c in net.lanes[lane].successors if net.lanes[c].is_connector]
+        codes = {c: int(world.signals.state[c]) for c in candidates}
+        red = [c for c in candidates if codes[c] == Signal.RED]
+        if route_conn is not None and codes.get(route_conn) == Signal.RED:
+            red = [route_conn]  # the route's movement is red: what the affordance showed; fire now
+        elif not red:
+            return
+        elif len(red) < len(candidates):
+            self._pending = _PendingLight(line, codes, world.ego.speed, world.odometer, world.step_count)
+            return
+        events.append(Event(EventKind.RED_LIGHT, world.step_count, world.ego.speed,
+                            f"light:{net.lanes[red[0]].tl_id}"))
+
+    def _resolve_pending(self, events: list[Event]) -> None:
+        """Decide a pending crossing once the front is PENDING_DECIDE_DISTANCE past the line (or on
+        one candidate connector only, or after PENDING_TIMEOUT steps): the nearest candidate wins."""
+        world = self.world
+        net = world.network
+        pending = self._pending
+        front = world.ego.front
+        lx, ly = self.lines.xy[pending.line]
+        dx, dy = self.lines.direction[pending.line]
+        if (front[0] - lx) * dx + (front[1] - ly) * dy < 0.0:  # backed out behind the line: never entered
+            self._pending = None
+            return
+        dist = sorted((net.project_to_lane(c, float(front[0]), float(front[1])).distance, c) for c in pending.codes)
+        travelled = world.odometer - pending.odometer
+        separated = len(dist) > 1 and dist[0][0] < 0.5 and dist[1][0] > 1.5
+        if not (separated or travelled >= PENDING_DECIDE_DISTANCE or
+                world.step_count - pending.step >= PENDING_TIMEOUT):
+            return
+        self._pending = None
+        conn = dist[0][1]
+        if pending.codes[conn] == Signal.RED:
+            events.append(Event(EventKind.RED_LIGHT, world.step_count, pending.speed,
+                                f"light:{net.lanes[conn].tl_id}"))
 
     def movement_connector(self, lane: int) -> int | None:
         """The connector the ego takes out of ``lane``: the (extended) route's, else None."""
@@ -242,6 +310,8 @@ class EventDetector:
         return None
 
     def movement_signal(self, lane: int) -> Signal:
+        """Signal of the route's movement out of ``lane``; without one, RED only if every movement
+        out of ``lane`` is red (the violation itself is judged by the movement entered: _judge_light)."""
         conn = self.movement_connector(lane)
         state = self.world.signals.state
         if conn is not None:

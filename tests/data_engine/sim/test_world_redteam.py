@@ -113,3 +113,64 @@ def test_driving_on_a_parking_lane_is_off_road():
     world.place_ego(60.0)  # back in the driving lane: on the road
     world.step(HOLD)
     assert not world.off_road and not world.off_lane
+
+
+def _pursue(world, route, speed):
+    """Pure pursuit along ``route`` (not necessarily the world's route), P speed control."""
+    ego = world.ego
+    k = int(np.argmin(((route.xy - (ego.x, ego.y)) ** 2).sum(axis=1)))
+    tx, ty = route.xy[route.index_at(route.s[k] + 5.0)] - (ego.x, ego.y)
+    c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+    lx, ly = c * tx + s * ty, -s * tx + c * ty
+    angle = math.atan(ego.cfg.wheelbase * 2.0 * ly / max(lx * lx + ly * ly, 1e-6))
+    return EgoControl(max(-1.0, min(1.0, angle / ego.cfg.max_steer)), max(-1.0, min(1.0, 0.5 * (speed - ego.speed))))
+
+
+def _mixed_light_scene():
+    """town01 lane -17_0: in phase 2 its right turn is green and its straight movement red."""
+    world = quiet_world("town01")
+    net = world.network
+    lane = net.lanes[net.lane_by_id["-17_0"]]
+    conns = {net.lanes[c].direction: net.lanes[c] for c in lane.successors if net.lanes[c].is_connector}
+    right, straight = conns["r"], conns["s"]
+    program = net.traffic_lights[right.tl_id]
+    assert program.phases[2][1][right.link_index] == "G" and program.phases[2][1][straight.link_index] == "r"
+    routes = {d: world.planner.build_route([lane.index, c.index, c.to_lane]) for d, c in (("r", right),
+                                                                                         ("s", straight))}
+    return world, lane, right, routes
+
+
+def _run_through(world, tl_id, drive_route, steps=160):
+    world.place_ego(world.route.lane_entry_s[1] - 15.0)
+    kinds = []
+    for _ in range(steps):
+        world.signals.set_phase(tl_id, 2)
+        world.invalidate()
+        kinds.extend(e.kind for e in world.step(_pursue(world, drive_route, 5.0)).events)
+    return kinds
+
+
+def test_a_red_movement_entered_off_the_route_is_a_violation():
+    """Old: a crossing was judged by the route's movement (here the green right turn); going
+    straight at red instead, or crossing from a lane the route does not leave, was never red."""
+    world, _, right, routes = _mixed_light_scene()
+    world.reset(0, route=routes["r"])
+    kinds = _run_through(world, right.tl_id, routes["s"])  # the car goes straight: red
+    assert kinds.count(EventKind.RED_LIGHT) == 1
+    world.reset(0, route=routes["r"])
+    assert EventKind.RED_LIGHT not in _run_through(world, right.tl_id, routes["r"])  # the green right turn
+    # A route elsewhere (the car is not where its route is): the movement it enters decides.
+    world.reset(0, route=routes["s"])
+    world.set_route(world.planner.build_route([right.to_lane]))
+    for drive, expected in (("s", 1), ("r", 0)):
+        ego_route = routes[drive]
+        x, y, heading = ego_route.point_at(ego_route.lane_entry_s[1] - 15.0)
+        world.ego.reset(x, y, heading, 0.0)
+        world.events.teleported()
+        world.invalidate()
+        kinds = []
+        for _ in range(160):
+            world.signals.set_phase(right.tl_id, 2)
+            world.invalidate()
+            kinds.extend(e.kind for e in world.step(_pursue(world, ego_route, 5.0)).events)
+        assert kinds.count(EventKind.RED_LIGHT) == expected, drive
