@@ -72,6 +72,7 @@ def test_a_data_root_of_generations_expands_to_their_shards(tmp_path):
         shard = tmp_path / "root" / name / "shard-000-0000"
         (shard / "meta").mkdir(parents=True)
         (shard / "meta" / "mtarl.json").write_text("{}")
+        (shard / "meta" / "info.json").write_text("{}")  # a finished shard has both
         (tmp_path / "root" / name / "manifest.json").write_text("{}")
     (tmp_path / "root" / "cache").mkdir()  # neither a generation nor a shard: ignored
     (tmp_path / "root" / "split.json").write_text("{}")
