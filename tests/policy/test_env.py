@@ -271,3 +271,30 @@ def test_predicted_sensors_explicit_or_default(tiny_checkpoint, tmp_path, caplog
         env = make(observation="predicted", perception_checkpoint=str(moved))
     assert env.sensor_source == "SensorConfig defaults" and "default sensors" in caplog.text
     env.close()
+
+
+def _approach_stop_sign(shaping: str) -> dict:
+    env = make(num_vehicles=0, pedestrians=False, reward=RewardConfig(shaping=shaping))
+    net = env.world.network
+    for seed in range(60):
+        env.reset(seed=seed)
+        route = env.world.route
+        entries = [s for lane, s in zip(route.lanes, route.lane_entry_s, strict=True)
+                   if net.lanes[lane].is_connector and net.lanes[lane].stop_sign and s > 30.0]
+        if entries:
+            break
+    else:
+        raise AssertionError("no route through a stop sign")
+    half = env.world.ego.cfg.length / 2.0
+    env.world.place_ego(entries[0] - half - 8.0, speed=6.0)  # 8 m before the line at 6 m/s
+    _, _, _, _, info = env.step(np.array([0.0, 0.0], dtype=np.float32))
+    assert env.world.stopping_constraint() is not None
+    return info
+
+
+def test_sparse_shaping_drops_only_the_rule_term_near_a_stop_sign() -> None:
+    dense, sparse = _approach_stop_sign("dense"), _approach_stop_sign("sparse")
+    assert dense["reward_rule"] < -0.3  # late-braking penalty: -1.8 * eta(~7 m) * v / v_max
+    assert sparse["reward_rule"] == 0.0
+    for term in ("lane", "speed", "smooth", "prog", "event"):
+        assert sparse[f"reward_{term}"] == pytest.approx(dense[f"reward_{term}"])

@@ -210,3 +210,18 @@ def test_demo_trains_and_compares_agents(tmp_path, capsys) -> None:
     assert json.loads((tmp_path / "policy_demo.json").read_text())["seeds"] == summary["seeds"]
     assert (tmp_path / "sac" / "final.zip").is_file() and (tmp_path / "sac" / "reward_curve.png").is_file()
     assert summary["agents"]["expert"]["mean_distance_m"] > summary["agents"]["random"]["mean_distance_m"]
+
+
+def test_cli_train_sparse_reward_ablation(tmp_path) -> None:
+    out = tmp_path / "sparse"
+    assert _cli("train", "--town", "procedural", "--vehicles", "2", "--route-min-length", "150",
+                "--max-episode-steps", "60", "--steps", "180", "--learning-starts", "60", "--buffer-size", "500",
+                "--batch-size", "32", "--net-arch", "16,16", "--checkpoint-every", "90", "--reward", "sparse",
+                "--safety-wrapper", "--out", str(out), "--no-progress") == 0
+    saved = json.loads((out / "config.json").read_text())["config"]
+    assert saved["env"]["reward"]["shaping"] == "sparse" and saved["env"]["safety_wrapper"] is True
+    assert saved["buffer_size"] == 500 and saved["net_arch"] == [16, 16]
+    with open(out / "progress.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) >= 2 and all(float(r["reward_rule"]) == 0.0 for r in rows)
+    assert (out / "final.zip").is_file() and latest_checkpoint(out).name == "step_000000180"
