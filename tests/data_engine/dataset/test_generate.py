@@ -65,6 +65,10 @@ def test_round_trip_through_lerobot(generation):
         assert frames == 20
     side = json.loads((root / SIDECAR).read_text())
     assert [e["episode"] for e in side["episodes"]] == [0, 1]
+    # Each episode records the scenario its first route was planned for (the documented mix).
+    for episode in side["episodes"]:
+        assert episode["scenario"][0]["scenario"] in ("stop_sign", "traffic_light", "random")
+        assert episode["scenario_fallbacks"] >= 0
     # The run reloads from what it saved: the manifest's and the sidecar's config are this config.
     assert GenerateConfig.from_dict(json.loads((out / "manifest.json").read_text())["config"]) == config
     assert GenerateConfig.from_dict(side["generate_config"]) == config
