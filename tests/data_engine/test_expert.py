@@ -4,7 +4,8 @@ Seeded episodes per town and traffic density, noise off, ``replan=False`` (the e
 route and stops at its end, as on an evaluation route): no collision, no red-light or stop-sign
 violation, no off-road / off-lane, the destination reached (route completion ~1), and the
 no-progress counter never near the env's 50-step termination (waits at lights, signs, queues and
-junctions are stopping constraints, so they do not count).
+junctions are stopping constraints, so they do not count). Background traffic's own rule keeping
+(``red_light_crossings``, ``bg_collision_count``) is tested in ``sim/test_world_traffic.py``.
 """
 
 from __future__ import annotations
@@ -65,7 +66,6 @@ def _check(town: str, vehicles: int) -> None:
         assert run["max_no_progress"] < NO_PROGRESS_LIMIT, f"{where}: {run['max_no_progress']} steps without progress"
         # Progress is what was driven: the odometer covers at least the route completed.
         assert world.odometer >= 0.95 * world.route_progress, where
-        assert world.traffic.red_light_crossings == 0 and world.bg_collision_count == 0, where
 
 
 def test_expert_is_safe_and_completes_routes_procedural():
