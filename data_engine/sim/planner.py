@@ -9,7 +9,7 @@ from enum import IntEnum
 import numpy as np
 
 from data_engine.sim.geometry import resample_polyline, wrap_angle
-from data_engine.sim.road_network import RoadNetwork
+from data_engine.sim.road_network import LANE_CHANGE_JUNCTION_CLEARANCE, MIN_LANE_CHANGE_LENGTH, RoadNetwork
 
 
 class RoadOption(IntEnum):
@@ -96,7 +96,12 @@ class RoutePlanner:
         return self.build_route(path, start_s=start_s, goal_s=goal_s)
 
     def build_route(self, lanes: list[int], start_s: float = 0.0, goal_s: float | None = None) -> Route:
-        """Dense waypoints for a lane sequence (successor steps and lane changes)."""
+        """Dense waypoints for a lane sequence (successor steps and lane changes).
+
+        A lane change ends ``LANE_CHANGE_JUNCTION_CLEARANCE`` (15 m) before the next junction entry
+        (stop line) of the lane changed into; where even a ``MIN_LANE_CHANGE_LENGTH`` change does
+        not fit (a short last lane, a start too late in it) this raises :class:`RouteError`.
+        """
         net = self.network
         segments: list[np.ndarray] = []
         lane_tags: list[np.ndarray] = []
@@ -114,9 +119,15 @@ class RoutePlanner:
             s_to = lane.length if (goal_s is None or i < len(lanes) - 1) else min(goal_s, lane.length)
             first_point[i] = n_points
             if is_change:
-                # Change across the middle part of the lane, from s_from onwards.
-                change_start = min(max(s_from, 0.0) + 2.0, max(lane.length - self.lane_change_length - 1.0, s_from))
-                change_end = min(change_start + self.lane_change_length, lane.length)
+                # Change across the middle part of the lane, from s_from onwards, ending at least
+                # LANE_CHANGE_JUNCTION_CLEARANCE m before the next stop line / junction entry
+                # (squeezed down to MIN_LANE_CHANGE_LENGTH; no room: the route is refused).
+                limit = min(net.lane_change_limit(lane_index, nxt), lane.length)
+                change_start = min(max(s_from, 0.0) + 2.0, max(limit - self.lane_change_length - 1.0, s_from))
+                change_end = min(change_start + self.lane_change_length, limit)
+                if change_end - change_start < min(MIN_LANE_CHANGE_LENGTH, self.lane_change_length) - 1e-9:
+                    raise RouteError(f"no room to change from lane {lane.lane_id} to {net.lanes[nxt].lane_id} "
+                                     f"{LANE_CHANGE_JUNCTION_CLEARANCE:.0f} m before the junction (s={s_from:.1f})")
                 part = self._lane_slice(lane_index, s_from, change_start)
                 if len(part):
                     segments.append(part)
@@ -260,7 +271,10 @@ class RoutePlanner:
             path = net.shortest_lane_path(start_lane, goal)
             if path is None:
                 continue
-            route = self.build_route(path, start_s=start_s)
+            try:
+                route = self.build_route(path, start_s=start_s)
+            except RouteError:  # a lane change that does not fit before a junction from start_s
+                continue
             if route.length >= min_length:
                 return route
         raise RouteError(f"{net.name}: no route of at least {min_length} m from lane {net.lanes[start_lane].lane_id}")
@@ -281,7 +295,10 @@ class RoutePlanner:
             second = net.shortest_lane_path(via, goal)
             if first is None or second is None or goal == via:
                 continue
-            route = self.build_route(first + second[1:], start_s=start_s if start_lane is not None else 0.0)
+            try:
+                route = self.build_route(first + second[1:], start_s=start_s if start_lane is not None else 0.0)
+            except RouteError:
+                continue
             if route.length >= min_length:
                 return route
         raise RouteError(f"{net.name}: no route through the requested lanes found in {max_tries} tries")
@@ -295,7 +312,10 @@ class RoutePlanner:
             path = net.shortest_lane_path(int(start), int(goal))
             if path is None:
                 continue
-            route = self.build_route(path)
+            try:
+                route = self.build_route(path)
+            except RouteError:
+                continue
             if route.length >= min_length:
                 return route
         raise RouteError(f"{net.name}: no route of at least {min_length} m found in {max_tries} tries")

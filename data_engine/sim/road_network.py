@@ -29,6 +29,12 @@ WAYPOINT_SPACING = 1.0
 HASH_CELL = 4.0
 
 
+# Lane changes on routes (RoutePlanner): a change ends at least this far before the next junction
+# entry / stop line, and is squeezed to no less than MIN_LANE_CHANGE_LENGTH before it is refused.
+LANE_CHANGE_JUNCTION_CLEARANCE = 15.0  # m
+MIN_LANE_CHANGE_LENGTH = 8.0  # m
+
+
 class LaneKind(IntEnum):
     DRIVING = 0
     CONNECTOR = 1  # a movement through a junction
@@ -143,6 +149,7 @@ class RoadNetwork:
         self.stop_signs: list[StopSign] = []
         self.stop_sign_lanes: set[int] = set()
         self.lane_by_id = {lane.lane_id: lane.index for lane in lanes}
+        self._junction_gap_cache: dict[tuple[int, float], float] = {}
 
     # ------------------------------------------------------------------ build
     def build(self) -> RoadNetwork:
@@ -406,8 +413,49 @@ class RoadNetwork:
         }
 
     # ------------------------------------------------------------------ routing helpers
+    def junction_gap(self, lane_index: int, cap: float = LANE_CHANGE_JUNCTION_CLEARANCE) -> float:
+        """Metres from the end of ``lane_index`` to the nearest junction entry (stop line) over any
+        chain of plain successor lanes, capped at ``cap`` (0 when a successor is a connector)."""
+        key = (lane_index, cap)
+        cache = self._junction_gap_cache
+        if key not in cache:
+            gap, frontier, seen = cap, [(0.0, lane_index)], {lane_index}
+            while frontier:
+                dist, current = heapq.heappop(frontier)
+                if dist >= gap:
+                    break
+                for succ in self.lanes[current].successors:
+                    lane = self.lanes[succ]
+                    if lane.is_connector:
+                        gap = min(gap, dist)
+                    elif succ not in seen:
+                        seen.add(succ)
+                        heapq.heappush(frontier, (dist + lane.length, succ))
+            cache[key] = gap
+        return cache[key]
+
+    def lane_change_limit(self, lane_from: int, lane_to: int,
+                          clearance: float = LANE_CHANGE_JUNCTION_CLEARANCE) -> float:
+        """Latest arc length on ``lane_from`` where a change into its neighbour ``lane_to`` may end, so
+        that it ends ``clearance`` m before the next junction entry (stop line) after ``lane_to``.
+
+        The route blends across a change by arc-length fraction (``RoutePlanner._blend``); the
+        result may be <= 0 (no room for a change on this lane at all).
+        """
+        a, b = self.lanes[lane_from], self.lanes[lane_to]
+        need = max(clearance - self.junction_gap(lane_to, clearance), 0.0)
+        if need <= 0.0:
+            return a.length
+        return a.length * (1.0 - need / max(b.length, 1e-6))
+
     def shortest_lane_path(self, start: int, goal: int, lane_change_cost: float = 5.0) -> list[int] | None:
-        """A* over the lane graph (successors + same-direction lane changes), Euclidean heuristic."""
+        """A* over the lane graph (successors + same-direction lane changes), Euclidean heuristic.
+
+        A lane change is a move only where it fits before the next junction: its end (from 2 m into
+        the lane, at least ``MIN_LANE_CHANGE_LENGTH`` long) ``LANE_CHANGE_JUNCTION_CLEARANCE`` m
+        before the stop line (see :meth:`lane_change_limit`), so a route never changes lanes at a
+        stop line (the car would cross one lane's line and enter the junction from the other).
+        """
         if start == goal:
             return [start]
         goal_xy = self.lanes[goal].shape[0]
@@ -433,7 +481,7 @@ class RoadNetwork:
             moves = [(succ, lane.length) for succ in lane.successors]
             if not lane.is_connector:
                 for side in (lane.left, lane.right):
-                    if side is not None:
+                    if side is not None and self.lane_change_limit(node, side) >= 2.0 + MIN_LANE_CHANGE_LENGTH:
                         moves.append((side, lane_change_cost))
             for nxt, step in moves:
                 if not self.lanes[nxt].routable:

@@ -3,8 +3,10 @@
 import math
 
 import numpy as np
+import pytest
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE
+from data_engine.sim.planner import RouteError
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import EventKind
 from tests.data_engine.sim.helpers import find_connector, quiet_world, route_through
@@ -174,3 +176,71 @@ def test_a_red_movement_entered_off_the_route_is_a_violation():
             world.invalidate()
             kinds.extend(e.kind for e in world.step(_pursue(world, ego_route, 5.0)).events)
         assert kinds.count(EventKind.RED_LIGHT) == expected, drive
+
+
+def _changes_before_junctions(world, seeds, max_cases):
+    """(seed, route s of the junction entry, connector) for lane changes followed by a light / stop sign."""
+    net = world.network
+    cases = []
+    for seed in seeds:
+        world.reset(seed)
+        route = world.route
+        lanes = route.lanes
+        for j in range(len(lanes) - 1):
+            a = net.lanes[lanes[j]]
+            if lanes[j + 1] not in (a.left, a.right):
+                continue
+            m = next((m for m in range(j + 1, len(lanes)) if net.lanes[lanes[m]].is_connector), None)
+            if m is None or route.lane_entry_s[m] - 30.0 < 0 or route.lane_entry_s[m] + 15.0 > route.length:
+                continue
+            conn = net.lanes[lanes[m]]
+            red = conn.tl_id is not None and any(st[conn.link_index] == "r"
+                                                 for _, st in net.traffic_lights[conn.tl_id].phases)
+            if red or (conn.tl_id is None and conn.stop_sign):
+                cases.append((seed, float(route.lane_entry_s[m]), conn))
+        if len(cases) >= max_cases:
+            break
+    return cases
+
+
+def test_lane_changes_end_15_m_before_the_junction_and_the_observed_line_is_the_violation_line():
+    """Old: the planner squeezed a change into a short last lane, so the route changed lanes at the
+    stop line: the car crossed one lane's line (stop_sign_violation with stop_sign_distance 2.7 m
+    observed; or a red light judged by the wrong lane's movements, no violation)."""
+    from tests.data_engine.sim.helpers import follow_control
+
+    world = quiet_world("town03")
+    net = world.network
+    # A change into 5_0, whose 0.8 m lane ends at a stop line, does not fit: the variant is refused.
+    a, b = net.lane_by_id["5_1"], net.lane_by_id["5_0"]
+    conn = next(c for c in net.lanes[b].successors if net.lanes[c].is_connector)
+    with pytest.raises(RouteError, match="no room"):
+        world.planner.build_route([a, b, conn])
+    assert net.lane_change_limit(a, b) <= 0.0
+    cases = _changes_before_junctions(world, range(40), 6)
+    assert len(cases) >= 6
+    half = world.ego.cfg.length / 2
+    for seed, s_entry, conn in cases:
+        world.reset(seed)
+        route = world.route
+        # The route lies on the lane it enters the junction from for the last 15 m.
+        from_lane = conn.from_lane
+        for back in (15.0, 10.0, 5.0, 0.5):
+            x, y, _ = route.point_at(s_entry - back)
+            assert net.project_to_lane(from_lane, x, y).distance < 0.05, (seed, back)
+        world.place_ego(s_entry - 25.0 - half)
+        kinds, observed = [], []
+        for _ in range(240):  # 6 m/s through the line (stop sign: no stop; light: held red)
+            if conn.tl_id is not None:
+                program = net.traffic_lights[conn.tl_id]
+                world.signals.set_phase(conn.tl_id, next(i for i, (_, st) in enumerate(program.phases)
+                                                         if st[conn.link_index] == "r"))
+                world.invalidate()
+            aff = world.affordances()
+            before = aff.traffic_light_distance if conn.tl_id is not None else aff.stop_sign_distance
+            for event in world.step(follow_control(world, 6.0)).events:
+                kinds.append(event.kind)
+                observed.append(before)
+        want = EventKind.RED_LIGHT if conn.tl_id is not None else EventKind.STOP_SIGN
+        assert kinds.count(want) == 1, (seed, conn.lane_id, kinds)
+        assert observed[kinds.index(want)] <= 0.5 + 6.0 * world.dt, (seed, conn.lane_id, observed)
