@@ -138,7 +138,7 @@ class ExpertDriver:
             # The stop is complete: wait a moment at the line before going.
             obstacles.append((0.0, 0.0))
             self._stopped_for += dt
-        if world.junction_conflict_ahead(12.0):
+        if world.junction_conflict_ahead(world.oracle.junction_yield_distance()):
             dist = world.next_connector_distance()
             if dist is not None and dist > 0.5:
                 obstacles.append((max(dist - cfg.stop_margin, 0.0), 0.0))

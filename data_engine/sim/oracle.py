@@ -40,6 +40,7 @@ COMFORT_DECEL = 3.5  # m/s^2
 MIN_DESIRED_SPEED = 1.0  # m/s floor of the desired speed (a lane's limit never stalls the car)
 PEDESTRIAN_CAUTION = 4.5  # m from the route centre: walkers this close ahead are yielded to
 JUNCTION_YIELD_DISTANCE = 12.0  # m: a conflicting held movement within this of the entry makes the ego wait
+JUNCTION_YIELD_MARGIN = 4.0  # m beyond the comfortable braking distance the yield looks (faster: farther)
 SLOW_LEAD_SPEED = 1.0  # m/s: a lead vehicle slower than this (a queue, a stopped car) holds the ego
 STOP_SPEED = 0.1  # m/s: the ego stands still below this (a completed stop at a stop sign; the reward uses it too)
 
@@ -270,6 +271,13 @@ class Oracle:
         nxt = self._next_connector(LOOKAHEAD_DISTANCE)
         return nxt is not None and self.world.signals.state[nxt[0]] == Signal.YELLOW
 
+    def junction_yield_distance(self) -> float:
+        """How far before a junction entry held conflicting movements make the ego wait (m):
+        ``max(12, v^2 / (2 * 3.5) + 4)``, so the ego can still stop comfortably for one; at 12 m/s a
+        fixed 12 m saw a conflict when it could no longer stop and ran into the junction."""
+        v = self.world.ego.speed
+        return max(JUNCTION_YIELD_DISTANCE, v * v / (2.0 * COMFORT_DECEL) + JUNCTION_YIELD_MARGIN)
+
     def junction_conflict_ahead(self, max_distance: float) -> bool:
         """A background vehicle holds a movement that crosses or merges with the ego's next one."""
         nxt = self._next_connector(max_distance)
@@ -319,7 +327,8 @@ class Oracle:
           queue, a car waiting at a light); distance = the gap to its rear. Parked cars do not
           count: nothing ever releases them, so the no-progress rule must be able to end the episode.
         * ``JUNCTION_YIELD``: a background vehicle holds a movement that conflicts with the ego's
-          next junction movement entered within 12 m; distance to the junction entry.
+          next junction movement entered within :meth:`junction_yield_distance` (12 m, more when
+          fast: the comfortable braking distance + 4 m); distance to the junction entry.
         """
         return self._cached("constraint", self._compute_stopping_constraint)
 
@@ -340,7 +349,7 @@ class Oracle:
             found.append(StoppingConstraint(ConstraintKind.PEDESTRIAN, float(walker)))
         if aff.vehicle_distance < D and self.lead_is_background() and self.lead_vehicle_speed() < SLOW_LEAD_SPEED:
             found.append(StoppingConstraint(ConstraintKind.VEHICLE, aff.vehicle_distance))
-        if self.junction_conflict_ahead(JUNCTION_YIELD_DISTANCE):
+        if self.junction_conflict_ahead(self.junction_yield_distance()):
             dist = self.next_connector_distance()
             if dist is not None:
                 found.append(StoppingConstraint(ConstraintKind.JUNCTION_YIELD, max(dist, 0.0)))

@@ -20,7 +20,14 @@ from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances
 from data_engine.config_io import DictConfig
 from data_engine.sim.events import Event, EventDetector, EventKind, StepResult, StopLines
 from data_engine.sim.geometry import box_corners
-from data_engine.sim.oracle import PEDESTRIAN_CORRIDOR, STOP_SPEED, VEHICLE_CORRIDOR, Oracle, StoppingConstraint
+from data_engine.sim.oracle import (
+    COMFORT_DECEL,
+    PEDESTRIAN_CORRIDOR,
+    STOP_SPEED,
+    VEHICLE_CORRIDOR,
+    Oracle,
+    StoppingConstraint,
+)
 from data_engine.sim.pedestrians import Pedestrians, plan_crossing
 from data_engine.sim.planner import Route, RoutePlanner
 from data_engine.sim.props import PropKind, PropsConfig, StaticProps, generate_props
@@ -36,6 +43,7 @@ logger = logging.getLogger(__name__)
 _NO_MARKS = np.zeros(0, dtype=np.int64)
 PROGRESS_RATE_LIMIT = 1.25  # route progress gained per step <= this x the distance driven + PROGRESS_SLACK
 PROGRESS_SLACK = 0.02  # m per step (the route bends under a car on the inside of a curve)
+EGO_CLAIM_MARGIN = 2.0  # m beyond its comfortable braking distance the ego claims its next junction movement
 DESTINATION_DISTANCE = 5.0  # m from the front bumper to the route's end: destination reached
 ROUTE_CONTINUATION = 2.0 * LOOKAHEAD_DISTANCE  # m of lane graph followed past the route end (see extended_route)
 
@@ -59,7 +67,9 @@ class WorldConfig(DictConfig):
     ambient_pedestrians_per_minute: float = 3.0  # elsewhere near the ego
     max_pedestrians: int = 8
     route_min_length: float = 300.0
-    ego_traffic_claim_distance: float = 6.0  # ego within this of a junction entry claims its movement
+    # The ego within this of a junction entry claims its movement (farther when fast: its comfortable
+    # braking distance + 2 m), so background cars are not granted conflicting movements then.
+    ego_traffic_claim_distance: float = 6.0
     # m of route progress that reset the no-progress counter: with the env's 50-step limit a car must
     # average >= 0.5 m/s whenever nothing holds it (creeping at 0.1 m/s for ever is "no progress").
     no_progress_min_advance: float = 2.5
@@ -457,7 +467,13 @@ class World:
             if net.lanes[lane_now].is_connector:
                 claim = lane_now
             else:
-                ahead = route.lane[idx: idx + int(self.config.ego_traffic_claim_distance + half) + 1]
+                # Within the claim distance, or once the ego can no longer stop comfortably before the
+                # entry (it is committed: a background car granted the crossing movement then would
+                # meet it inside the junction).
+                reach = max(self.config.ego_traffic_claim_distance,
+                            ego.speed ** 2 / (2.0 * COMFORT_DECEL) + EGO_CLAIM_MARGIN)
+                s_front = self.route_frame().s + half
+                ahead = route.lane[idx: route.index_at(s_front + reach) + 1]
                 conns = [int(ln) for ln in ahead if net.lanes[int(ln)].is_connector]
                 if conns and ego.speed > 0.5:
                     claim = conns[0]

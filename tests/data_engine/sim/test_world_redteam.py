@@ -244,3 +244,44 @@ def test_lane_changes_end_15_m_before_the_junction_and_the_observed_line_is_the_
         want = EventKind.RED_LIGHT if conn.tl_id is not None else EventKind.STOP_SIGN
         assert kinds.count(want) == 1, (seed, conn.lane_id, kinds)
         assert observed[kinds.index(want)] <= 0.5 + 6.0 * world.dt, (seed, conn.lane_id, observed)
+
+
+def _fast_approach(vehicles=0):
+    world = quiet_world("procedural:3", vehicles=vehicles)
+    net = world.network
+    conn = next(c for c in (ln.index for ln in net.lanes if ln.is_connector)
+                if len(net.conflicts.get(c, ())) and net.lanes[net.lanes[c].from_lane].length >= 50.0
+                and net.lanes[c].tl_id is None and not net.lanes[c].stop_sign)
+    world.reset(0, route=route_through(net, conn))
+    entry = world.route.lane_entry_s[1]
+    return world, conn, entry
+
+
+def test_a_fast_ego_yields_to_a_held_crossing_movement_while_it_can_still_stop():
+    """Old: held conflicts were seen only 12 m before the entry; at 12 m/s (20 m to stop) the expert
+    saw one too late, braked into the junction and met the crossing car (town03, 2 of 20 episodes)."""
+    from data_engine.sim.oracle import ConstraintKind
+
+    world, conn, entry = _fast_approach()
+    half = world.ego.cfg.length / 2
+    world.place_ego(entry - 20.0 - half, speed=12.0)
+    assert world.oracle.junction_yield_distance() > 24.0
+    assert world.stopping_constraint() is None
+    world.traffic._held_count[world.network.conflicts[conn][0]] += 1  # a background car holds a crossing movement
+    world.invalidate()
+    c = world.stopping_constraint()
+    assert c is not None and c.kind == ConstraintKind.JUNCTION_YIELD and abs(c.distance - 20.0) < 0.5
+    world.place_ego(entry - 20.0 - half, speed=3.0)  # slow: the fixed 12 m still applies
+    assert world.oracle.junction_yield_distance() == 12.0 and world.stopping_constraint() is None
+
+
+def test_a_fast_ego_claims_its_junction_movement_once_it_cannot_stop_before_it():
+    """Old: the ego claimed its movement 6 m before the entry whatever its speed, so a crossing car
+    was granted its movement while the ego, too fast to stop, was already committed."""
+    world, conn, entry = _fast_approach(vehicles=1)
+    half = world.ego.cfg.length / 2
+    for speed, claims in ((12.0, True), (4.0, False)):
+        world.place_ego(entry - 18.0 - half, speed=speed)
+        for _ in range(world.traffic.cfg.decision_interval):  # until the next traffic decision
+            world.step(EgoControl(0.0, 0.0))
+        assert (world.traffic.ego_claim == conn) == claims, speed
