@@ -44,7 +44,7 @@ from typing import Any
 
 import numpy as np
 
-from data_engine.sim.planner import RoadOption, Route, RoutePlanner, turn_option
+from data_engine.sim.planner import RoadOption, Route, RouteError, RoutePlanner, turn_option
 from data_engine.sim.road_network import LaneKind, RoadNetwork
 from data_engine.sim.towns import BUILTIN_TOWNS, PROCEDURAL_PREFIX, builtin_town_path, load_town, town_label
 
@@ -222,8 +222,10 @@ def _draw_candidate(net: RoadNetwork, planner: RoutePlanner, rng: np.random.Gene
     start_s = round(float(rng.uniform(0.0, 0.5)) * net.lanes[start].length, 3)  # as stored in the file
     path = net.shortest_lane_path(start, goal)
     if path is not None:
-        direct = planner.build_route(path, start_s=start_s)
-        if direct.length < target:
+        try:
+            if planner.build_route(path, start_s=start_s).length < target:
+                path = None
+        except RouteError:
             path = None
     if path is None:
         first, second = net.shortest_lane_path(start, via), net.shortest_lane_path(via, goal)
@@ -232,13 +234,16 @@ def _draw_candidate(net: RoadNetwork, planner: RoutePlanner, rng: np.random.Gene
         path = first + second[1:]
     if len(path) < 2 or len(set(path)) != len(path) or not all(_lane_ok(net, i) for i in path):
         return None
-    cut = _cut(net, planner, path, start_s, target)
-    if cut is None:
+    try:  # the planner refuses some lane sequences (e.g. a lane change too close to a junction)
+        cut = _cut(net, planner, path, start_s, target)
+        if cut is None:
+            return None
+        lanes, goal_s = cut[0], round(cut[1], 3)
+        if net.lanes[lanes[-1]].kind != LaneKind.DRIVING:
+            return None
+        route = planner.build_route(lanes, start_s=start_s, goal_s=goal_s)
+    except RouteError:
         return None
-    lanes, goal_s = cut[0], round(cut[1], 3)
-    if net.lanes[lanes[-1]].kind != LaneKind.DRIVING:
-        return None
-    route = planner.build_route(lanes, start_s=start_s, goal_s=goal_s)
     lo, hi = LENGTH_TOLERANCE
     if not lo * target <= route.length <= hi * target:
         return None
@@ -386,8 +391,12 @@ def load_routes(path: str | Path, network: RoadNetwork | None = None) -> RouteSe
         if missing:
             raise RouteFileError(f"{path}: route {spec.route_id} uses lane {missing[0]!r}, which {town} no longer "
                                  f"has; regenerate with `mtarl-eval make-routes --town {town}`")
-        route = planner.build_route([net.lane_by_id[lane] for lane in spec.lanes], start_s=spec.start.s,
-                                    goal_s=spec.goal.s)
+        try:
+            route = planner.build_route([net.lane_by_id[lane] for lane in spec.lanes], start_s=spec.start.s,
+                                        goal_s=spec.goal.s)
+        except RouteError as exc:
+            raise RouteFileError(f"{path}: route {spec.route_id} no longer builds ({exc}: the planner changed); "
+                                 f"regenerate with `mtarl-eval make-routes --town {town}`") from exc
         got = route_sha256(net, route)
         if got != spec.route_sha256:
             raise RouteFileError(f"{path}: route {spec.route_id} rebuilds differently (route_sha256 "

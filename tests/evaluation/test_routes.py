@@ -98,3 +98,14 @@ def test_shipped_route_files_load_and_match_the_paper_lengths(town, length):
     assert all(s.signalised_junctions >= 1 for s in rs.specs)
     if town == "town03":  # the only built-in town with stop signs
         assert sum(1 for s in rs.specs if s.stop_signs) >= 4
+
+
+def test_a_route_the_planner_now_refuses_is_a_route_file_error(route_file, monkeypatch):
+    from data_engine.sim.planner import RouteError
+
+    def refuse(self, lanes, start_s=0.0, goal_s=None):
+        raise RouteError("no room to change lanes")
+
+    monkeypatch.setattr(RoutePlanner, "build_route", refuse)
+    with pytest.raises(RouteFileError, match="no longer builds"):
+        load_routes(route_file)
