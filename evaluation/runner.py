@@ -163,13 +163,20 @@ def checkpoint_paths(config: EvalConfig) -> dict[str, str]:
     return paths
 
 
+CODE_PATHS = ("data_engine", "perception", "policy", "evaluation")
+
+
 def git_sha() -> str:
+    """HEAD of the checkout, with ``-dirty`` when tracked code under :data:`CODE_PATHS` differs from it."""
+    root = Path(__file__).resolve().parent.parent
     try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent, capture_output=True,
-                             text=True, timeout=10, check=True)
-        return out.stdout.strip()
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10,
+                              check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", *CODE_PATHS], cwd=root,
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"
+    return f"{head}-dirty" if dirty else head
 
 
 # --------------------------------------------------------------------------- one episode
