@@ -138,10 +138,9 @@ class ExpertDriver:
             # The stop is complete: wait a moment at the line before going.
             obstacles.append((0.0, 0.0))
             self._stopped_for += dt
-        if world.junction_conflict_ahead(world.oracle.junction_yield_distance()):
-            dist = world.next_connector_distance()
-            if dist is not None and dist > 0.5:
-                obstacles.append((max(dist - cfg.stop_margin, 0.0), 0.0))
+        dist = world.oracle.junction_conflict_distance(world.oracle.junction_yield_distance())
+        if dist is not None and dist > 0.5:
+            obstacles.append((max(dist - cfg.stop_margin, 0.0), 0.0))
         if not cfg.replan and cfg.stop_at_route_end:
             # Fixed route: a virtual standing obstacle placed so the car's centre stops ~1 m before the end.
             half = ego.cfg.length / 2.0

@@ -279,12 +279,35 @@ class Oracle:
         return max(JUNCTION_YIELD_DISTANCE, v * v / (2.0 * COMFORT_DECEL) + JUNCTION_YIELD_MARGIN)
 
     def junction_conflict_ahead(self, max_distance: float) -> bool:
-        """A background vehicle holds a movement that crosses or merges with the ego's next one."""
-        nxt = self._next_connector(max_distance)
-        if nxt is None:
-            return False
-        conflicts = self.world.network.conflicts.get(nxt[0])
-        return conflicts is not None and self.world.traffic.holds_any(conflicts)
+        """A background vehicle holds a movement that crosses or merges with one of the ego's junction
+        movements entered within ``max_distance`` (see :meth:`junction_conflict_distance`)."""
+        return self.junction_conflict_distance(max_distance) is not None
+
+    def junction_conflict_distance(self, max_distance: float) -> float | None:
+        """Distance from the ego front to the entry of the first route connector entered within
+        ``max_distance`` that a background vehicle's held movement crosses or merges with; None if none.
+
+        Every connector in reach counts, not only the next one: town03's complex junctions chain
+        connectors through lanes of 0.1-2 m, and a car granted a movement that crosses the second
+        one hit the ego there (the yield looked only at the first).
+        """
+        return self._cached(("conflict", max_distance), lambda: self._find_conflict(max_distance))
+
+    def _find_conflict(self, max_distance: float) -> float | None:
+        world = self.world
+        route = world.extended_route
+        s_front = world.route_frame().s + world.ego.cfg.length / 2.0
+        net = world.network
+        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
+            if entry < s_front - 0.3:
+                continue
+            if entry - s_front > max_distance:
+                return None
+            if net.lanes[lane_index].is_connector:
+                conflicts = net.conflicts.get(lane_index)
+                if conflicts is not None and world.traffic.holds_any(conflicts):
+                    return max(float(entry - s_front), 0.0)
+        return None
 
     def pedestrian_near_path(self, corridor: float, max_distance: float = LOOKAHEAD_DISTANCE) -> float:
         """Along-route distance to the nearest pedestrian within ``corridor`` m of the route (inf if none).
@@ -327,8 +350,8 @@ class Oracle:
           queue, a car waiting at a light); distance = the gap to its rear. Parked cars do not
           count: nothing ever releases them, so the no-progress rule must be able to end the episode.
         * ``JUNCTION_YIELD``: a background vehicle holds a movement that conflicts with the ego's
-          next junction movement entered within :meth:`junction_yield_distance` (12 m, more when
-          fast: the comfortable braking distance + 4 m); distance to the junction entry.
+          junction movements entered within :meth:`junction_yield_distance` (12 m, more when
+          fast: the comfortable braking distance + 4 m); distance to that movement's entry.
         """
         return self._cached("constraint", self._compute_stopping_constraint)
 
@@ -349,10 +372,9 @@ class Oracle:
             found.append(StoppingConstraint(ConstraintKind.PEDESTRIAN, float(walker)))
         if aff.vehicle_distance < D and self.lead_is_background() and self.lead_vehicle_speed() < SLOW_LEAD_SPEED:
             found.append(StoppingConstraint(ConstraintKind.VEHICLE, aff.vehicle_distance))
-        if self.junction_conflict_ahead(self.junction_yield_distance()):
-            dist = self.next_connector_distance()
-            if dist is not None:
-                found.append(StoppingConstraint(ConstraintKind.JUNCTION_YIELD, max(dist, 0.0)))
+        dist = self.junction_conflict_distance(self.junction_yield_distance())
+        if dist is not None:
+            found.append(StoppingConstraint(ConstraintKind.JUNCTION_YIELD, dist))
         if not found:
             return None
         return min(found, key=lambda c: c.distance)  # min() keeps the first of equal distances

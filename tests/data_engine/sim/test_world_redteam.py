@@ -285,3 +285,25 @@ def test_a_fast_ego_claims_its_junction_movement_once_it_cannot_stop_before_it()
         for _ in range(world.traffic.cfg.decision_interval):  # until the next traffic decision
             world.step(EgoControl(0.0, 0.0))
         assert (world.traffic.ego_claim == conn) == claims, speed
+
+
+def test_the_yield_covers_every_chained_connector_in_reach_not_only_the_next():
+    """Old: only the next connector's conflicts counted; in town03's chained junction 1654 -> 9.14 ->
+    1736 (0.1-1.4 m lanes between) the expert turned into :1736_4_0 across a car granted :1736_0_0."""
+    world = quiet_world("town03")
+    net = world.network
+    ids = ["-13_0", ":1654_1_0", "-14_0", ":9.14_0_0", "-9_0", ":1736_4_0", "-10_0"]
+    world.reset(0, route=world.planner.build_route([net.lane_by_id[i] for i in ids]))
+    crossing = net.lane_by_id[":1736_0_0"]
+    assert crossing in net.conflicts[net.lane_by_id[":1736_4_0"]]
+    assert crossing not in net.conflicts.get(net.lane_by_id[":9.14_0_0"], ())
+    half = world.ego.cfg.length / 2
+    entries = dict(zip(ids, world.route.lane_entry_s, strict=True))
+    world.place_ego(entries[":1736_4_0"] - 8.0 - half)  # on :1654_1_0; the next entry is :9.14_0_0's
+    assert world.next_connector() == net.lane_by_id[":9.14_0_0"]
+    assert not world.junction_conflict_ahead(12.0)
+    world.traffic._held_count[crossing] += 1
+    world.invalidate()
+    assert world.junction_conflict_ahead(12.0)
+    assert abs(world.oracle.junction_conflict_distance(12.0) - 8.0) < 0.3
+    assert not world.junction_conflict_ahead(7.0)
