@@ -46,7 +46,14 @@ from data_engine.sim.planner import Route, RouteError
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import EventKind, World, WorldConfig
-from policy.reward import TERM_NAMES, RewardConfig, RewardInputs, compute_reward
+from policy.reward import (
+    TERM_NAMES,
+    RewardConfig,
+    RewardInputs,
+    StopBonusLedger,
+    compute_reward,
+    full_stop,
+)
 
 logger = logging.getLogger(__name__)
 
@@ -222,6 +229,7 @@ class DrivingEnv(gym.Env):
 
             self._shield = SafetyShield()
         self._np_random, _ = gym.utils.seeding.np_random(config.seed)
+        self._ledger = StopBonusLedger(config.reward.stop_match_distance)
         self._ready = False
 
     # ------------------------------------------------------------------ gymnasium API
@@ -245,15 +253,22 @@ class DrivingEnv(gym.Env):
         self._steps = 0
         self._routes_completed = 0
         self._prev_action = np.zeros(2, dtype=np.float32)
-        self._prev_progress = self.world.route_progress
         self._start_odometer = self.world.odometer
-        aff = self.world.affordances()
-        self._prev_angle = aff.relative_angle
+        self._resync()
         self._ready = True
+        aff = self.world.affordances()
         obs, observed = self._observe(aff)
         self._last_obs = obs
         info = self._info(aff, observed, events=[], termination=None, terms=None, shield=False)
         return obs, info
+
+    def _resync(self, moved: bool = True) -> None:
+        """Progress and heading (and, if the ego ``moved``, the stops made) restart from the world's state."""
+        world = self.world
+        self._prev_progress = world.route_progress
+        self._prev_angle = world.affordances().relative_angle
+        if moved:
+            self._ledger.clear()
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if not self._ready:
@@ -269,30 +284,24 @@ class DrivingEnv(gym.Env):
         events = []
         for _ in range(self._interval):
             result = world.step(control)
-            events.extend(result.events)
-            if any(e.kind in _TERMINAL_KINDS or e.kind == EventKind.DESTINATION for e in result.events):
-                # A terminal event ends the episode (later sim steps would only prolong the crash); at a
-                # destination the route must be replaced before the next sim step: routes end at a lane's
-                # end, i.e. often at a stop line the old route cannot see past.
-                break
+            if result.events:
+                events.extend(result.events)
+                if any(e.kind in _TERMINAL_KINDS or e.kind == EventKind.DESTINATION for e in result.events):
+                    # A terminal event ends the episode (later sim steps would only prolong the crash); at a
+                    # destination the route must be replaced before the next sim step: routes end at a lane's
+                    # end, i.e. often at a stop line the old route cannot see past.
+                    break
         self._steps += 1
-        kinds = {e.kind for e in events}
-        termination: Termination | None = next((t for kind, t in TERMINAL_EVENTS if kind in kinds), None)
+        termination: Termination | None = None
+        destinations = 0
+        if events:
+            kinds = {e.kind for e in events}
+            termination = next((t for kind, t in TERMINAL_EVENTS if kind in kinds), None)
+            destinations = sum(1 for e in events if e.kind == EventKind.DESTINATION)
         if termination is None and world.no_progress_steps >= cfg.no_progress_steps:
             termination = Termination.NO_PROGRESS
-        destinations = sum(1 for e in events if e.kind == EventKind.DESTINATION)
         aff = world.affordances()
-        constraint = world.stopping_constraint()
-        progress = world.route_progress
-        inputs = RewardInputs(
-            lateral_distance=aff.lateral_distance, relative_angle=aff.relative_angle,
-            prev_relative_angle=self._prev_angle, speed=world.ego.speed, free_speed=world.desired_speed(),
-            speed_limit=aff.speed_limit, steer=float(act[0]), prev_steer=float(self._prev_action[0]),
-            progress_delta=max(progress - self._prev_progress, 0.0),
-            constraint_distance=None if constraint is None else float(constraint.distance),
-            termination=None if termination is None else str(termination), destinations=destinations)
-        terms = compute_reward(cfg.reward, inputs)
-        self._prev_progress = progress
+        terms = self._reward(aff, act, termination, destinations)
         self._prev_angle = aff.relative_angle
         self._prev_action = act.astype(np.float32)
         if destinations and termination is None:
@@ -314,6 +323,33 @@ class DrivingEnv(gym.Env):
         info = self._info(aff, observed, [e.as_dict() for e in events], termination, terms, shielded)
         return obs, float(terms.total), terminated, truncated, info
 
+    def _reward(self, aff: Affordances, act: np.ndarray, termination: Termination | None, destinations: int):
+        """The step's reward terms from ground truth; charges the full-stop bonus to the stop being made."""
+        world, rcfg = self.world, self.config.reward
+        constraint = world.stopping_constraint()
+        kind = None if constraint is None else str(constraint.kind)
+        distance = None if constraint is None else float(constraint.distance)
+        speed = world.ego.speed
+        stop = full_stop(rcfg, kind, distance, speed)
+        used = 0
+        if stop is not None:
+            # Where the car must stand, in odometer metres: independent of the route's coordinates (a replan at
+            # a destination's stop line keeps the stop), constant for a fixed line while the car creeps to it.
+            stand = world.odometer + stop.distance
+            used = self._ledger.used(stop.kind, stand, world.odometer)
+            if used < rcfg.stop_bonus_steps:
+                self._ledger.charge(stop.kind, stand, world.odometer)
+        progress = world.route_progress
+        inputs = RewardInputs(
+            lateral_distance=aff.lateral_distance, relative_angle=aff.relative_angle,
+            prev_relative_angle=self._prev_angle, speed=speed, free_speed=world.desired_speed(),
+            speed_limit=aff.speed_limit, steer=float(act[0]), prev_steer=float(self._prev_action[0]),
+            progress_delta=max(progress - self._prev_progress, 0.0), constraint_distance=distance,
+            constraint_kind=kind, bonus_steps_used=used,
+            termination=None if termination is None else str(termination), destinations=destinations)
+        self._prev_progress = progress
+        return compute_reward(rcfg, inputs, stop)
+
     def close(self) -> None:
         if self._rig is not None:
             self._rig.close()
@@ -333,7 +369,7 @@ class DrivingEnv(gym.Env):
                         world.network.lanes[lane].lane_id)
             return False
         world.set_route(route)
-        self._prev_progress = world.route_progress
+        self._resync(moved=False)  # progress restarts at the ego's projection on the new route; the car did not move
         return True
 
     def _observe(self, aff: Affordances) -> tuple[np.ndarray, np.ndarray]:

@@ -24,7 +24,23 @@ Values the paper leaves open, and what we chose (also in the README):
 - ``I_free``: 1 when no stopping constraint is active (``world.stopping_constraint() is None``),
   so standing still at a red light, a stop line, behind a stopped queue or for a pedestrian is not
   punished as "not moving".
-- ``R_rule``'s ``d(t)``: the distance of that same active stopping constraint; without one R_rule is 0.
+- ``R_rule``'s ``d(t)``: the distance of that same active stopping constraint. **Deviation:** R_rule
+  (penalty and bonus) applies only to the paper's rule constraints -- red light, stop sign, pedestrian
+  (``RULE_KINDS``) -- not to ``VEHICLE`` (a stopped / slow lead, a queue) or ``JUNCTION_YIELD``, which
+  still make ``I_free`` 0 and cap ``v_des``; without a rule constraint R_rule is 0. (Standing behind a
+  queue or at a busy junction entry earned the bonus on every step.)
+- **Deviation: the full-stop bonus is paid for at most ``stop_bonus_steps`` (10 control steps = 1 s)
+  per stop.** The paper pays ``w_r2 (1 - v / v_stop)`` on every step with ``d < 2`` m, so standing at a
+  red light earned lane 1.2 + speed 0.65 (``v_des`` ~ 0 there) + 1.5 = 3.35 per step against ~1.8 for
+  driving: a red phase (~450 control steps) was worth ~675, far more than a destination (+100), and a
+  policy that dawdled to catch reds out-earned the expert by 59 % (red team). A stop is one constraint
+  instance: its kind and where the car must stand (odometer + distance, matched within
+  ``stop_match_distance`` = 2 m so a walker drifting along the route stays the same stop);
+  :class:`StopBonusLedger` keeps the steps paid per stop and forgets a stop once the car has driven
+  ``stop_match_distance`` since it was last paid there (it moved off; pulsing to 1 m/s and stopping
+  again inside the 2 m zone does not start a new stop); a replan keeps it. Stricter than
+  "reset when it disappears": a light that turns green and red again while the car stands is the same
+  stop (standing through a green is not rewarded again).
 - ``R_event``: one value per control step: the penalty of the episode's termination reason (the
   most severe event of the step), plus ``+100`` for each destination reached in the step.
 
@@ -35,11 +51,14 @@ terms stay.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any, Literal
 
 TERM_NAMES: tuple[str, ...] = ("lane", "speed", "smooth", "prog", "rule", "event")
 """Reward terms in the paper's order; the env reports each as ``info["reward_<term>"]``."""
+
+RULE_KINDS: frozenset[str] = frozenset({"red_light", "stop_sign", "pedestrian"})
+"""``ConstraintKind`` values R_rule applies to (the paper's rules); VEHICLE / JUNCTION_YIELD only hold the car."""
 
 
 @dataclass(frozen=True)
@@ -66,6 +85,8 @@ class RewardConfig:
     d_stop: float = 15.0  # D_stop, m
     v_stop: float = 1.0  # m/s
     stop_zone: float = 2.0  # the paper's "d(t) < 2" of the full-stop bonus, m
+    stop_bonus_steps: int = 10  # control steps of full-stop bonus per stop (1 s at 10 Hz), deviation
+    stop_match_distance: float = 2.0  # m: same kind and stand point within this = the same stop
     # v_des / v_max
     stop_decel: float = 2.0  # m/s^2 of the stopping profile that caps v_des near a constraint
     min_v_max: float = 1.0  # floor of v_max (the lane speed limit), m/s
@@ -83,13 +104,17 @@ class RewardConfig:
     def __post_init__(self) -> None:
         if self.shaping not in ("dense", "sparse"):
             raise ValueError(f"RewardConfig.shaping must be 'dense' or 'sparse', got {self.shaping!r}")
-        for name in ("waypoint_spacing", "d_stop", "v_stop", "stop_zone", "stop_decel", "min_v_max"):
+        for name in ("waypoint_spacing", "d_stop", "v_stop", "stop_zone", "stop_decel", "min_v_max",
+                     "stop_match_distance"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ValueError(f"RewardConfig.{name} must be a finite number > 0, got {value!r}")
         for f in fields(self):
             if f.name != "shaping" and not math.isfinite(float(getattr(self, f.name))):
                 raise ValueError(f"RewardConfig.{f.name} must be finite, got {getattr(self, f.name)!r}")
+        if isinstance(self.stop_bonus_steps, bool) or not isinstance(self.stop_bonus_steps, int) \
+                or self.stop_bonus_steps < 0:
+            raise ValueError(f"RewardConfig.stop_bonus_steps must be an integer >= 0, got {self.stop_bonus_steps!r}")
         if self.move_threshold < 0:
             raise ValueError(f"RewardConfig.move_threshold must be >= 0, got {self.move_threshold}")
 
@@ -129,8 +154,15 @@ class RewardInputs:
     prev_steer: float  # executed steering command one control step ago
     progress_delta: float  # m of route progress during this control step (>= 0)
     constraint_distance: float | None  # m to where the car must stand for the active stopping constraint
+    constraint_kind: str | None = None  # its ConstraintKind value (required with a distance)
+    bonus_steps_used: int = 0  # full-stop bonus steps already paid for the stop being made (StopBonusLedger)
     termination: str | None = None  # Termination value that ends the episode this step (None: goes on)
     destinations: int = 0  # destinations reached this step
+
+    def __post_init__(self) -> None:
+        if (self.constraint_distance is None) != (self.constraint_kind is None):
+            raise ValueError("RewardInputs: constraint_distance and constraint_kind go together (both or neither), "
+                             f"got {self.constraint_distance!r} / {self.constraint_kind!r}")
 
 
 @dataclass(frozen=True)
@@ -196,15 +228,86 @@ def progress_reward(cfg: RewardConfig, delta_k: float, free: bool) -> float:
     return cfg.w_pr1 * (delta_k - (1.0 if free and not moving else 0.0))
 
 
-def rule_reward(cfg: RewardConfig, constraint_distance: float | None, speed: float, vmax: float) -> float:
-    """Late-braking penalty near an active stopping constraint plus the full-stop bonus; 0 when sparse."""
-    if cfg.shaping == "sparse" or constraint_distance is None:
+@dataclass(frozen=True)
+class FullStop:
+    """The stop the car is making now: what holds it, how far ahead it must stand, the bonus scale."""
+
+    kind: str  # ConstraintKind value
+    distance: float  # m from the front bumper to the stand point
+    scale: float  # 1 - v / v_stop, in (0, 1]
+
+
+def full_stop(cfg: RewardConfig, constraint_kind: str | None, constraint_distance: float | None,
+              speed: float) -> FullStop | None:
+    """The stop that earns the full-stop bonus now (before the per-stop budget), or None.
+
+    An active rule constraint within ``stop_zone`` and ``v < v_stop``.
+    """
+    if cfg.shaping == "sparse":
+        return None
+    v = max(float(speed), 0.0)
+    if (constraint_kind in RULE_KINDS and constraint_distance is not None
+            and constraint_distance < cfg.stop_zone and v < cfg.v_stop):
+        return FullStop(constraint_kind, max(float(constraint_distance), 0.0), 1.0 - v / cfg.v_stop)
+    return None
+
+
+def rule_reward(cfg: RewardConfig, constraint_kind: str | None, constraint_distance: float | None, speed: float,
+                vmax: float, stop: FullStop | None = None, bonus_steps_used: int = 0) -> float:
+    """Late-braking penalty near an active rule constraint plus the (budgeted) full-stop bonus; 0 when sparse."""
+    if cfg.shaping == "sparse":
         return 0.0
-    d = max(float(constraint_distance), 0.0)
-    penalty = cfg.w_r1 * eta(cfg, d) * speed / vmax
-    stopped = d < cfg.stop_zone and speed < cfg.v_stop
-    bonus = cfg.w_r2 * (1.0 - speed / cfg.v_stop) if stopped else 0.0
+    penalty = 0.0
+    if constraint_kind in RULE_KINDS and constraint_distance is not None:
+        penalty = cfg.w_r1 * eta(cfg, constraint_distance) * speed / vmax
+    bonus = cfg.w_r2 * stop.scale if stop is not None and bonus_steps_used < cfg.stop_bonus_steps else 0.0
     return penalty + bonus
+
+
+@dataclass
+class _Stop:
+    kind: str
+    stand_s: float
+    odometer: float  # when it was last paid
+    steps: int = 0
+
+
+@dataclass
+class StopBonusLedger:
+    """Full-stop bonus steps paid per stop, so each stop earns at most ``RewardConfig.stop_bonus_steps``.
+
+    A stop is identified by its kind and its stand point (where the car must stand, as an odometer
+    reading: odometer + distance, so it does not depend on the route's coordinates), matched within
+    ``match_distance``; it is forgotten once the car has driven ``match_distance`` since it was last paid
+    there (the car moved off), or by :meth:`clear` (new episode, a teleported ego).
+    """
+
+    match_distance: float = 2.0
+    _stops: list[_Stop] = field(default_factory=list)
+
+    def clear(self) -> None:
+        self._stops.clear()
+
+    def _find(self, kind: str, stand_s: float, odometer: float) -> _Stop | None:
+        if self._stops:
+            self._stops[:] = [s for s in self._stops if odometer - s.odometer <= self.match_distance]
+        for stop in self._stops:
+            if stop.kind == kind and abs(stop.stand_s - stand_s) <= self.match_distance:
+                return stop
+        return None
+
+    def used(self, kind: str, stand_s: float, odometer: float) -> int:
+        """Bonus steps already paid for this stop."""
+        stop = self._find(kind, stand_s, odometer)
+        return 0 if stop is None else stop.steps
+
+    def charge(self, kind: str, stand_s: float, odometer: float) -> None:
+        """One more bonus step paid for this stop."""
+        stop = self._find(kind, stand_s, odometer)
+        if stop is None:
+            stop = _Stop(kind, stand_s, odometer)
+            self._stops.append(stop)
+        stop.stand_s, stop.odometer, stop.steps = stand_s, odometer, stop.steps + 1
 
 
 def event_reward(cfg: RewardConfig, termination: str | None, destinations: int) -> float:
@@ -214,14 +317,17 @@ def event_reward(cfg: RewardConfig, termination: str | None, destinations: int) 
     return value
 
 
-def compute_reward(cfg: RewardConfig, x: RewardInputs) -> RewardTerms:
+def compute_reward(cfg: RewardConfig, x: RewardInputs, stop: FullStop | None = None) -> RewardTerms:
+    """The six terms; ``stop``: :func:`full_stop` of ``x`` if the caller already has it."""
     vmax = v_max(cfg, x.speed_limit)
+    if stop is None:
+        stop = full_stop(cfg, x.constraint_kind, x.constraint_distance, x.speed)
     v_des = desired_speed(cfg, x.free_speed, x.constraint_distance)
     return RewardTerms(
         lane=lane_reward(cfg, x.lateral_distance, x.relative_angle),
         speed=speed_reward(cfg, x.speed, v_des, vmax),
         smooth=smooth_reward(cfg, x.steer, x.prev_steer, x.relative_angle, x.prev_relative_angle),
         prog=progress_reward(cfg, waypoint_increment(cfg, x.progress_delta), x.constraint_distance is None),
-        rule=rule_reward(cfg, x.constraint_distance, x.speed, vmax),
+        rule=rule_reward(cfg, x.constraint_kind, x.constraint_distance, x.speed, vmax, stop, x.bonus_steps_used),
         event=event_reward(cfg, x.termination, x.destinations),
     )

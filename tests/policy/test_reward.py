@@ -10,9 +10,11 @@ from policy.reward import (
     TERM_NAMES,
     RewardConfig,
     RewardInputs,
+    StopBonusLedger,
     compute_reward,
     desired_speed,
     event_reward,
+    full_stop,
     lane_reward,
     progress_reward,
     rule_reward,
@@ -86,18 +88,60 @@ def test_progress_term_free_and_held() -> None:
     assert progress_reward(CFG, 0.0, free=False) == 0.0  # held by a constraint: no penalty
 
 
+def _rule(kind: str | None, d: float | None, v: float, vmax: float = 10.0, cfg: RewardConfig = CFG,
+          used: int = 0) -> float:
+    stop = full_stop(cfg, kind, d, v)
+    return rule_reward(cfg, kind, d, v, vmax, stop, used)
+
+
 def test_rule_term_penalises_late_braking_and_rewards_the_stop() -> None:
-    vmax = 10.0
-    assert rule_reward(CFG, None, 8.0, vmax) == 0.0
-    assert rule_reward(CFG, 20.0, 8.0, vmax) == 0.0  # beyond D_stop
-    assert rule_reward(CFG, 7.5, 8.0, vmax) == pytest.approx(-1.8 * 0.5 * 0.8)
+    assert _rule(None, None, 8.0) == 0.0
+    assert _rule("red_light", 20.0, 8.0) == 0.0  # beyond D_stop
+    assert _rule("red_light", 7.5, 8.0) == pytest.approx(-1.8 * 0.5 * 0.8)
     # Standing 1 m before the line: no speed penalty, full bonus.
-    assert rule_reward(CFG, 1.0, 0.0, vmax) == pytest.approx(1.5)
+    assert _rule("red_light", 1.0, 0.0) == pytest.approx(1.5)
+    assert _rule("pedestrian", 1.0, 0.0) == pytest.approx(1.5)
     # Rolling at 0.5 m/s inside the stop zone: penalty + half the bonus.
     expected = -1.8 * (1 - 1.0 / 15.0) * 0.05 + 1.5 * 0.5
-    assert rule_reward(CFG, 1.0, 0.5, vmax) == pytest.approx(expected)
-    assert rule_reward(CFG, 3.0, 0.0, vmax) == 0.0  # stopped, but outside the 2 m zone
-    assert rule_reward(RewardConfig(shaping="sparse"), 7.5, 8.0, vmax) == 0.0
+    assert _rule("red_light", 1.0, 0.5) == pytest.approx(expected)
+    assert _rule("red_light", 3.0, 0.0) == 0.0  # stopped, but outside the 2 m zone
+    assert _rule("red_light", 7.5, 8.0, cfg=RewardConfig(shaping="sparse")) == 0.0
+
+
+def test_rule_term_only_for_the_papers_rules() -> None:
+    """A queue (VEHICLE) or a junction yield holds the car but is no rule: no bonus, no penalty (red team)."""
+    for kind in ("vehicle", "junction_yield"):
+        assert _rule(kind, 1.0, 0.0) == 0.0  # was the full bonus, 1.5 per step
+        assert _rule(kind, 5.0, 8.0) == 0.0
+    held = compute_reward(CFG, _inputs(constraint_distance=1.0, constraint_kind="vehicle", speed=0.0,
+                                       progress_delta=0.0))
+    assert held.rule == 0.0 and held.prog == 0.0  # still held: I_free = 0, no "not moving" penalty
+    assert held.speed == pytest.approx(0.65 * (1 - 2.0 / 13.89))  # v_des still capped by sqrt(2 a d)
+    with pytest.raises(ValueError, match="constraint_kind"):
+        _inputs(constraint_distance=1.0)
+
+
+def test_full_stop_bonus_is_budgeted_per_stop() -> None:
+    assert CFG.stop_bonus_steps == 10
+    assert _rule("red_light", 1.0, 0.0, used=9) == pytest.approx(1.5)
+    assert _rule("red_light", 1.0, 0.0, used=10) == 0.0
+    assert _rule("red_light", 7.5, 8.0, used=10) == pytest.approx(-1.8 * 0.5 * 0.8)  # the penalty has no budget
+    with pytest.raises(ValueError, match="stop_bonus_steps"):
+        RewardConfig(stop_bonus_steps=-1)
+    ledger = StopBonusLedger(match_distance=2.0)
+    # Standing at a line 1.5 m ahead (stand point = odometer + distance = 101.5).
+    for _ in range(12):
+        ledger.charge("red_light", 101.5, 100.0)
+    assert ledger.used("red_light", 101.5, 100.0) == 12
+    # Creeping 0.6 m closer, or pulsing: the same line, the same stop.
+    assert ledger.used("red_light", 101.5, 100.6) == 12
+    assert ledger.used("pedestrian", 101.0, 100.6) == 0  # another kind is another stop
+    assert ledger.used("red_light", 140.0, 100.6) == 0  # another place is another stop
+    # Driven on more than 2 m since the last paid step: the stop is forgotten.
+    assert ledger.used("red_light", 101.5, 102.6) == 0
+    ledger.charge("red_light", 101.5, 100.0)
+    ledger.clear()
+    assert ledger.used("red_light", 101.5, 100.0) == 0
 
 
 def test_event_term() -> None:
@@ -127,7 +171,7 @@ def test_compute_reward_sums_the_terms() -> None:
 
 
 def test_compute_reward_near_a_red_light() -> None:
-    x = _inputs(constraint_distance=4.0, speed=6.0, progress_delta=0.6)
+    x = _inputs(constraint_distance=4.0, constraint_kind="red_light", speed=6.0, progress_delta=0.6)
     dense = compute_reward(CFG, x)
     v_des = math.sqrt(16.0)
     assert dense.speed == pytest.approx(0.65 * (1 - 2.0 / 13.89))
@@ -137,6 +181,7 @@ def test_compute_reward_near_a_red_light() -> None:
     assert sparse.rule == 0.0
     assert sparse.total == pytest.approx(dense.total - dense.rule)
     # Held at the light, nothing moving: no "not moving" penalty.
-    held = compute_reward(CFG, _inputs(constraint_distance=1.0, speed=0.0, progress_delta=0.0))
+    held = compute_reward(CFG, _inputs(constraint_distance=1.0, constraint_kind="red_light", speed=0.0,
+                                       progress_delta=0.0))
     assert held.prog == 0.0 and held.rule == pytest.approx(1.5)
     assert held.speed == pytest.approx(0.65 * (1 - math.sqrt(4.0) / 13.89))

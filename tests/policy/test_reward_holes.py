@@ -1,0 +1,56 @@
+"""Regression tests for the reward / env holes a red team found by driving the env adversarially.
+
+Each builds the scene on a real World (procedural town, no traffic) and checks the rewarded values:
+- standing at a red light,
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from policy.env import DrivingEnv, EnvConfig
+from tests.data_engine.sim.helpers import find_connector, route_through
+from tests.policy.helpers import TINY
+
+BRAKE = np.array([0.0, -1.0], dtype=np.float32)
+COAST = np.array([0.0, 0.0], dtype=np.float32)
+
+
+def make(**overrides: object) -> DrivingEnv:
+    cfg = TINY | {"town": "procedural:3", "num_vehicles": 0, "pedestrians": False} | overrides
+    return DrivingEnv(EnvConfig(**cfg))  # type: ignore[arg-type]
+
+
+def _at_line(env: DrivingEnv, *, light: bool, gap: float, speed: float = 0.0) -> int:
+    """Reset on a route through a light (or stop-sign) connector with the front ``gap`` m before its line."""
+    net = env.world.network
+    conn = find_connector(net, light=light, stop=None if light else True)
+    env.reset(seed=0, options={"route": route_through(net, conn)})
+    world = env.world
+    world.place_ego(world.route.lane_entry_s[1] - world.ego.cfg.length / 2.0 - gap, speed=speed)
+    if light:
+        lane = net.lanes[conn]
+        program = net.traffic_lights[lane.tl_id]
+        red = next(i for i, (_, st) in enumerate(program.phases) if st[lane.link_index] in "r")
+        world.signals.set_phase(lane.tl_id, red)
+        world.invalidate()
+    return conn
+
+
+def test_standing_at_a_red_light_earns_the_bonus_for_one_second_only() -> None:
+    env = make()
+    _at_line(env, light=True, gap=1.5)
+    assert env.world.stopping_constraint().kind == "red_light"
+    rules, totals = [], []
+    for _ in range(40):
+        _, reward, terminated, truncated, info = env.step(BRAKE)
+        assert not (terminated or truncated)
+        assert env.world.stopping_constraint().kind == "red_light"
+        rules.append(info["reward_rule"])
+        totals.append(reward)
+    # The paper's bonus on every step made standing worth 3.35 per step; now 10 steps (1 s) per stop.
+    assert rules[:10] == pytest.approx([1.5] * 10) and rules[10:] == pytest.approx([0.0] * 30)
+    assert sum(rules) == pytest.approx(15.0)
+    assert max(totals[10:]) < 2.0  # lane 1.2 + speed <= 0.65: below driving (~1.8-2.2 per step)
+
