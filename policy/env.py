@@ -41,7 +41,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from data_engine.affordances import AFFORDANCE_NAMES, Affordances
+from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE, Affordances
 from data_engine.sim.planner import Route, RouteError
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl
@@ -329,8 +329,9 @@ class DrivingEnv(gym.Env):
         constraint = world.stopping_constraint()
         kind = None if constraint is None else str(constraint.kind)
         distance = None if constraint is None else float(constraint.distance)
+        stop_sign = aff.stop_sign_distance if aff.stop_sign_distance < LOOKAHEAD_DISTANCE else None
         speed = world.ego.speed
-        stop = full_stop(rcfg, kind, distance, speed)
+        stop = full_stop(rcfg, kind, distance, stop_sign, speed)
         used = 0
         if stop is not None:
             # Where the car must stand, in odometer metres: independent of the route's coordinates (a replan at
@@ -345,7 +346,7 @@ class DrivingEnv(gym.Env):
             prev_relative_angle=self._prev_angle, speed=speed, free_speed=world.desired_speed(),
             speed_limit=aff.speed_limit, steer=float(act[0]), prev_steer=float(self._prev_action[0]),
             progress_delta=max(progress - self._prev_progress, 0.0), constraint_distance=distance,
-            constraint_kind=kind, bonus_steps_used=used,
+            constraint_kind=kind, stop_sign_distance=stop_sign, bonus_steps_used=used,
             termination=None if termination is None else str(termination), destinations=destinations)
         self._prev_progress = progress
         return compute_reward(rcfg, inputs, stop)

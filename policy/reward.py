@@ -15,7 +15,14 @@ Values the paper leaves open, and what we chose (also in the README):
 - ``D_stop`` = 15 m: about the comfortable stopping distance from 50 km/h at 3.5 m/s^2 (~14 m);
   beyond it R_rule's speed penalty is zero.
 - ``v_stop`` = 1.0 m/s: below it the car counts as stopping and earns the full-stop bonus, scaled
-  by ``1 - v / v_stop``.
+  by ``1 - v / v_stop`` -- at red lights and for pedestrians. **Deviation (stop signs):** there the
+  bonus needs ``v < v_stop_sign`` = ``data_engine.sim.oracle.STOP_SPEED`` (0.1 m/s, the world's
+  completed-stop threshold), scaled by ``1 - v / v_stop_sign``, and is measured to the stop line of the
+  stop sign ahead whether or not its stop is already done (``Affordances.stop_sign_distance``; the
+  world releases the sign, and the STOP_SIGN constraint disappears, on the very step the car stands
+  below 0.1 m/s). With ``v_stop`` = 1 m/s a car rolling through the last 2 m at 0.12 m/s kept the sign
+  active *and* earned the bonus every step (~+200 per stop sign, red team); now the bonus is the stop
+  that completes the sign.
 - ``Delta k``: the waypoint-index increment for waypoints ``waypoint_spacing = 1.0`` m apart (the
   planner's spacing), taken as the *continuous* index (metres of route progress / spacing). An
   integer index at 10 Hz would read 0 on most steps below 10 m/s and the "not moving" penalty
@@ -54,6 +61,8 @@ import math
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any, Literal
 
+from data_engine.sim.oracle import STOP_SPEED
+
 TERM_NAMES: tuple[str, ...] = ("lane", "speed", "smooth", "prog", "rule", "event")
 """Reward terms in the paper's order; the env reports each as ``info["reward_<term>"]``."""
 
@@ -85,6 +94,7 @@ class RewardConfig:
     d_stop: float = 15.0  # D_stop, m
     v_stop: float = 1.0  # m/s
     stop_zone: float = 2.0  # the paper's "d(t) < 2" of the full-stop bonus, m
+    v_stop_sign: float = STOP_SPEED  # m/s: the bonus speed at stop signs (the world's completed stop), deviation
     stop_bonus_steps: int = 10  # control steps of full-stop bonus per stop (1 s at 10 Hz), deviation
     stop_match_distance: float = 2.0  # m: same kind and stand point within this = the same stop
     # v_des / v_max
@@ -104,7 +114,7 @@ class RewardConfig:
     def __post_init__(self) -> None:
         if self.shaping not in ("dense", "sparse"):
             raise ValueError(f"RewardConfig.shaping must be 'dense' or 'sparse', got {self.shaping!r}")
-        for name in ("waypoint_spacing", "d_stop", "v_stop", "stop_zone", "stop_decel", "min_v_max",
+        for name in ("waypoint_spacing", "d_stop", "v_stop", "stop_zone", "stop_decel", "min_v_max", "v_stop_sign",
                      "stop_match_distance"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
@@ -155,6 +165,7 @@ class RewardInputs:
     progress_delta: float  # m of route progress during this control step (>= 0)
     constraint_distance: float | None  # m to where the car must stand for the active stopping constraint
     constraint_kind: str | None = None  # its ConstraintKind value (required with a distance)
+    stop_sign_distance: float | None = None  # m to the stop line of the next stop sign within D (done or not)
     bonus_steps_used: int = 0  # full-stop bonus steps already paid for the stop being made (StopBonusLedger)
     termination: str | None = None  # Termination value that ends the episode this step (None: goes on)
     destinations: int = 0  # destinations reached this step
@@ -234,21 +245,24 @@ class FullStop:
 
     kind: str  # ConstraintKind value
     distance: float  # m from the front bumper to the stand point
-    scale: float  # 1 - v / v_stop, in (0, 1]
+    scale: float  # 1 - v / (v_stop or v_stop_sign), in (0, 1]
 
 
 def full_stop(cfg: RewardConfig, constraint_kind: str | None, constraint_distance: float | None,
-              speed: float) -> FullStop | None:
+              stop_sign_distance: float | None, speed: float) -> FullStop | None:
     """The stop that earns the full-stop bonus now (before the per-stop budget), or None.
 
-    An active rule constraint within ``stop_zone`` and ``v < v_stop``.
+    Red light / pedestrian: the active constraint within ``stop_zone`` and ``v < v_stop``. Stop sign: its
+    line within ``stop_zone`` and ``v < v_stop_sign`` (the world's completed stop; see the module docstring).
     """
     if cfg.shaping == "sparse":
         return None
     v = max(float(speed), 0.0)
-    if (constraint_kind in RULE_KINDS and constraint_distance is not None
+    if (constraint_kind in RULE_KINDS and constraint_kind != "stop_sign" and constraint_distance is not None
             and constraint_distance < cfg.stop_zone and v < cfg.v_stop):
         return FullStop(constraint_kind, max(float(constraint_distance), 0.0), 1.0 - v / cfg.v_stop)
+    if stop_sign_distance is not None and stop_sign_distance < cfg.stop_zone and v < cfg.v_stop_sign:
+        return FullStop("stop_sign", max(float(stop_sign_distance), 0.0), 1.0 - v / cfg.v_stop_sign)
     return None
 
 
@@ -321,7 +335,7 @@ def compute_reward(cfg: RewardConfig, x: RewardInputs, stop: FullStop | None = N
     """The six terms; ``stop``: :func:`full_stop` of ``x`` if the caller already has it."""
     vmax = v_max(cfg, x.speed_limit)
     if stop is None:
-        stop = full_stop(cfg, x.constraint_kind, x.constraint_distance, x.speed)
+        stop = full_stop(cfg, x.constraint_kind, x.constraint_distance, x.stop_sign_distance, x.speed)
     v_des = desired_speed(cfg, x.free_speed, x.constraint_distance)
     return RewardTerms(
         lane=lane_reward(cfg, x.lateral_distance, x.relative_angle),

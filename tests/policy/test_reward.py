@@ -89,8 +89,8 @@ def test_progress_term_free_and_held() -> None:
 
 
 def _rule(kind: str | None, d: float | None, v: float, vmax: float = 10.0, cfg: RewardConfig = CFG,
-          used: int = 0) -> float:
-    stop = full_stop(cfg, kind, d, v)
+          used: int = 0, stop_sign: float | None = None) -> float:
+    stop = full_stop(cfg, kind, d, stop_sign, v)
     return rule_reward(cfg, kind, d, v, vmax, stop, used)
 
 

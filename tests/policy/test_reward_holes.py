@@ -2,6 +2,7 @@
 
 Each builds the scene on a real World (procedural town, no traffic) and checks the rewarded values:
 - standing at a red light,
+- creeping through a stop sign,
 """
 
 from __future__ import annotations
@@ -53,4 +54,24 @@ def test_standing_at_a_red_light_earns_the_bonus_for_one_second_only() -> None:
     assert rules[:10] == pytest.approx([1.5] * 10) and rules[10:] == pytest.approx([0.0] * 30)
     assert sum(rules) == pytest.approx(15.0)
     assert max(totals[10:]) < 2.0  # lane 1.2 + speed <= 0.65: below driving (~1.8-2.2 per step)
+
+
+def test_creeping_through_a_stop_sign_earns_no_bonus_the_stop_does() -> None:
+    env = make()
+    _at_line(env, light=False, gap=1.8, speed=0.12)
+    world = env.world
+    assert world.stopping_constraint().kind == "stop_sign"
+    creeping = []
+    for _ in range(10):  # ~0.12 m/s (drag only): above the world's completed-stop threshold of 0.1 m/s
+        _, _, _, _, info = env.step(COAST)
+        assert 0.1 < world.ego.speed < 0.13 and world.stopping_constraint().kind == "stop_sign"
+        creeping.append(info["reward_rule"])
+    assert max(creeping) <= 0.0  # was 1.5 * (1 - 0.12 / 1.0) = 1.32 per step
+    stopped = []
+    for _ in range(15):
+        _, _, _, _, info = env.step(BRAKE)
+        stopped.append(info["reward_rule"])
+    # The stop below 0.1 m/s completes the sign (the constraint goes) and is what earns the bonus, 1 s of it.
+    assert world.stopping_constraint() is None and world.affordances().stop_sign == 0
+    assert stopped[:10] == pytest.approx([1.5] * 10) and stopped[10:] == pytest.approx([0.0] * 5)
 
