@@ -5,8 +5,10 @@ Observation ``Box(12,)`` float32, in this order (DESIGN.md "Policy"):
 - the 9 affordances in the paper's order (= the spec's order, ``data_engine.affordances``), in the
   spec's normalised units: lateral distance / 2 m and relative angle / (pi/4) clipped to [-1, 1],
   the four distances min(d, 30 m) / 30 m, the three flags 0/1;
-- the ego speed / 15 m/s clipped to [0, 1] (15 m/s is above every lane limit of Town01-03,
-  13.89 m/s, so the agent can see it is speeding);
+- the ego speed / ``SPEED_SCALE`` clipped to [0, 1], ``SPEED_SCALE`` = the ego's top speed
+  (``EgoVehicleConfig.max_speed``, 25 m/s), so the observation never saturates: the agent always sees
+  its speed, also far above every lane limit of Town01-03 (13.89 m/s). (Was 15 m/s, which the car
+  exceeds: at 15-25 m/s the agent saw 1.0 whatever its speed.)
 - the previous *executed* steering and longitudinal commands (after the optional safety shield).
 
 Action ``Box(-1, 1, (2,))`` float32 = (steer, long): steer > 0 turns left, long > 0 throttle,
@@ -44,7 +46,7 @@ from gymnasium import spaces
 from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE, Affordances
 from data_engine.sim.planner import Route, RouteError
 from data_engine.sim.traffic import TrafficConfig
-from data_engine.sim.vehicle import EgoControl
+from data_engine.sim.vehicle import EgoControl, EgoVehicleConfig
 from data_engine.sim.world import EventKind, World, WorldConfig
 from policy.reward import (
     TERM_NAMES,
@@ -58,7 +60,7 @@ from policy.reward import (
 logger = logging.getLogger(__name__)
 
 OBSERVATION_SOURCES = ("ground_truth", "noisy", "predicted")
-SPEED_SCALE = 15.0  # m/s: observation speed = clip(v / SPEED_SCALE, 0, 1)
+SPEED_SCALE = EgoVehicleConfig().max_speed  # m/s (25): observation speed = clip(v / SPEED_SCALE, 0, 1)
 OBS_DIM = 12
 N_AFF = len(AFFORDANCE_NAMES)
 
@@ -209,6 +211,9 @@ class DrivingEnv(gym.Env):
         super().__init__()
         self.config = config = config or EnvConfig()
         self.world = World.from_config(config.world_config())
+        if self.world.ego.cfg.max_speed > SPEED_SCALE:
+            raise ValueError(f"the ego's max_speed {self.world.ego.cfg.max_speed} m/s exceeds the observation's "
+                             f"speed scale {SPEED_SCALE} m/s (policy.env.SPEED_SCALE)")
         self.observation_space = observation_space()
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self._interval = self.world.config.control_interval

@@ -63,7 +63,7 @@ def test_observation_layout_and_info_contract() -> None:
         obs, reward, terminated, truncated, info = env.step(np.array([0.05, 0.6], dtype=np.float32))
     assert not (terminated or truncated)
     assert obs[10] == pytest.approx(0.05) and obs[11] == pytest.approx(0.6)
-    assert obs[9] == pytest.approx(min(info["speed_mps"] / 15.0, 1.0), abs=1e-6)
+    assert obs[9] == pytest.approx(info["speed_mps"] / 25.0, abs=1e-6)  # the ego top speed: never saturates
     assert INFO_KEYS <= set(info) and info["step"] == 10 and info["termination"] is None
     assert reward == pytest.approx(sum(info[f"reward_{t}"] for t in TERM_NAMES))
     assert info["distance_m"] > 0.5 and 0.0 < info["route_completion"] < 1.0
@@ -76,7 +76,8 @@ def test_observation_layout_and_info_contract() -> None:
 def test_build_observation_clips_and_orders() -> None:
     aff = np.array([3.0, -1.0, 40.0, 10.0, 30.0, 0.0, 1, 0, 1], dtype=np.float64)
     obs = build_observation(aff, 20.0, np.array([0.5, -0.25], dtype=np.float32))
-    np.testing.assert_allclose(obs, [1.0, -1.0, 1.0, 1 / 3, 1.0, 0.0, 1, 0, 1, 1.0, 0.5, -0.25], atol=1e-6)
+    np.testing.assert_allclose(obs, [1.0, -1.0, 1.0, 1 / 3, 1.0, 0.0, 1, 0, 1, 0.8, 0.5, -0.25], atol=1e-6)
+    assert build_observation(aff, 30.0, np.zeros(2, dtype=np.float32))[9] == 1.0  # above the top speed: clipped
 
 
 def _trajectory(env: DrivingEnv, seed: int, steps: int = 40) -> list[tuple]:

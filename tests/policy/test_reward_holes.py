@@ -3,6 +3,7 @@
 Each builds the scene on a real World (procedural town, no traffic) and checks the rewarded values:
 - standing at a red light,
 - creeping through a stop sign,
+- the speed observation above 15 m/s,
 """
 
 from __future__ import annotations
@@ -10,9 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from policy.env import DrivingEnv, EnvConfig
+from data_engine.sim.vehicle import EgoVehicleConfig
+from policy.env import SPEED_SCALE, DrivingEnv, EnvConfig, build_observation, decode_observation
 from tests.data_engine.sim.helpers import find_connector, route_through
-from tests.policy.helpers import TINY
+from tests.policy.helpers import TINY, free_start
 
 BRAKE = np.array([0.0, -1.0], dtype=np.float32)
 COAST = np.array([0.0, 0.0], dtype=np.float32)
@@ -74,4 +76,17 @@ def test_creeping_through_a_stop_sign_earns_no_bonus_the_stop_does() -> None:
     # The stop below 0.1 m/s completes the sign (the constraint goes) and is what earns the bonus, 1 s of it.
     assert world.stopping_constraint() is None and world.affordances().stop_sign == 0
     assert stopped[:10] == pytest.approx([1.5] * 10) and stopped[10:] == pytest.approx([0.0] * 5)
+
+
+def test_speed_observation_does_not_saturate_below_the_top_speed() -> None:
+    assert SPEED_SCALE == EgoVehicleConfig().max_speed
+    aff = np.zeros(9)
+    for v in (13.89, 20.0, 24.0):
+        obs = build_observation(aff, v, np.zeros(2, dtype=np.float32))
+        assert obs[9] < 1.0 and decode_observation(obs)["speed"] == pytest.approx(v, rel=1e-6)
+    env = make()
+    free_start(env)
+    env.world.place_ego(env.world.route_progress + 5.0, speed=20.0)
+    obs, *_ = env.step(COAST)
+    assert obs[9] == pytest.approx(env.world.ego.speed / SPEED_SCALE, rel=1e-6) and obs[9] < 1.0
 
