@@ -27,7 +27,10 @@ Reaching the destination gives +100 and plans a new route from there (not termin
 Collisions, red-light / stop-sign violations, off-road / off-lane and ``no_progress_steps``
 control steps without progress (the world's counter, which does not count while a stopping
 constraint legitimately holds the car) terminate; ``max_episode_steps`` truncates (``TIME_CAP``).
-The reward is computed from ground truth (:mod:`policy.reward`).
+The reward is computed from ground truth (:mod:`policy.reward`). A harness that moves the ego or the
+route between steps (``world.place_ego``, ``world.set_route``) needs nothing more: :meth:`DrivingEnv.step`
+re-syncs its progress / heading / stop bookkeeping when the world's state version changed since the
+last step (:meth:`DrivingEnv.sync` does it explicitly and returns the moved state's observation).
 """
 
 from __future__ import annotations
@@ -235,6 +238,7 @@ class DrivingEnv(gym.Env):
             self._shield = SafetyShield()
         self._np_random, _ = gym.utils.seeding.np_random(config.seed)
         self._ledger = StopBonusLedger(config.reward.stop_match_distance)
+        self._synced_version = -1
         self._ready = False
 
     # ------------------------------------------------------------------ gymnasium API
@@ -267,6 +271,22 @@ class DrivingEnv(gym.Env):
         info = self._info(aff, observed, events=[], termination=None, terms=None, shield=False)
         return obs, info
 
+    def sync(self) -> np.ndarray:
+        """Re-read the world after a harness moved the ego or the route outside :meth:`step`; the new observation.
+
+        ``world.place_ego``, ``world.set_route`` (or anything else that changes ``world.state_version``
+        between steps) would otherwise count the jump as driven progress (``R_prog``), as a heading change
+        (``R_smooth``) and carry stale full-stop bonus bookkeeping. :meth:`step` also does this by itself
+        when it sees the world's state version changed since the last step, so calling it is optional;
+        it returns the observation of the moved state (the one the next action should be based on).
+        """
+        if not self._ready:
+            raise RuntimeError("DrivingEnv.sync() called before reset() (or after the episode ended)")
+        self._resync()
+        obs, _ = self._observe(self.world.affordances())
+        self._last_obs = obs
+        return obs
+
     def _resync(self, moved: bool = True) -> None:
         """Progress and heading (and, if the ego ``moved``, the stops made) restart from the world's state."""
         world = self.world
@@ -274,6 +294,7 @@ class DrivingEnv(gym.Env):
         self._prev_angle = world.affordances().relative_angle
         if moved:
             self._ledger.clear()
+        self._synced_version = world.state_version
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if not self._ready:
@@ -282,6 +303,8 @@ class DrivingEnv(gym.Env):
         act = np.clip(np.asarray(action, dtype=np.float64).reshape(2), -1.0, 1.0)
         if not np.all(np.isfinite(act)):
             raise ValueError(f"DrivingEnv.step: action must be finite, got {action!r}")
+        if world.state_version != self._synced_version:
+            self.sync()  # the ego / route was moved since the last step (a harness's place_ego / set_route)
         shielded = False
         if self._shield is not None:
             act, shielded = self._shield.filter(act, self._last_obs)
@@ -323,6 +346,7 @@ class DrivingEnv(gym.Env):
         terminated = termination is not None and not truncated
         if termination is not None:
             self._ready = False
+        self._synced_version = world.state_version
         obs, observed = self._observe(aff)
         self._last_obs = obs
         info = self._info(aff, observed, [e.as_dict() for e in events], termination, terms, shielded)

@@ -4,6 +4,7 @@ Each builds the scene on a real World (procedural town, no traffic) and checks t
 - standing at a red light,
 - creeping through a stop sign,
 - the speed observation above 15 m/s,
+- a teleported ego,
 """
 
 from __future__ import annotations
@@ -89,4 +90,20 @@ def test_speed_observation_does_not_saturate_below_the_top_speed() -> None:
     env.world.place_ego(env.world.route_progress + 5.0, speed=20.0)
     obs, *_ = env.step(COAST)
     assert obs[9] == pytest.approx(env.world.ego.speed / SPEED_SCALE, rel=1e-6) and obs[9] < 1.0
+
+
+def test_place_ego_between_steps_is_not_rewarded_as_progress() -> None:
+    env = make()
+    free_start(env)
+    for _ in range(5):
+        env.step(np.array([0.0, 0.5], dtype=np.float32))
+    world = env.world
+    world.place_ego(world.route_progress + 30.0, speed=world.ego.speed)  # a harness teleports the ego
+    _, _, _, _, info = env.step(COAST)
+    # Driven in 0.1 s at < 2 m/s: < 0.2 m, i.e. R_prog < 0.08 (was 0.4 x 30 m = 12).
+    assert 0.0 <= info["reward_prog"] < 0.1
+    obs = env.sync()  # explicit form, for harnesses; the observation of the moved state
+    assert obs.shape == (12,)
+    _, _, _, _, info = env.step(COAST)
+    assert 0.0 <= info["reward_prog"] < 0.1
 
