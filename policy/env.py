@@ -263,6 +263,9 @@ class DrivingEnv(gym.Env):
         self._routes_completed = 0
         self._prev_action = np.zeros(2, dtype=np.float32)
         self._start_odometer = self.world.odometer
+        # The world counts no-progress steps only once the counter has been read (data_engine.sim.world):
+        # reading it here starts the count with the episode, not one control step into it.
+        _ = self.world.no_progress_steps
         self._resync()
         self._ready = True
         aff = self.world.affordances()

@@ -5,6 +5,7 @@ Each builds the scene on a real World (procedural town, no traffic) and checks t
 - creeping through a stop sign,
 - the speed observation above 15 m/s,
 - a teleported ego,
+- the no-progress count of a car that never moves or only creeps.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 import pytest
 
 from data_engine.sim.vehicle import EgoVehicleConfig
-from policy.env import SPEED_SCALE, DrivingEnv, EnvConfig, build_observation, decode_observation
+from policy.env import SPEED_SCALE, DrivingEnv, EnvConfig, Termination, build_observation, decode_observation
 from tests.data_engine.sim.helpers import find_connector, route_through
 from tests.policy.helpers import TINY, free_start
 
@@ -107,3 +108,24 @@ def test_place_ego_between_steps_is_not_rewarded_as_progress() -> None:
     _, _, _, _, info = env.step(COAST)
     assert 0.0 <= info["reward_prog"] < 0.1
 
+
+def test_a_car_that_never_moves_ends_after_exactly_no_progress_steps() -> None:
+    env = make(no_progress_steps=12)  # a fresh env: its world has never been asked for the counter
+    free_start(env)
+    for k in range(1, 30):  # noqa: B007 (k is checked after the loop)
+        _, _, terminated, _, info = env.step(BRAKE)
+        if terminated:
+            break
+    assert k == 12 and info["termination"] == Termination.NO_PROGRESS and info["reward_event"] == -50.0
+
+
+def test_a_creeping_car_ends_with_no_progress() -> None:
+    env = make()  # the default 50 steps; the world needs 2.5 m of progress in them (0.5 m/s on average)
+    free_start(env)
+    env.world.place_ego(env.world.route_progress + 1.0, speed=0.3)
+    for k in range(1, 80):  # noqa: B007
+        _, _, terminated, _, info = env.step(COAST)  # drag only: ~0.3 m/s, 1.5 m in 5 s
+        if terminated:
+            break
+    assert info["termination"] == Termination.NO_PROGRESS and k == 50
+    assert 1.0 < info["distance_m"] < 2.5
