@@ -22,6 +22,28 @@ def obs_of(speed: float, **aff: float) -> np.ndarray:
                              np.zeros(2, dtype=np.float32))
 
 
+def route_through(network, connector: int):
+    """Route: the connector's incoming lane, the connector, its exit lane."""
+    from data_engine.sim.planner import RoutePlanner
+
+    lane = network.lanes[connector]
+    return RoutePlanner(network).build_route([lane.from_lane, connector, lane.to_lane])
+
+
+def find_connector(network, *, light: bool | None = None, stop: bool | None = None, direction: str = "s") -> int:
+    """A junction connector (with a light / a stop sign as asked) between a >= 40 m and a >= 30 m lane."""
+    for lane in network.lanes:
+        if not lane.is_connector or lane.direction != direction:
+            continue
+        if light is not None and (lane.tl_id is not None) != light:
+            continue
+        if stop is not None and lane.stop_sign != stop:
+            continue
+        if network.lanes[lane.from_lane].length >= 40.0 and network.lanes[lane.to_lane].length >= 30.0:
+            return lane.index
+    raise LookupError("no matching connector")
+
+
 def free_start(env) -> int:
     """Reset ``env`` to the first seed whose start has no stopping constraint and no light within D."""
     for seed in range(50):

@@ -15,8 +15,7 @@ import pytest
 
 from data_engine.sim.vehicle import EgoVehicleConfig
 from policy.env import SPEED_SCALE, DrivingEnv, EnvConfig, Termination, build_observation, decode_observation
-from tests.data_engine.sim.helpers import find_connector, route_through
-from tests.policy.helpers import TINY, free_start
+from tests.policy.helpers import TINY, find_connector, free_start, route_through
 
 BRAKE = np.array([0.0, -1.0], dtype=np.float32)
 COAST = np.array([0.0, 0.0], dtype=np.float32)
