@@ -93,6 +93,8 @@ TERMINAL_EVENTS: tuple[tuple[EventKind, Termination], ...] = (
     (EventKind.OFF_LANE, Termination.OFF_LANE),
 )
 _TERMINAL_KINDS = frozenset(kind for kind, _ in TERMINAL_EVENTS)
+_TERM_KEYS = tuple(f"reward_{name}" for name in TERM_NAMES)
+_ZERO_TERMS = dict.fromkeys(_TERM_KEYS, 0.0)
 
 
 @dataclass(frozen=True)
@@ -218,6 +220,7 @@ class DrivingEnv(gym.Env):
             raise ValueError(f"the ego's max_speed {self.world.ego.cfg.max_speed} m/s exceeds the observation's "
                              f"speed scale {SPEED_SCALE} m/s (policy.env.SPEED_SCALE)")
         self.observation_space = observation_space()
+        self._obs_low, self._obs_high = self.observation_space.low, self.observation_space.high
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self._interval = self.world.config.control_interval
         self._control_dt = self._interval * self.world.dt
@@ -269,9 +272,9 @@ class DrivingEnv(gym.Env):
         self._resync()
         self._ready = True
         aff = self.world.affordances()
-        obs, observed = self._observe(aff)
+        obs, observed, truth = self._observe(aff)
         self._last_obs = obs
-        info = self._info(aff, observed, events=[], termination=None, terms=None, shield=False)
+        info = self._info(aff, truth, observed, events=[], termination=None, terms=None, shield=False)
         return obs, info
 
     def sync(self) -> np.ndarray:
@@ -286,7 +289,7 @@ class DrivingEnv(gym.Env):
         if not self._ready:
             raise RuntimeError("DrivingEnv.sync() called before reset() (or after the episode ended)")
         self._resync()
-        obs, _ = self._observe(self.world.affordances())
+        obs, _, _ = self._observe(self.world.affordances())
         self._last_obs = obs
         return obs
 
@@ -350,9 +353,10 @@ class DrivingEnv(gym.Env):
         if termination is not None:
             self._ready = False
         self._synced_version = world.state_version
-        obs, observed = self._observe(aff)
+        obs, observed, truth = self._observe(aff)
         self._last_obs = obs
-        info = self._info(aff, observed, [e.as_dict() for e in events], termination, terms, shielded)
+        info = self._info(aff, truth, observed, [e.as_dict() for e in events] if events else [], termination, terms,
+                          shielded)
         return obs, float(terms.total), terminated, truncated, info
 
     def _reward(self, aff: Affordances, act: np.ndarray, termination: Termination | None, destinations: int):
@@ -405,9 +409,10 @@ class DrivingEnv(gym.Env):
         self._resync(moved=False)  # progress restarts at the ego's projection on the new route; the car did not move
         return True
 
-    def _observe(self, aff: Affordances) -> tuple[np.ndarray, np.ndarray]:
-        """(observation, observed affordances in physical units)."""
-        truth = aff.as_array().astype(np.float64)
+    def _observe(self, aff: Affordances) -> tuple[np.ndarray, np.ndarray, list[float]]:
+        """(observation, observed affordances in physical units, true affordances as floats)."""
+        truth_list = [float(getattr(aff, name)) for name in AFFORDANCE_NAMES]
+        truth = np.array(truth_list)
         source = self.config.observation
         if source == "ground_truth":
             observed = truth
@@ -416,7 +421,8 @@ class DrivingEnv(gym.Env):
         else:
             observed = self._predict(aff)
         obs = build_observation(observed, self.world.ego.speed, self._prev_action)
-        return np.clip(obs, self.observation_space.low, self.observation_space.high), observed
+        np.clip(obs, self._obs_low, self._obs_high, out=obs)  # flags (noisy / predicted) into [0, 1]
+        return obs, observed, truth_list
 
     def _predict(self, aff: Affordances) -> np.ndarray:
         frame = self._rig.read()
@@ -435,28 +441,32 @@ class DrivingEnv(gym.Env):
                                        composite_width=self._rig.config.camera.composite_width)
         return np.array([pred[name] for name in AFFORDANCE_NAMES], dtype=np.float64)
 
-    def _info(self, aff: Affordances, observed: np.ndarray, events: list[dict], termination: Termination | None,
-              terms: Any, shield: bool) -> dict[str, Any]:
+    def _info(self, aff: Affordances, truth: list[float], observed: np.ndarray, events: list[dict],
+              termination: Termination | None, terms: Any, shield: bool) -> dict[str, Any]:
         world = self.world
+        ego = world.ego
         info: dict[str, Any] = {
             "distance_m": float(world.odometer - self._start_odometer),
             "route_completion": float(world.route_completion),
             "routes_completed": int(self._routes_completed),
             "termination": None if termination is None else str(termination),
             "events": events,
-            "affordances": {name: float(getattr(aff, name)) for name in AFFORDANCE_NAMES},
-            "observed_affordances": {name: float(v) for name, v in zip(AFFORDANCE_NAMES, observed, strict=True)},
+            "affordances": dict(zip(AFFORDANCE_NAMES, truth, strict=True)),
+            "observed_affordances": dict(zip(AFFORDANCE_NAMES, observed.tolist(), strict=True)),
             "command": int(aff.command),
             "speed_limit": float(aff.speed_limit),
-            "speed_mps": float(world.ego.speed),
-            "position": (float(world.ego.x), float(world.ego.y)),
-            "yaw": float(world.ego.yaw),
+            "speed_mps": float(ego.speed),
+            "position": (float(ego.x), float(ego.y)),
+            "yaw": float(ego.yaw),
             "step": int(self._steps),
             "episode_seed": int(self.episode_seed),
             "safety_override": bool(shield),
         }
-        for name in TERM_NAMES:
-            info[f"reward_{name}"] = 0.0 if terms is None else float(getattr(terms, name))
+        if terms is None:
+            info.update(_ZERO_TERMS)
+        else:
+            info.update(zip(_TERM_KEYS, (terms.lane, terms.speed, terms.smooth, terms.prog, terms.rule, terms.event),
+                            strict=True))
         return info
 
 
