@@ -4,7 +4,9 @@ Measured in one run, interleaved in rounds so a change of machine load hits both
 
 1. Env control steps/s (one core, fixed action ``(0, 0.3)``, only ``env.step`` timed) for
    ``ground_truth`` and ``noisy`` against ``World.step`` alone (two sim steps = one control step,
-   same town, same traffic): the ratio is what the env (affordances, reward, observation, noise)
+   same town, same traffic, on a separate World of the same config that is never asked an oracle
+   query, so it does not count no-progress steps either: what data generation pays): the ratio is
+   what the env (the oracle queries the observation and the reward need, reward, observation, noise)
    costs on top of the world.
 2. ``predicted``: env steps/s against the sensor rig + ``Predictor`` alone (``rig.read()`` and
    ``predictor.predict()`` on the same world, no env); the ratio is the env's overhead around
@@ -37,13 +39,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from data_engine.sim.vehicle import EgoControl  # noqa: E402
+from data_engine.sim.world import World  # noqa: E402
 from policy.env import DrivingEnv, EnvConfig  # noqa: E402
 
 ACTION = np.array([0.0, 0.3], dtype=np.float32)
 
 
-def time_world(env: DrivingEnv, steps: int, seed: int) -> float:
-    world = env.world
+def time_world(world: World, steps: int, seed: int) -> float:
     world.reset(seed)
     control = EgoControl(float(ACTION[0]), float(ACTION[1]))
     interval = world.config.control_interval
@@ -157,10 +159,12 @@ def git_sha() -> str:
 def measure_envs(args: argparse.Namespace, base: dict, error_model: str, figures: dict[str, object]) -> None:
     envs = {"ground_truth": DrivingEnv(EnvConfig(**base)),
             "noisy": DrivingEnv(EnvConfig(**base, observation="noisy", error_model=error_model))}
+    # A World of its own: the env's world counts no-progress steps (oracle queries) once the env read the counter.
+    reference = World.from_config(EnvConfig(**base).world_config())
     world_rates: list[float] = []
     env_rates: dict[str, list[float]] = {k: [] for k in envs}
     for r in range(args.rounds):
-        world_rates.append(time_world(envs["ground_truth"], args.steps, 100 + r))
+        world_rates.append(time_world(reference, args.steps, 100 + r))
         for name, env in envs.items():
             env_rates[name].append(time_env(env, args.steps, 100 + r))
     figures["world_control_steps_per_s"] = max(world_rates)
