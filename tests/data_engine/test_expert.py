@@ -77,3 +77,22 @@ def test_expert_is_safe_and_completes_routes_procedural():
                                                  ("town02", 60), ("town03", 20), ("town03", 60)])
 def test_expert_is_safe_and_completes_routes(town: str, vehicles: int):
     _check(town, vehicles)
+
+
+def test_expert_does_not_turn_into_a_junction_it_can_no_longer_yield_at():
+    """town03, 60 vehicles, the env's seed 3: at 11.8 m/s 7 m before a permissive left turn the expert
+    saw the oncoming car's fresh grant too late (12 m yield range, 6 m claim range), braked into the
+    junction and was hit at 7.8 m/s (control step 794). Now it yields from its braking distance + 4 m
+    and claims its movement once it cannot stop (tests in sim/test_world_redteam.py)."""
+    world = World.from_config(WorldConfig(town="town03", traffic=TrafficConfig(num_vehicles=60)))
+    world.reset(3)
+    expert = ExpertDriver(world, ExpertConfig(noise_rate=0.0, replan=False))
+    expert.reset(np.random.default_rng([3, 0xE4]))  # as policy.agents.ExpertAgent seeds it
+    collisions = []
+    for _ in range(900):
+        control = expert.act(1.0 / world.config.control_hz)[1]
+        for _ in range(world.config.control_interval):
+            collisions += [e.as_dict() for e in world.step(control).events if e.kind.startswith("collision")]
+    assert collisions == []
+    assert world.route_progress > 300.0
+    assert world.bg_collision_count == 0
