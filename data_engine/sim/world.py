@@ -31,7 +31,7 @@ from data_engine.sim.oracle import (
 from data_engine.sim.pedestrians import Pedestrians, plan_crossing
 from data_engine.sim.planner import Route, RoutePlanner
 from data_engine.sim.props import PropKind, PropsConfig, StaticProps, generate_props
-from data_engine.sim.road_network import LaneKind, RoadNetwork
+from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 from data_engine.sim.signals import SignalController
 from data_engine.sim.snapshot import Snapshot
 from data_engine.sim.towns import load_town
@@ -477,7 +477,21 @@ class World:
                 conns = [int(ln) for ln in ahead if net.lanes[int(ln)].is_connector]
                 if conns and ego.speed > 0.5:
                     claim = conns[0]
+                    entry = next((e for ln, e in zip(route.lanes, route.lane_entry_s, strict=True)
+                                  if ln == claim and e >= s_front - 1.0), s_front)
+                    gap = entry - s_front
+                    if gap > self.config.ego_traffic_claim_distance and self._will_stop_at(claim, gap):
+                        # It is going to stop at a red light, a yellow it can stop for or a stop sign:
+                        # the far claim would only hold up cross traffic (the near one stays as before).
+                        claim = -1
         return marks, claim
+
+    def _will_stop_at(self, connector: int, gap: float) -> bool:
+        """Whether the ego, ``gap`` m before ``connector``, is to stop there: a red light, a yellow
+        it can still stop for comfortably, or a stop sign."""
+        state = int(self.signals.state[connector])
+        can_stop = self.ego.speed ** 2 / (2.0 * COMFORT_DECEL) <= gap + 0.5
+        return self.network.lanes[connector].stop_sign or state == Signal.RED or (state == Signal.YELLOW and can_stop)
 
     def _update_route_index(self, window: int = 25) -> None:
         route = self._track

@@ -307,3 +307,17 @@ def test_the_yield_covers_every_chained_connector_in_reach_not_only_the_next():
     assert world.junction_conflict_ahead(12.0)
     assert abs(world.oracle.junction_conflict_distance(12.0) - 8.0) < 0.3
     assert not world.junction_conflict_ahead(7.0)
+
+
+def test_the_far_claim_is_not_made_for_a_red_light_the_ego_stops_at():
+    world = quiet_world("procedural:3", vehicles=1)
+    net = world.network
+    conn = find_connector(net, light=True)
+    world.reset(0, route=route_through(net, conn))
+    program = net.traffic_lights[net.lanes[conn].tl_id]
+    red = next(i for i, (_, st) in enumerate(program.phases) if st[net.lanes[conn].link_index] == "r")
+    world.place_ego(world.route.lane_entry_s[1] - 18.0 - world.ego.cfg.length / 2, speed=12.0)
+    for _ in range(world.traffic.cfg.decision_interval):
+        world.signals.set_phase(net.lanes[conn].tl_id, red)
+        world.step(EgoControl(0.0, 0.0))
+    assert world.traffic.ego_claim == -1
