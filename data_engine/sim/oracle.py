@@ -69,6 +69,8 @@ class Oracle:
         self.world = world
         self._version = -1
         self._cache: dict[Any, Any] = {}
+        self._parked_key: tuple[Any, ...] | None = None
+        self._parked = np.zeros((5, 0))
 
     def _cached(self, key: Any, compute: Callable[[], Any]) -> Any:
         version = self.world.state_version
@@ -128,21 +130,28 @@ class Oracle:
             return np.where(inside, s_pts, np.inf)
 
         # Vehicles (background + parked cars): nearest corner/centre inside the corridor ahead.
+        # Indices count traffic first, then parked cars (ties in the argmin below keep that order).
         tr = world.traffic
-        static = world.all_static()
-        cars = static.kind == PropKind.PARKED_CAR
-        xs = np.concatenate([tr.x, static.x[cars]])
-        ys = np.concatenate([tr.y, static.y[cars]])
-        yaws = np.concatenate([tr.yaw, static.yaw[cars]])
-        lengths = np.concatenate([tr.length, static.length[cars]])
-        widths = np.concatenate([tr.width, static.width[cars]])
+        parked = self._parked_cars()
         vehicle_distance = D
         lead_speed = 0.0
         lead_background = False
-        if len(xs):
-            near = np.nonzero(np.hypot(xs - ego.x, ys - ego.y) < D + half + 8.0)[0]
+        reach = D + half + 8.0
+        near_tr = np.nonzero(np.hypot(tr.x - ego.x, tr.y - ego.y) < reach)[0]
+        near_pk = np.nonzero(np.hypot(parked[0] - ego.x, parked[1] - ego.y) < reach)[0]
+        if len(near_tr) or len(near_pk):
+            boxes = np.concatenate([np.stack([tr.x[near_tr], tr.y[near_tr], tr.yaw[near_tr], tr.length[near_tr],
+                                              tr.width[near_tr]]), parked[:, near_pk]], axis=1)
+            # A box whose centre is farther than its half diagonal + the corridor test's 3 m (+ 0.5 m for
+            # rounding) from every window waypoint has no outline point inside the corridor (along_route
+            # gives inf for all of them): dropping it before building outline points changes no result.
+            d2 = ((boxes[0][:, None] - win_xy[None, :, 0]) ** 2 + (boxes[1][:, None] - win_xy[None, :, 1]) ** 2)
+            r = 0.5 * np.hypot(boxes[3], boxes[4]) + (VEHICLE_CORRIDOR + 1.5 + 0.5)
+            keep = np.nonzero(d2.min(axis=1) <= r * r)[0]
+            near = np.concatenate([near_tr, len(tr.x) + near_pk])[keep]
+            boxes = boxes[:, keep]
             if len(near):
-                corners = box_corners(xs[near], ys[near], yaws[near], lengths[near], widths[near])
+                corners = box_corners(boxes[0], boxes[1], boxes[2], boxes[3], boxes[4])
                 # Points on the box outline: corners and edge midpoints (rear/front/side faces).
                 mids = 0.5 * (corners + np.roll(corners, -1, axis=1))
                 pts = np.concatenate([corners, mids], axis=1).reshape(-1, 2)
@@ -203,6 +212,21 @@ class Oracle:
             speed_limit=float(lane_now.speed_limit), in_junction=bool(lane_now.is_connector), target_point=target)
         return value, lead_speed, lead_background
 
+    def _parked_cars(self) -> np.ndarray:
+        """(5, P) x, y, yaw, length, width of the parked cars among the static props.
+
+        Props are static: rebuilt only when ``all_static`` returns another object or new arrays
+        (``StaticProps.append`` replaces them), not concatenated again every step.
+        """
+        static = self.world.all_static()
+        key = self._parked_key
+        if key is None or key[0] is not static or key[1] is not static.x or key[2] is not static.kind:
+            cars = static.kind == PropKind.PARKED_CAR
+            self._parked = np.stack([np.asarray(a[cars], dtype=np.float64) for a in
+                                     (static.x, static.y, static.yaw, static.length, static.width)])
+            self._parked_key = (static, static.x, static.kind)
+        return self._parked
+
     # ------------------------------------------------------------------ speed model
     def curve_speed(self, lateral_accel: float = LATERAL_ACCEL, comfort_decel: float = COMFORT_DECEL,
                     max_speed: float = MAX_SPEED) -> float:
@@ -215,9 +239,13 @@ class Oracle:
         route = world.extended_route
         s0 = world.route_frame().s
         speeds = [max_speed]
-        for ahead in (5.0, 10.0, 15.0, 20.0):
-            a = route.index_at(s0 + ahead)
-            b = route.index_at(s0 + ahead + 6.0)
+        aheads = (5.0, 10.0, 15.0, 20.0)
+        # Route.index_at of the 8 window ends in one searchsorted (same indices, an eighth of the calls).
+        ends = [v for ahead in aheads for v in (s0 + ahead, s0 + ahead + 6.0)]
+        last = len(route.s) - 1
+        idx = [min(max(k - 1, 0), last) for k in np.searchsorted(route.s, ends, side="right").tolist()]
+        for j, ahead in enumerate(aheads):
+            a, b = idx[2 * j], idx[2 * j + 1]
             if b <= a:
                 continue
             dh = abs(math.remainder(float(route.heading[b] - route.heading[a]), 2 * math.pi))
