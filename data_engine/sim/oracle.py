@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances, braking_distance
-from data_engine.sim.geometry import box_corners, wrap_angle
+from data_engine.sim.geometry import TWO_PI
 from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS
 from data_engine.sim.planner import RoadOption
 from data_engine.sim.props import PropKind
@@ -43,6 +43,30 @@ JUNCTION_YIELD_DISTANCE = 12.0  # m: a conflicting held movement within this of 
 JUNCTION_YIELD_MARGIN = 4.0  # m beyond the comfortable braking distance the yield looks (faster: farther)
 SLOW_LEAD_SPEED = 1.0  # m/s: a lead vehicle slower than this (a queue, a stopped car) holds the ego
 STOP_SPEED = 0.1  # m/s: the ego stands still below this (a completed stop at a stop sign; the reward uses it too)
+
+# Corner signs of box_corners' order (front-left, rear-left, rear-right, front-right) and each corner's successor.
+_CORNER_LONG = np.array([1.0, -1.0, -1.0, 1.0])
+_CORNER_LAT = np.array([1.0, 1.0, -1.0, -1.0])
+_NEXT_CORNER = np.array([1, 2, 3, 0])
+
+
+def box_outline_points(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, length: np.ndarray,
+                       width: np.ndarray) -> np.ndarray:
+    """(N, 8, 2): each box's 4 corners (``geometry.box_corners``) then its 4 edge midpoints (corner k to k + 1).
+
+    Bit-identical to ``box_corners`` followed by ``0.5 * (corners + np.roll(corners, -1, axis=1))``
+    (``a - b`` is ``a + (-b)`` in IEEE arithmetic, so the signs can be applied as factors), with a
+    third of the numpy calls: the oracle builds these for the vehicles ahead at every step.
+    """
+    c, s = np.cos(yaw), np.sin(yaw)
+    hl, hw = 0.5 * length, 0.5 * width
+    hl_c, hl_s = (hl * c)[:, None], (hl * s)[:, None]
+    hw_c, hw_s = (hw * c)[:, None], (hw * s)[:, None]
+    out = np.empty((len(x), 8, 2))
+    out[:, :4, 0] = (x[:, None] + hl_c * _CORNER_LONG) - hw_s * _CORNER_LAT
+    out[:, :4, 1] = (y[:, None] + hl_s * _CORNER_LONG) + hw_c * _CORNER_LAT
+    out[:, 4:] = 0.5 * (out[:, :4] + out[:, _NEXT_CORNER])
+    return out
 
 
 class ConstraintKind(StrEnum):
@@ -106,27 +130,38 @@ class Oracle:
         s_centre, lateral, heading, seg, _ = world.route_frame()
         half = ego.cfg.length / 2.0
         s_front = s_centre + half
-        relative_angle = float(wrap_angle(ego.yaw - heading))
+        # geometry.wrap_angle in plain floats (Python's % is numpy's mod for floats: the same bits)
+        relative_angle = math.pi - (math.pi - float(ego.yaw - heading)) % TWO_PI
         # Route window ahead: waypoints from the ego rear to front + D (+ margin for boxes).
         lo = max(seg - 8, 0)
         hi = route.index_at(s_front + D + 6.0) + 2
         win_xy = route.xy[lo:hi]
         win_s = route.s[lo:hi]
-        win_dir = np.stack([np.cos(route.heading[lo:hi]), np.sin(route.heading[lo:hi])], axis=1)
+        win_dir_memo: list[tuple[np.ndarray, np.ndarray]] = []  # (cos, sin) of the window, built on first use
+
+        def win_dir() -> tuple[np.ndarray, np.ndarray]:
+            if not win_dir_memo:
+                win_dir_memo.append((np.cos(route.heading[lo:hi]), np.sin(route.heading[lo:hi])))
+            return win_dir_memo[0]
 
         def along_route(points: np.ndarray, corridor: float) -> np.ndarray:
             """Along-route s of each point inside the corridor (inf outside)."""
             if len(points) == 0:
                 return np.zeros(0)
-            diff = points[:, None, :] - win_xy[None, :, :]
-            dist2 = (diff ** 2).sum(axis=2)
+            # x and y apart: a sum over a length-2 axis is a + b, so these are the same bits as
+            # ((p - w) ** 2).sum(axis=-1) and (dk * dir).sum(axis=-1), at half the cost.
+            dx = points[:, 0, None] - win_xy[None, :, 0]
+            dy = points[:, 1, None] - win_xy[None, :, 1]
+            dist2 = dx * dx + dy * dy
             k = np.argmin(dist2, axis=1)
-            dk = diff[np.arange(len(points)), k]
-            dirk = win_dir[k]
-            along = (dk * dirk).sum(axis=1)
-            lat = np.abs(dk[:, 0] * -dirk[:, 1] + dk[:, 1] * dirk[:, 0])
+            rows = np.arange(len(points))
+            dkx, dky = dx[rows, k], dy[rows, k]
+            cos_h, sin_h = win_dir()
+            ck, sk = cos_h[k], sin_h[k]
+            along = dkx * ck + dky * sk
+            lat = np.abs(dkx * -sk + dky * ck)
             s_pts = win_s[k] + along
-            inside = (lat <= corridor) & (np.sqrt(dist2[np.arange(len(points)), k]) <= corridor + 1.5)
+            inside = (lat <= corridor) & (np.sqrt(dist2[rows, k]) <= corridor + 1.5)
             return np.where(inside, s_pts, np.inf)
 
         # Vehicles (background + parked cars): nearest corner/centre inside the corridor ahead.
@@ -151,10 +186,8 @@ class Oracle:
             near = np.concatenate([near_tr, len(tr.x) + near_pk])[keep]
             boxes = boxes[:, keep]
             if len(near):
-                corners = box_corners(boxes[0], boxes[1], boxes[2], boxes[3], boxes[4])
                 # Points on the box outline: corners and edge midpoints (rear/front/side faces).
-                mids = 0.5 * (corners + np.roll(corners, -1, axis=1))
-                pts = np.concatenate([corners, mids], axis=1).reshape(-1, 2)
+                pts = box_outline_points(boxes[0], boxes[1], boxes[2], boxes[3], boxes[4]).reshape(-1, 2)
                 s_pts = along_route(pts, VEHICLE_CORRIDOR).reshape(len(near), -1)
                 gap = s_pts.min(axis=1) - s_front
                 ok = (gap > -half) & np.isfinite(gap)
@@ -200,7 +233,8 @@ class Oracle:
         idx = world.track_index
         lane_now = net.lanes[int(route.lane[idx])]
         target_k = route.index_at(s_centre + max(8.0, 2.0 * ego.speed))
-        tx, ty = route.xy[target_k] - (ego.x, ego.y)
+        px, py = route.xy[target_k].tolist()
+        tx, ty = px - ego.x, py - ego.y
         c, s = math.cos(ego.yaw), math.sin(ego.yaw)
         target = (float(c * tx + s * ty), float(-s * tx + c * ty))
         value = Affordances(
