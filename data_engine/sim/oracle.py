@@ -11,6 +11,8 @@ ego in place; the world suspends its no-progress counter while one holds the car
 
 from __future__ import annotations
 
+import bisect
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -95,6 +97,8 @@ class Oracle:
         self._cache: dict[Any, Any] = {}
         self._parked_key: tuple[Any, ...] | None = None
         self._parked = np.zeros((5, 0))
+        self._route_key: tuple[Any, ...] | None = None
+        self._route_lists: tuple[list[int], list[float], list[float], list[float], bool] = ([], [], [], [], True)
 
     def _cached(self, key: Any, compute: Callable[[], Any]) -> Any:
         version = self.world.state_version
@@ -211,7 +215,9 @@ class Oracle:
         # Lights and stop signs along the route (connector entries).
         light_distance, red_light = D, 0
         stop_distance, stop_sign = D, 0
-        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
+        lanes, entries, _, _, _ = self._route_as_lists()
+        start = self._first_lane_from(s_front - 0.5)
+        for lane_index, entry in zip(lanes[start:], entries[start:], strict=True):
             if entry < s_front - 0.5:
                 continue
             if entry - s_front > D:
@@ -261,6 +267,29 @@ class Oracle:
             self._parked_key = (static, static.x, static.kind)
         return self._parked
 
+    def _route_as_lists(self) -> tuple[list[int], list[float], list[float], list[float], bool]:
+        """(lanes, lane entry s, waypoint s, waypoint headings, entries sorted) of the extended route.
+
+        Plain Python floats: the same values as the arrays', without a numpy scalar per element read in
+        the per-step loops; rebuilt when the route (or one of its arrays) is replaced.
+        """
+        route = self.world.extended_route
+        key = self._route_key
+        if (key is None or key[0] is not route or key[1] is not route.lane_entry_s or key[2] is not route.s
+                or key[3] is not route.heading or key[4] is not route.lanes):
+            entries = [float(e) for e in route.lane_entry_s]
+            ordered = all(a <= b for a, b in itertools.pairwise(entries))
+            self._route_lists = ([int(ln) for ln in route.lanes], entries, route.s.tolist(), route.heading.tolist(),
+                                 ordered)
+            self._route_key = (route, route.lane_entry_s, route.s, route.heading, route.lanes)
+        return self._route_lists
+
+    def _first_lane_from(self, s: float) -> int:
+        """Index of the first route lane whose entry is >= s (0 if the entries are not sorted): every lane
+        before it has ``entry < s``, which the lane loops skip anyway."""
+        _, entries, _, _, ordered = self._route_as_lists()
+        return bisect.bisect_left(entries, s) if ordered else 0
+
     # ------------------------------------------------------------------ speed model
     def curve_speed(self, lateral_accel: float = LATERAL_ACCEL, comfort_decel: float = COMFORT_DECEL,
                     max_speed: float = MAX_SPEED) -> float:
@@ -278,12 +307,13 @@ class Oracle:
         ends = [v for ahead in aheads for v in (s0 + ahead, s0 + ahead + 6.0)]
         last = len(route.s) - 1
         idx = [min(max(k - 1, 0), last) for k in np.searchsorted(route.s, ends, side="right").tolist()]
+        _, _, route_s, route_heading, _ = self._route_as_lists()
         for j, ahead in enumerate(aheads):
             a, b = idx[2 * j], idx[2 * j + 1]
             if b <= a:
                 continue
-            dh = abs(math.remainder(float(route.heading[b] - route.heading[a]), 2 * math.pi))
-            ds = float(route.s[b] - route.s[a])
+            dh = abs(math.remainder(route_heading[b] - route_heading[a], 2 * math.pi))
+            ds = route_s[b] - route_s[a]
             curvature = dh / max(ds, 1e-3)
             if curvature > 1e-3:
                 # Allow braking down to the curve speed over the distance to it.
@@ -310,9 +340,10 @@ class Oracle:
 
     def _find_next_connector(self, max_distance: float) -> tuple[int, float] | None:
         world = self.world
-        route = world.extended_route
         s_front = world.route_frame().s + world.ego.cfg.length / 2.0
-        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
+        lanes, entries, _, _, _ = self._route_as_lists()
+        start = self._first_lane_from(s_front - 0.3)
+        for lane_index, entry in zip(lanes[start:], entries[start:], strict=True):
             if entry < s_front - 0.3:
                 continue
             if entry - s_front > max_distance:
@@ -357,10 +388,11 @@ class Oracle:
 
     def _find_conflict(self, max_distance: float) -> float | None:
         world = self.world
-        route = world.extended_route
         s_front = world.route_frame().s + world.ego.cfg.length / 2.0
         net = world.network
-        for lane_index, entry in zip(route.lanes, route.lane_entry_s, strict=True):
+        lanes, entries, _, _, _ = self._route_as_lists()
+        start = self._first_lane_from(s_front - 0.3)
+        for lane_index, entry in zip(lanes[start:], entries[start:], strict=True):
             if entry < s_front - 0.3:
                 continue
             if entry - s_front > max_distance:
