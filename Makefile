@@ -51,6 +51,15 @@ test: install
 demo: install
 	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-data demo --out out/demo
 	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-perception demo --out out/demo/perception
+	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-policy demo --out out/demo/policy
+	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-eval run --agent expert --towns town01 town02 town03 \
+		--max-routes 1 --densities 20 --repeats 1 --workers 2 --out out/demo/eval/expert-ground_truth
+	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-eval run --agent sac:out/demo/policy/sac/final.zip \
+		--towns town01 town02 town03 --max-routes 1 --densities 20 --repeats 1 --workers 2 \
+		--out out/demo/eval/sac-ground_truth
+	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-eval compare out/demo/eval/expert-ground_truth \
+		out/demo/eval/sac-ground_truth --density 20 --out out/demo/eval/compare
+	@echo "driving tables: out/demo/eval/expert-ground_truth/report.md, out/demo/eval/compare/"
 
 clean:
 	rm -rf $(VENV) out
