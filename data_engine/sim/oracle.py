@@ -14,7 +14,7 @@ from __future__ import annotations
 import bisect
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import TYPE_CHECKING, Any
@@ -215,16 +215,8 @@ class Oracle:
         # Lights and stop signs along the route (connector entries).
         light_distance, red_light = D, 0
         stop_distance, stop_sign = D, 0
-        lanes, entries, _, _, _ = self._route_as_lists()
-        start = self._first_lane_from(s_front - 0.5)
-        for lane_index, entry in zip(lanes[start:], entries[start:], strict=True):
-            if entry < s_front - 0.5:
-                continue
-            if entry - s_front > D:
-                break
+        for lane_index, entry in self._route_connectors(s_front, 0.5, D):
             lane = net.lanes[lane_index]
-            if not lane.is_connector:
-                continue
             dist = max(float(entry - s_front), 0.0)
             if lane.tl_id is not None and light_distance >= D:
                 light_distance = dist
@@ -284,6 +276,21 @@ class Oracle:
             self._route_key = (route, route.lane_entry_s, route.s, route.heading, route.lanes)
         return self._route_lists
 
+    def _route_connectors(self, s_front: float, behind: float, max_distance: float) -> Iterator[tuple[int, float]]:
+        """(lane index, entry s) of the route's connector lanes entered from ``behind`` m behind the ego
+        front to ``max_distance`` m ahead of it, in route order (the one loop of the affordances'
+        lights and signs, the next connector and the junction conflict)."""
+        lanes, entries, _, _, _ = self._route_as_lists()
+        net_lanes = self.world.network.lanes
+        start = self._first_lane_from(s_front - behind)
+        for lane_index, entry in zip(lanes[start:], entries[start:], strict=True):
+            if entry < s_front - behind:
+                continue
+            if entry - s_front > max_distance:
+                return
+            if net_lanes[lane_index].is_connector:
+                yield lane_index, entry
+
     def _first_lane_from(self, s: float) -> int:
         """Index of the first route lane whose entry is >= s (0 if the entries are not sorted): every lane
         before it has ``entry < s``, which the lane loops skip anyway."""
@@ -341,15 +348,8 @@ class Oracle:
     def _find_next_connector(self, max_distance: float) -> tuple[int, float] | None:
         world = self.world
         s_front = world.route_frame().s + world.ego.cfg.length / 2.0
-        lanes, entries, _, _, _ = self._route_as_lists()
-        start = self._first_lane_from(s_front - 0.3)
-        for lane_index, entry in zip(lanes[start:], entries[start:], strict=True):
-            if entry < s_front - 0.3:
-                continue
-            if entry - s_front > max_distance:
-                return None
-            if world.network.lanes[lane_index].is_connector:
-                return lane_index, float(entry - s_front)
+        for lane_index, entry in self._route_connectors(s_front, 0.3, max_distance):
+            return lane_index, float(entry - s_front)
         return None
 
     def next_connector(self, max_distance: float = LOOKAHEAD_DISTANCE) -> int | None:
@@ -389,18 +389,11 @@ class Oracle:
     def _find_conflict(self, max_distance: float) -> float | None:
         world = self.world
         s_front = world.route_frame().s + world.ego.cfg.length / 2.0
-        net = world.network
-        lanes, entries, _, _, _ = self._route_as_lists()
-        start = self._first_lane_from(s_front - 0.3)
-        for lane_index, entry in zip(lanes[start:], entries[start:], strict=True):
-            if entry < s_front - 0.3:
-                continue
-            if entry - s_front > max_distance:
-                return None
-            if net.lanes[lane_index].is_connector:
-                conflicts = net.conflicts.get(lane_index)
-                if conflicts is not None and world.traffic.holds_any(conflicts):
-                    return max(float(entry - s_front), 0.0)
+        conflicts_of = world.network.conflicts
+        for lane_index, entry in self._route_connectors(s_front, 0.3, max_distance):
+            conflicts = conflicts_of.get(lane_index)
+            if conflicts is not None and world.traffic.holds_any(conflicts):
+                return max(float(entry - s_front), 0.0)
         return None
 
     def pedestrian_near_path(self, corridor: float, max_distance: float = LOOKAHEAD_DISTANCE) -> float:
