@@ -299,6 +299,20 @@ class RoadNetwork:
         s = float(self.wp_s[gid] + t * math.hypot(seg[0], seg[1]))
         return LanePosition(lane_index, s, d, heading, math.hypot(dx, dy))
 
+    def _project_on_segments(self, gids: np.ndarray, xy: np.ndarray | tuple[float, float]
+                             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Project ``xy`` (one point or one per waypoint) on each waypoint's outgoing segment within its
+        lane (the lane's last waypoint uses the segment into it): ``(lane, segment start, t in [0, 1],
+        projected point)``."""
+        lane_of = self.wp_lane[gids]
+        last = self.lane_wp_start[lane_of] + self.lane_wp_count[lane_of]
+        seg_start = np.where(gids >= last, gids - 1, gids)
+        a = self.wp_xy[seg_start]
+        ab = self.wp_xy[seg_start + 1] - a
+        ab2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
+        t = np.clip(((xy - a) * ab).sum(axis=1) / ab2, 0.0, 1.0)
+        return lane_of, seg_start, t, a + ab * t[:, None]
+
     def locate(self, x: float, y: float, yaw: float | None = None, radius: float = HASH_CELL,
                kinds: tuple[LaneKind, ...] = (LaneKind.DRIVING, LaneKind.CONNECTOR),
                heading_weight: float = 2.0) -> LanePosition | None:
@@ -313,15 +327,7 @@ class RoadNetwork:
         gids = gids[kind_ok]
         if len(gids) == 0:
             return None
-        # Segment projection for each candidate waypoint (its outgoing segment within the lane).
-        lane_of = self.wp_lane[gids]
-        last = self.lane_wp_start[lane_of] + self.lane_wp_count[lane_of]
-        seg_start = np.where(gids >= last, gids - 1, gids)
-        a = self.wp_xy[seg_start]
-        ab = self.wp_xy[seg_start + 1] - a
-        ab2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
-        t = np.clip((((x, y) - a) * ab).sum(axis=1) / ab2, 0.0, 1.0)
-        proj = a + ab * t[:, None]
+        lane_of, seg_start, t, proj = self._project_on_segments(gids, (x, y))
         dist = np.sqrt(((proj - (x, y)) ** 2).sum(axis=1))
         cost = dist.copy()
         if yaw is not None:
@@ -334,15 +340,7 @@ class RoadNetwork:
         gids = self.nearby_waypoints(x, y, HASH_CELL)
         if len(gids) == 0:
             return np.zeros(0, dtype=np.int64)
-        lane_of = self.wp_lane[gids]
-        last = self.lane_wp_start[lane_of] + self.lane_wp_count[lane_of]
-        seg_start = np.where(gids >= last, gids - 1, gids)
-        a = self.wp_xy[seg_start]
-        ab = self.wp_xy[seg_start + 1] - a
-        ab2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
-        t_raw = (((x, y) - a) * ab).sum(axis=1) / ab2
-        t = np.clip(t_raw, 0.0, 1.0)
-        proj = a + ab * t[:, None]
+        lane_of, _, _, proj = self._project_on_segments(gids, (x, y))
         dist = np.sqrt(((proj - (x, y)) ** 2).sum(axis=1))
         inside = dist <= self.lane_width[lane_of] / 2.0 + margin
         return np.unique(lane_of[inside])
@@ -362,14 +360,8 @@ class RoadNetwork:
         gids = np.concatenate(parts)
         owner = np.repeat(np.arange(len(points)), counts)
         xy = np.asarray(points, dtype=np.float64)[owner]
-        lane_of = self.wp_lane[gids]
-        last = self.lane_wp_start[lane_of] + self.lane_wp_count[lane_of]
-        seg_start = np.where(gids >= last, gids - 1, gids)
-        a = self.wp_xy[seg_start]
-        ab = self.wp_xy[seg_start + 1] - a
-        ab2 = np.maximum((ab * ab).sum(axis=1), 1e-12)
-        t = np.clip(((xy - a) * ab).sum(axis=1) / ab2, 0.0, 1.0)
-        d2 = ((a + ab * t[:, None] - xy) ** 2).sum(axis=1)
+        lane_of, seg_start, _, proj = self._project_on_segments(gids, xy)
+        d2 = ((proj - xy) ** 2).sum(axis=1)
         half = self.lane_width[lane_of] / 2.0 + margin
         inside = d2 <= half * half
         return owner[inside], lane_of[inside].astype(np.int64), self.wp_heading[seg_start[inside]]
