@@ -68,30 +68,20 @@ OBS_DIM = 12
 N_AFF = len(AFFORDANCE_NAMES)
 
 
-class Termination(StrEnum):
-    COLLISION_VEHICLE = "collision_vehicle"
-    COLLISION_PEDESTRIAN = "collision_pedestrian"
-    COLLISION_OTHER = "collision_other"
-    RED_LIGHT = "red_light_violation"
-    STOP_SIGN = "stop_sign_violation"
-    OFF_ROAD = "off_road"
-    OFF_LANE = "off_lane"
-    NO_PROGRESS = "no_progress"
-    ROUTE_COMPLETED = "route_completed"  # only with replan_at_destination=False
-    TIME_CAP = "time_cap"  # truncation (truncated=True)
-
+# Why an episode ended: every terminal world event under its EventKind name and value (one
+# vocabulary for world events and terminations), then the env's own reasons.
+Termination = StrEnum("Termination", [
+    *((kind.name, kind.value) for kind in EventKind if kind is not EventKind.DESTINATION),
+    ("NO_PROGRESS", "no_progress"),
+    ("ROUTE_COMPLETED", "route_completed"),  # only with replan_at_destination=False
+    ("TIME_CAP", "time_cap"),  # truncation (truncated=True)
+], module=__name__)
 
 # Terminal world events, most severe first: when several happen in one control step the first one
 # is the termination reason (and its one-time reward is the step's event reward).
-TERMINAL_EVENTS: tuple[tuple[EventKind, Termination], ...] = (
-    (EventKind.COLLISION_PEDESTRIAN, Termination.COLLISION_PEDESTRIAN),
-    (EventKind.COLLISION_VEHICLE, Termination.COLLISION_VEHICLE),
-    (EventKind.RED_LIGHT, Termination.RED_LIGHT),
-    (EventKind.STOP_SIGN, Termination.STOP_SIGN),
-    (EventKind.COLLISION_OTHER, Termination.COLLISION_OTHER),
-    (EventKind.OFF_ROAD, Termination.OFF_ROAD),
-    (EventKind.OFF_LANE, Termination.OFF_LANE),
-)
+TERMINAL_EVENTS: tuple[tuple[EventKind, Termination], ...] = tuple((kind, Termination(kind.value)) for kind in (
+    EventKind.COLLISION_PEDESTRIAN, EventKind.COLLISION_VEHICLE, EventKind.RED_LIGHT, EventKind.STOP_SIGN,
+    EventKind.COLLISION_OTHER, EventKind.OFF_ROAD, EventKind.OFF_LANE))
 _TERMINAL_KINDS = frozenset(kind for kind, _ in TERMINAL_EVENTS)
 _TERM_KEYS = tuple(f"reward_{name}" for name in TERM_NAMES)
 _ZERO_TERMS = dict.fromkeys(_TERM_KEYS, 0.0)
