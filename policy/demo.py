@@ -10,13 +10,12 @@ paper trains 2M steps; the episode reward is still rising at 10k, see ``sac/rewa
 
 from __future__ import annotations
 
-import json
 import logging
-import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from data_engine.jsonio import write_json
 from policy.env import DrivingEnv, EnvConfig
 from policy.quick_eval import run_episodes, summarise
 from policy.train import TrainConfig, train
@@ -60,7 +59,5 @@ def run_policy_demo(config: PolicyDemoConfig) -> dict[str, Any]:
     results = {name: summarise(run_episodes(env, spec, seeds, config.episode_steps)) for name, spec in agents.items()}
     summary = {"config": asdict(config), "env": env_cfg.to_dict(), "seeds": seeds, "agents": results,
                "reward_curve": str(run_dir / "reward_curve.png"), "policy": str(final)}
-    tmp = out / "policy_demo.json.tmp"
-    tmp.write_text(json.dumps(summary, indent=1))
-    os.replace(tmp, out / "policy_demo.json")
+    write_json(out / "policy_demo.json", summary)
     return summary

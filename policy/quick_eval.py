@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-import os
 from collections import Counter
 from pathlib import Path
 from typing import Any
@@ -12,6 +10,7 @@ import numpy as np
 from tqdm import tqdm
 
 from data_engine.affordances import CATEGORICAL_NAMES, REGRESSION_NAMES
+from data_engine.jsonio import write_json
 from policy.agents import load_agent
 from policy.env import DrivingEnv, EnvConfig
 
@@ -81,6 +80,11 @@ def summarise(records: list[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
+def _write_result(out: Path, result: dict[str, Any]) -> None:
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_json(out, result)
+
+
 def evaluate_quick(env_cfg: EnvConfig, agent_spec: str, episodes: int, seed: int, max_steps: int | None,
                    out: Path | None) -> dict[str, Any]:
     env = DrivingEnv(env_cfg)
@@ -92,11 +96,7 @@ def evaluate_quick(env_cfg: EnvConfig, agent_spec: str, episodes: int, seed: int
     result = {"agent": agent_spec, "env": env_cfg.to_dict(), "max_steps": max_steps, "summary": summarise(records),
               "episodes": records}
     if out is not None:
-        out = Path(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(out.name + ".tmp")
-        tmp.write_text(json.dumps(result, indent=1))
-        os.replace(tmp, out)
+        _write_result(Path(out), result)
     return result
 
 
@@ -125,9 +125,5 @@ def compare_sources(configs: dict[str, EnvConfig], agent_spec: str, episodes: in
                                    is not None else None for k in a["observation_errors"]},
             "of": f"{names[0]} - {names[1]}"}
     if out is not None:
-        out = Path(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(out.name + ".tmp")
-        tmp.write_text(json.dumps(result, indent=1))
-        os.replace(tmp, out)
+        _write_result(Path(out), result)
     return result
