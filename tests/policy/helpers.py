@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from data_engine.affordances import AFFORDANCE_NAMES, CATEGORICAL_NAMES, LOOKAHEAD_DISTANCE
+from tests.scenes import find_connector as find_connector
+from tests.scenes import route_through as route_through
 
 TINY_TOWN = "procedural"
 TINY = dict(town=TINY_TOWN, route_min_length=150.0, replan_min_length=100.0)
@@ -20,28 +22,6 @@ def obs_of(speed: float, **aff: float) -> np.ndarray:
     values = FREE | aff
     return build_observation(np.array([values[n] for n in AFFORDANCE_NAMES], dtype=np.float64), speed,
                              np.zeros(2, dtype=np.float32))
-
-
-def route_through(network, connector: int):
-    """Route: the connector's incoming lane, the connector, its exit lane."""
-    from data_engine.sim.planner import RoutePlanner
-
-    lane = network.lanes[connector]
-    return RoutePlanner(network).build_route([lane.from_lane, connector, lane.to_lane])
-
-
-def find_connector(network, *, light: bool | None = None, stop: bool | None = None, direction: str = "s") -> int:
-    """A junction connector (with a light / a stop sign as asked) between a >= 40 m and a >= 30 m lane."""
-    for lane in network.lanes:
-        if not lane.is_connector or lane.direction != direction:
-            continue
-        if light is not None and (lane.tl_id is not None) != light:
-            continue
-        if stop is not None and lane.stop_sign != stop:
-            continue
-        if network.lanes[lane.from_lane].length >= 40.0 and network.lanes[lane.to_lane].length >= 30.0:
-            return lane.index
-    raise LookupError("no matching connector")
 
 
 def free_start(env) -> int:

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import math
 
-from data_engine.sim.planner import Route, RoutePlanner
 from data_engine.sim.props import PropsConfig
-from data_engine.sim.road_network import RoadNetwork
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import World, WorldConfig
+from tests.scenes import find_connector as find_connector
+from tests.scenes import route_through as route_through
 
 
 def quiet_world(town: str = "procedural:3", vehicles: int = 0, buildings: bool = False) -> World:
@@ -17,26 +17,6 @@ def quiet_world(town: str = "procedural:3", vehicles: int = 0, buildings: bool =
     config = WorldConfig(town=town, traffic=TrafficConfig(num_vehicles=vehicles), props=PropsConfig(
         buildings=buildings), pedestrian_crossings_per_minute=0.0, ambient_pedestrians_per_minute=0.0)
     return World.from_config(config)
-
-
-def route_through(network: RoadNetwork, connector: int) -> Route:
-    """Route: the connector's incoming lane, the connector, its exit lane."""
-    lane = network.lanes[connector]
-    return RoutePlanner(network).build_route([lane.from_lane, connector, lane.to_lane])
-
-
-def find_connector(network: RoadNetwork, *, light: bool | None = None, stop: bool | None = None,
-                   direction: str = "s", min_from_length: float = 40.0) -> int:
-    for lane in network.lanes:
-        if not lane.is_connector or lane.direction != direction:
-            continue
-        if light is not None and (lane.tl_id is not None) != light:
-            continue
-        if stop is not None and lane.stop_sign != stop:
-            continue
-        if network.lanes[lane.from_lane].length >= min_from_length and network.lanes[lane.to_lane].length >= 30:
-            return lane.index
-    raise LookupError("no matching connector")
 
 
 def follow_control(world: World, target_speed: float) -> EgoControl:
