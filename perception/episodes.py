@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from data_engine.dataset.schema import SIDECAR
+from data_engine.dataset.schema import SIDECAR, read_json
 
 FINGERPRINT_FORMAT = "mtarl-shard-fingerprint/1"
 LAYOUT_KEYS = frozenset({"out", "towns", "episodes", "vehicles", "workers", "episodes_per_shard", "seed", "mcap",
@@ -42,11 +42,9 @@ def _sha256_json(obj: Any) -> str:
 def _read_sidecar(root: Path) -> dict[str, Any]:
     path = Path(root) / SIDECAR
     try:
-        return json.loads(path.read_text())
+        return read_json(path)
     except FileNotFoundError as exc:
         raise FileNotFoundError(f"{path}: missing (not a finished data engine shard)") from exc
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path}: not valid JSON ({exc})") from exc
 
 
 def recording_config(sidecar: dict[str, Any]) -> dict[str, Any]:
