@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from enum import StrEnum
 from pathlib import Path
 from typing import Any, Literal
@@ -47,6 +47,7 @@ import numpy as np
 from gymnasium import spaces
 
 from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE, Affordances
+from data_engine.config_io import config_from_dict
 from data_engine.sim.planner import Route, RouteError
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl, EgoVehicleConfig
@@ -140,13 +141,9 @@ class EnvConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> EnvConfig:
-        data = dict(data)
-        unknown = sorted(set(data) - {f.name for f in fields(cls)})
-        if unknown:
-            raise ValueError(f"EnvConfig: unknown field(s) {unknown}")
-        if isinstance(data.get("reward"), dict):
-            data["reward"] = RewardConfig.from_dict(data["reward"])
-        return cls(**data)
+        """The inverse of :meth:`to_dict` (:func:`data_engine.config_io.config_from_dict`: unknown keys are an
+        error, nested configs and tuples rebuilt from JSON)."""
+        return config_from_dict(cls, data)
 
     def world_config(self) -> WorldConfig:
         peds = {} if self.pedestrians else {"pedestrian_crossings_per_minute": 0.0,

@@ -61,6 +61,7 @@ import math
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any, Literal
 
+from data_engine.config_io import config_from_dict
 from data_engine.sim.oracle import STOP_SPEED
 
 TERM_NAMES: tuple[str, ...] = ("lane", "speed", "smooth", "prog", "rule", "event")
@@ -133,11 +134,9 @@ class RewardConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> RewardConfig:
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ValueError(f"RewardConfig: unknown field(s) {unknown}")
-        return cls(**data)
+        """The inverse of :meth:`to_dict` (:func:`data_engine.config_io.config_from_dict`: unknown keys are an
+        error, nested configs and tuples rebuilt from JSON)."""
+        return config_from_dict(cls, data)
 
     def event_value(self, reason: str) -> float:
         """One-time reward of a termination reason / event kind (``Termination`` / ``EventKind`` values)."""

@@ -32,12 +32,13 @@ import random
 import shutil
 import time
 from collections import Counter, deque
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 
+from data_engine.config_io import config_from_dict
 from policy.env import DrivingEnv, EnvConfig, Termination
 from policy.reward import TERM_NAMES
 
@@ -105,15 +106,9 @@ class TrainConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
-        data = dict(data)
-        unknown = sorted(set(data) - {f.name for f in fields(cls)})
-        if unknown:
-            raise ValueError(f"TrainConfig: unknown field(s) {unknown}")
-        if isinstance(data.get("env"), dict):
-            data["env"] = EnvConfig.from_dict(data["env"])
-        if "net_arch" in data:
-            data["net_arch"] = tuple(data["net_arch"])
-        return cls(**data)
+        """The inverse of :meth:`to_dict` (:func:`data_engine.config_io.config_from_dict`: unknown keys are an
+        error, nested configs and tuples rebuilt from JSON)."""
+        return config_from_dict(cls, data)
 
 
 def config_differences(saved: dict[str, Any], current: dict[str, Any], prefix: str = "") -> list[str]:
