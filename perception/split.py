@@ -31,6 +31,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from data_engine.config_io import config_from_dict
 from perception.data import SPLIT_SALT, find_shards, scene_hash
 from perception.episodes import EpisodeInfo, data_fingerprint, shard_episodes
 
@@ -66,9 +67,7 @@ class SplitConfig:
 
     @staticmethod
     def from_dict(data: dict[str, Any]) -> SplitConfig:
-        data = dict(data)
-        data["zero_shot_towns"] = tuple(data.get("zero_shot_towns", ()))
-        return SplitConfig(**data)
+        return config_from_dict(SplitConfig, data)  # unknown keys: ValueError naming them; lists -> tuples
 
 
 def _quota(fraction: float, n: int) -> int:
