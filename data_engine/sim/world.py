@@ -128,8 +128,6 @@ class World:
         self.extra_static = StaticProps()  # placed by scenarios / tests (parked cars in lanes, ...)
         self.events = EventDetector(self)
         self.oracle = Oracle(self)
-        lines = self.events.lines  # old names of World.stop_lines' arrays (tests of the sensor package)
-        self._line_xy, self._line_dir, self._line_half = lines.xy, lines.direction, lines.half_width
         self._prop_grid_dirty = True
         self._static_near_key: tuple[float, float] | None = None
         self.route: Route | None = None
@@ -157,8 +155,6 @@ class World:
             self._static_radius = radius
             self._prop_grid_dirty = False
         return self._static
-
-    _all_static = all_static  # old name (tests of the sensor package still use it)
 
     @property
     def stop_lines(self) -> StopLines:

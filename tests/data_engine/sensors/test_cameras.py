@@ -13,8 +13,9 @@ CALM = WeatherConfig(randomize=False, noise_std=(0.0, 0.0))
 
 
 def _scene(world, buildings=False):
-    stop_lines = np.column_stack([world._line_xy, world._line_dir, world._line_half])
-    static = build_static_scene(world.network, world._all_static(), stop_lines, world.config.props.sidewalk_width)
+    lines = world.stop_lines
+    stop_lines = np.column_stack([lines.xy, lines.direction, lines.half_width])
+    static = build_static_scene(world.network, world.all_static(), stop_lines, world.config.props.sidewalk_width)
     return static, PybulletScene(static, CameraConfig())
 
 
