@@ -39,6 +39,7 @@ from typing import Any, Literal
 import numpy as np
 
 from data_engine.config_io import config_from_dict
+from data_engine.jsonio import write_json
 from policy.env import DrivingEnv, EnvConfig, Termination
 from policy.reward import TERM_NAMES
 
@@ -311,12 +312,6 @@ def _versions() -> dict[str, str]:
             "torch": torch.__version__, "numpy": np.__version__}
 
 
-def _write_json(path: Path, data: dict[str, Any]) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=1, default=str))
-    os.replace(tmp, path)
-
-
 def _truncate_progress(path: Path, max_timesteps: int) -> None:
     """Drop CSV rows logged after the checkpoint we resume from (they are replayed, not continued)."""
     if not path.is_file():
@@ -402,8 +397,8 @@ def train(cfg: TrainConfig, resume: bool = False) -> Path:
                     train_freq=1, gradient_steps=cfg.workers, ent_coef=cfg.ent_coef,
                     policy_kwargs={"net_arch": list(cfg.net_arch)}, seed=cfg.seed, device=device, verbose=0)
         done, episodes = 0, 0
-    _write_json(out / "config.json", {"config": cfg.to_dict(), "versions": _versions(),
-                                      "resumed_at": done if resume else None})
+    write_json(out / "config.json", {"config": cfg.to_dict(), "versions": _versions(),
+                                     "resumed_at": done if resume else None})
     model.set_logger(configure(str(out / "tb"), ["tensorboard"]))
     callback = _callback_class()(cfg, out, episodes, time.time())
     try:
