@@ -25,12 +25,11 @@ the loop) against the sensor rig + Predictor alone on the same frames.
 from __future__ import annotations
 
 import argparse
-import subprocess
 import time
 from pathlib import Path
 
 import numpy as np
-from _common import write_result  # benchmarks/ is on sys.path when run as a script
+from _common import git_sha, write_result  # benchmarks/ is on sys.path when run as a script
 
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import EventKind
@@ -113,13 +112,6 @@ def predicted_speed(args: argparse.Namespace, route_sets, steps: int) -> dict:
             "evaluation_control_steps_per_s": round(n / eval_s, 2),
             "rig_plus_predictor_alone_steps_per_s": round(n / perception_s, 2), "torch_threads": cfg.torch_threads,
             "ratio_eval_to_rig_plus_predictor": round((n / eval_s) / (n / perception_s), 3)}
-
-
-def git_sha() -> str:
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 def main() -> None:

@@ -26,14 +26,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
-from _common import write_result  # benchmarks/ is on sys.path when run as a script
+from _common import git_sha, write_result  # benchmarks/ is on sys.path when run as a script
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -146,14 +145,6 @@ def trivial_env():
             return self.observation_space.sample(), 0.0, False, self.t >= 1000, {}
 
     return Trivial()
-
-
-def git_sha() -> str:
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True,
-                              check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return ""
 
 
 def measure_envs(args: argparse.Namespace, base: dict, error_model: str, figures: dict[str, object]) -> None:
