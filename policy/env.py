@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
 from typing import Any, Literal
@@ -47,7 +47,7 @@ import numpy as np
 from gymnasium import spaces
 
 from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE, Affordances
-from data_engine.config_io import config_from_dict
+from data_engine.config_io import DictConfig
 from data_engine.sim.planner import Route, RouteError
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.vehicle import EgoControl, EgoVehicleConfig
@@ -89,7 +89,7 @@ _ZERO_TERMS = dict.fromkeys(_TERM_KEYS, 0.0)
 
 
 @dataclass(frozen=True)
-class EnvConfig:
+class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_from_dict)
     """Everything that defines a DrivingEnv; saved as JSON next to every training run."""
 
     town: str = "town03"
@@ -136,14 +136,6 @@ class EnvConfig:
         if not isinstance(self.reward, RewardConfig):
             raise ValueError(f"EnvConfig.reward must be a RewardConfig, got {type(self.reward).__name__}")
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> EnvConfig:
-        """The inverse of :meth:`to_dict` (:func:`data_engine.config_io.config_from_dict`: unknown keys are an
-        error, nested configs and tuples rebuilt from JSON)."""
-        return config_from_dict(cls, data)
 
     def world_config(self) -> WorldConfig:
         peds = {} if self.pedestrians else {"pedestrian_crossings_per_minute": 0.0,

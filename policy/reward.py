@@ -58,10 +58,10 @@ terms stay.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field, fields
-from typing import Any, Literal
+from dataclasses import dataclass, field, fields
+from typing import Literal
 
-from data_engine.config_io import config_from_dict
+from data_engine.config_io import DictConfig
 from data_engine.sim.oracle import STOP_SPEED
 
 TERM_NAMES: tuple[str, ...] = ("lane", "speed", "smooth", "prog", "rule", "event")
@@ -72,7 +72,7 @@ RULE_KINDS: frozenset[str] = frozenset({"red_light", "stop_sign", "pedestrian"})
 
 
 @dataclass(frozen=True)
-class RewardConfig:
+class RewardConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_from_dict)
     """Coefficients of the paper's reward (defaults as printed) and our documented choices."""
 
     shaping: Literal["dense", "sparse"] = "dense"
@@ -129,14 +129,6 @@ class RewardConfig:
         if self.move_threshold < 0:
             raise ValueError(f"RewardConfig.move_threshold must be >= 0, got {self.move_threshold}")
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> RewardConfig:
-        """The inverse of :meth:`to_dict` (:func:`data_engine.config_io.config_from_dict`: unknown keys are an
-        error, nested configs and tuples rebuilt from JSON)."""
-        return config_from_dict(cls, data)
 
     def event_value(self, reason: str) -> float:
         """One-time reward of a termination reason / event kind (``Termination`` / ``EventKind`` values)."""
