@@ -186,3 +186,25 @@ def test_sac_checkpoint_is_hashed_and_a_mismatching_one_is_refused(routes, tmp_p
     err = capsys.readouterr().err
     assert code == 2 and "observes shape (5,)" in err and err.count("\n") == 1
     assert not (tmp_path / "bad").exists()
+
+
+def test_noisy_observations_use_the_fitted_error_model(routes, first_run, tmp_path):
+    """The rule agent on noisy observations: the error model changes what it sees, not the episode seeds."""
+    from policy.error_model import ErrorModel
+    from tests.policy.helpers import predictions_table
+
+    model_path = ErrorModel.fit(predictions_table(), fps=10.0).save(tmp_path / "error_model.json")
+    noisy = tmp_path / "noisy"
+    run(cfg(routes, noisy, agent="rule", observation="noisy", error_model=str(model_path)), progress=False)
+    again = tmp_path / "noisy_again"
+    run(cfg(routes, again, agent="rule", observation="noisy", error_model=str(model_path)), progress=False)
+    table = rows(noisy)
+    assert without_wall(table) == without_wall(rows(again))  # the noise is seeded per episode
+    assert {r["observation"] for r in table} == {"noisy"}
+    clean = tmp_path / "clean"
+    run(cfg(routes, clean, agent="rule"), progress=False)
+    # Same episode grid and seeds as ground truth; the drive differs because the agent saw other values.
+    assert [r["seed"] for r in table] == [r["seed"] for r in rows(clean)]
+    assert [(r["distance_m"], r["steps"]) for r in table] != [(r["distance_m"], r["steps"]) for r in rows(clean)]
+    saved = json.loads((noisy / "config.json").read_text())
+    assert saved["observation"] == "noisy" and saved["error_model"] == str(model_path)
