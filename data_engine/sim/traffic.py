@@ -85,13 +85,25 @@ def idm_acceleration(cfg: TrafficConfig, v: np.ndarray, v0: np.ndarray, gap: np.
     return accel
 
 
-def movement_free(conflicts: np.ndarray | None, held_count: np.ndarray, ego_claim: int) -> bool:
+def movement_free(conflicts: np.ndarray | None, held_count: np.ndarray, ego_claim: int,
+                  own: list[int] | tuple[int, ...] = ()) -> bool:
     """Whether a junction movement may be entered: no connector that crosses or merges with it
-    (``conflicts``) is held by a background vehicle (``held_count`` > 0) or claimed by the ego."""
+    (``conflicts``) is held by a background vehicle (``held_count`` > 0) or claimed by the ego.
+
+    ``own`` lists the connectors the requesting vehicle holds itself: they do not block it. In Town03's
+    junction clusters a car standing on a connector it holds waits for a next connector that merges
+    with that very one (:1654_3_0 -> :1736_4_1 in junction 1469); counting its own reservation made it
+    wait for itself forever, and everything yielding to its held connector (the ego included) with it.
+    """
     if conflicts is None or len(conflicts) == 0:
         return True
-    if held_count[conflicts].any():
-        return False
+    held = held_count[conflicts]
+    if held.any():
+        if not own:
+            return False
+        others = held - np.array([own.count(int(c)) for c in conflicts], dtype=held.dtype)
+        if others.any():
+            return False
     return not (ego_claim >= 0 and bool(np.any(conflicts == ego_claim)))
 
 
@@ -621,7 +633,7 @@ class Traffic:
         return bool(self._held_count[connectors].any())
 
     def _can_enter(self, i: int, c: int) -> bool:
-        return movement_free(self.net.conflicts.get(c), self._held_count, self.ego_claim)
+        return movement_free(self.net.conflicts.get(c), self._held_count, self.ego_claim, self.held[i])
 
     def _exit_room(self, i: int, c: int) -> bool:
         """The first metres of the exit lane must be free of standing traffic (don't block the box)."""

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from data_engine.sim.road_network import Signal
-from data_engine.sim.traffic import TrafficConfig, chain_passable, idm_acceleration, movement_free
+from data_engine.sim.towns import load_town
+from data_engine.sim.traffic import Traffic, TrafficConfig, chain_passable, idm_acceleration, movement_free
 
 CFG = TrafficConfig()
 
@@ -57,6 +58,32 @@ def test_movement_free_only_without_held_or_ego_claimed_conflicts():
     assert not movement_free(conflicts, held, -1)
     held[5], held[3] = 0, 2  # holds elsewhere do not matter
     assert movement_free(conflicts, held, -1)
+
+
+def test_a_vehicle_is_not_blocked_by_its_own_reservations():
+    held = np.zeros(10, dtype=np.int64)
+    conflicts = np.array([2, 5])
+    held[5] = 1
+    assert movement_free(conflicts, held, -1, own=[5])  # the requester holds 5 itself
+    assert not movement_free(conflicts, held, -1, own=[3])
+    held[5] = 2  # ... and somebody else holds it too
+    assert not movement_free(conflicts, held, -1, own=[5])
+    held[5] = 1
+    assert not movement_free(conflicts, held, 2, own=[5])  # the ego's claim still blocks
+
+
+def test_town03_junction_1469_car_on_its_held_connector_may_take_the_merging_next_one():
+    """Town03 seed 384264051 (20 vehicles, route town03_00): a car standing on :1654_3_0, which it holds,
+    waited for :1736_4_1, which merges with :1654_3_0, i.e. for itself; the ego yielded to it for 1535 steps."""
+    net = load_town("town03")
+    ids = {ln.lane_id: ln.index for ln in net.lanes}
+    held_conn, next_conn = ids[":1654_3_0"], ids[":1736_4_1"]
+    assert held_conn in net.conflicts[next_conn]
+    traffic = Traffic(net, TrafficConfig(num_vehicles=2), 0.05)
+    traffic.held[0] = [held_conn]
+    traffic._held_count[held_conn] = 1
+    assert traffic._can_enter(0, next_conn)
+    assert not traffic._can_enter(1, next_conn)  # another car still yields to it
 
 
 def test_a_chain_is_entered_only_if_every_later_signal_is_passable():
