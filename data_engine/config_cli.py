@@ -2,7 +2,9 @@
 
 Each init field with a plain type becomes ``--field-name`` (or ``metadata["cli"]``), with the
 field's type, ``metadata["help"]``, ``metadata["choices"]`` and its default shown in the help;
-``tuple[X, ...]`` fields take one or more values, ``bool`` fields are flags. Nested configs and
+``Literal[...]`` fields take one of their values, ``tuple[X, ...]`` fields take one or more values (each
+also split at ``metadata["sep"]`` when given: ``--net-arch 256,256``), ``bool`` fields are flags
+(``--name`` when the default is False, ``--name/--no-name`` otherwise). Nested configs and
 fields marked ``metadata["cli"] = None`` are left out. Options not given on the command line are
 absent from the namespace (``argparse.SUPPRESS``), so :func:`config_from_args` applies only what
 the user typed on top of a base config (e.g. the ``--tiny`` preset keeps its own sizes).
@@ -29,6 +31,9 @@ def option(default: Any = dataclasses.MISSING, help: str = "", **metadata: Any) 
 
 def _scalar(hint: Any) -> type | None:
     """The scalar type a command-line value is parsed as (``str | None`` -> ``str``), or None if none fits."""
+    if typing.get_origin(hint) is typing.Literal:
+        kinds = {type(a) for a in typing.get_args(hint)}
+        return kinds.pop() if len(kinds) == 1 and kinds <= set(_SCALARS) else None
     if typing.get_origin(hint) in (typing.Union, types.UnionType):
         options = [a for a in typing.get_args(hint) if a is not type(None)]
         return options[0] if len(options) == 1 and options[0] in _SCALARS else None
@@ -47,28 +52,57 @@ def cli_fields(cls: type) -> list[tuple[dataclasses.Field, str, Any]]:
     return out
 
 
-def add_config_arguments(parser: argparse.ArgumentParser, cls: type, exclude: Collection[str] = ()) -> None:
-    """Add one option per command-line field of the dataclass ``cls`` (see the module docstring)."""
+class _Split:
+    """argparse ``type`` of a ``sep``-separated list: ``"256,256"`` -> ``[256, 256]`` (named in argparse's errors)."""
+
+    def __init__(self, kind: type, sep: str) -> None:
+        self.kind, self.sep, self.__name__ = kind, sep, f"{sep!r}-separated {kind.__name__}"
+
+    def __call__(self, text: str) -> list[Any]:
+        return [self.kind(part) for part in text.split(self.sep)]
+
+
+class _Flatten(argparse.Action):
+    """Joins the lists of several ``_Split`` values: ``--net-arch 256,256`` == ``--net-arch 256 256``."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: Any,
+                 option_string: str | None = None) -> None:
+        setattr(namespace, self.dest, [v for chunk in values for v in chunk])
+
+
+def add_config_arguments(parser: argparse.ArgumentParser, cls: type, exclude: Collection[str] = (),
+                         dest_prefix: str = "") -> None:
+    """Add one option per command-line field of the dataclass ``cls`` (see the module docstring).
+
+    ``dest_prefix`` keeps the namespace entries of two configs apart when both have a field of the same
+    name (e.g. ``"env."``: ``EnvConfig.seed`` as ``--env-seed`` next to ``TrainConfig.seed`` as ``--seed``);
+    pass the same prefix to :func:`config_from_args`.
+    """
     for f, flag, hint in cli_fields(cls):
         if f.name in exclude:
             continue
         default = f.default_factory() if f.default_factory is not dataclasses.MISSING else f.default
         required = default is dataclasses.MISSING
         text = f.metadata.get("help", "")
-        kwargs: dict[str, Any] = {"dest": f.name, "default": argparse.SUPPRESS}
-        if hint is not bool:
+        kwargs: dict[str, Any] = {"dest": dest_prefix + f.name, "default": argparse.SUPPRESS}
+        if hint is not bool and typing.get_origin(hint) is not typing.Literal:  # a Literal's usage lists its values
             kwargs["metavar"] = flag.lstrip("-").upper().replace("-", "_")
         if hint is bool:
             kwargs["action"] = "store_true" if default is False else argparse.BooleanOptionalAction
         elif typing.get_origin(hint) is tuple and _scalar(typing.get_args(hint)[0]) is not None:
             kwargs |= {"nargs": "+", "type": _scalar(typing.get_args(hint)[0])}
-            default = " ".join(str(v) for v in default) if not required else default
+            if "sep" in f.metadata:
+                kwargs |= {"type": _Split(kwargs["type"], f.metadata["sep"]), "action": _Flatten}
+            joiner = f.metadata.get("sep", " ")
+            default = (joiner.join(str(v) for v in default) or "none") if not required else default
         elif _scalar(hint) is not None:
             kwargs["type"] = _scalar(hint)
         else:
             raise TypeError(f"{cls.__name__}.{f.name}: no command-line form for type {hint}; mark it cli=None")
         if "choices" in f.metadata:
             kwargs["choices"] = f.metadata["choices"]
+        elif typing.get_origin(hint) is typing.Literal:
+            kwargs["choices"] = typing.get_args(hint)
         if required:
             kwargs["required"] = True
         elif hint is not bool:
@@ -76,8 +110,9 @@ def add_config_arguments(parser: argparse.ArgumentParser, cls: type, exclude: Co
         parser.add_argument(flag, help=text or None, **kwargs)
 
 
-def config_from_args[T](cls: type[T], args: argparse.Namespace, base: T | None = None) -> T:
+def config_from_args[T](cls: type[T], args: argparse.Namespace, base: T | None = None, dest_prefix: str = "") -> T:
     """``base`` (or the defaults) with the options given on the command line applied; ValueError names a bad field."""
-    given = {f.name: getattr(args, f.name) for f, _, _ in cli_fields(cls) if hasattr(args, f.name)}
+    given = {f.name: getattr(args, dest_prefix + f.name) for f, _, _ in cli_fields(cls)
+             if hasattr(args, dest_prefix + f.name)}
     values = (dataclasses.asdict(base) if base is not None else {}) | given  # type: ignore[call-overload]
     return config_from_dict(cls, values, where="command line")

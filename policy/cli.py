@@ -7,6 +7,7 @@ import logging
 import sys
 from pathlib import Path
 
+from data_engine.config_cli import add_config_arguments, config_from_args
 from data_engine.sim.planner import RouteError
 from policy.env import OBSERVATION_SOURCES, EnvConfig
 from policy.error_model import ErrorModelError
@@ -16,29 +17,28 @@ BAD_INPUT = (ValueError, FileNotFoundError, RouteError, ErrorModelError)
 
 
 def _env_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--town", default="town03", help="town01|town02|town03|procedural[:seed]|path to a .net.xml")
-    p.add_argument("--vehicles", type=int, default=60, help="background vehicles")
-    p.add_argument("--no-pedestrians", action="store_true", help="no random pedestrian crossings")
-    p.add_argument("--observation", choices=OBSERVATION_SOURCES, default="ground_truth")
-    p.add_argument("--perception-checkpoint", help="perception checkpoint (.pt) for --observation predicted")
-    p.add_argument("--error-model", help="error-model JSON (fit-error-model) for --observation noisy")
-    p.add_argument("--reward", choices=("dense", "sparse"), default="dense", help="sparse drops R_rule (Table VII)")
-    p.add_argument("--safety-wrapper", action="store_true", help="brake for observed red lights / stops / hazards")
-    p.add_argument("--max-episode-steps", type=int, default=2000, help="control steps (10 Hz) before truncation")
-    p.add_argument("--route-min-length", type=float, default=300.0, help="m, random routes")
-    p.add_argument("--env-seed", type=int, default=0, help="EnvConfig.seed (episode seeds are drawn from it)")
+    """One option per EnvConfig field (help, names, defaults: the field metadata), plus --reward."""
+    add_config_arguments(p, EnvConfig, dest_prefix=_ENV)
+    p.add_argument("--reward", choices=("dense", "sparse"), default="dense",
+                   help="RewardConfig.shaping: sparse drops R_rule (Table VII)")
+
+
+_ENV = "env."  # namespace prefix of the EnvConfig options (EnvConfig.seed is --env-seed, apart from --seed)
 
 
 def _env_config(args: argparse.Namespace, **overrides: object) -> EnvConfig:
     from data_engine.sim.towns import load_town
 
-    load_town(args.town)  # unknown town / unreadable net -> one clear error before anything starts
-    return EnvConfig(town=args.town, num_vehicles=args.vehicles, pedestrians=not args.no_pedestrians,
-                     observation=args.observation, perception_checkpoint=args.perception_checkpoint,
-                     error_model=args.error_model, seed=args.env_seed, max_episode_steps=args.max_episode_steps,
-                     reward=RewardConfig(shaping=args.reward), safety_wrapper=args.safety_wrapper,
-                     route_min_length=args.route_min_length,
-                     replan_min_length=min(250.0, args.route_min_length), **overrides)  # type: ignore[arg-type]
+    given = argparse.Namespace(**vars(args))
+    for name, value in overrides.items():
+        setattr(given, _ENV + name, value)
+    if not hasattr(given, _ENV + "replan_min_length"):  # routes planned at the destination: no longer than random ones
+        route_min_length = getattr(given, _ENV + "route_min_length", EnvConfig.route_min_length)
+        setattr(given, _ENV + "replan_min_length", min(EnvConfig.replan_min_length, route_min_length))
+    cfg = config_from_args(EnvConfig, given, base=EnvConfig(reward=RewardConfig(shaping=args.reward)),
+                           dest_prefix=_ENV)
+    load_town(cfg.town)  # unknown town / unreadable net -> one clear error before anything starts
+    return cfg
 
 
 def _check_sources(cfg: EnvConfig) -> None:
@@ -58,25 +58,21 @@ def _cmd_train(args: argparse.Namespace) -> int:
 
     env_cfg = _env_config(args)
     _check_sources(env_cfg)
-    cfg = TrainConfig(env=env_cfg, out=args.out, steps=args.steps, workers=args.workers, seed=args.seed,
-                      learning_rate=args.lr, buffer_size=args.buffer_size, learning_starts=args.learning_starts,
-                      batch_size=args.batch_size, gamma=args.gamma, tau=args.tau,
-                      net_arch=tuple(int(x) for x in args.net_arch.split(",")),
-                      checkpoint_every=args.checkpoint_every, device=args.device, backend=args.backend,
-                      progress_bar=not args.no_progress)
+    cfg = config_from_args(TrainConfig, args, base=TrainConfig(env=env_cfg, out=args.out))
     final = train(cfg, resume=args.resume)
-    print(f"{final}: trained to {args.steps} steps; curves in {Path(args.out) / 'reward_curve.png'}")
+    print(f"{final}: trained to {cfg.steps} steps; curves in {Path(args.out) / 'reward_curve.png'}")
     return 0
 
 
 def _cmd_evaluate_quick(args: argparse.Namespace) -> int:
     from policy.quick_eval import evaluate_quick
 
-    env_cfg = _env_config(args, replan_at_destination=not args.no_replan)
+    env_cfg = _env_config(args)
     result = evaluate_quick(env_cfg, args.agent, args.episodes, args.seed, args.max_steps,
                             Path(args.out) if args.out else None)
     s = result["summary"]
-    print(f"{args.agent} on {args.town} ({args.observation}, {args.vehicles} vehicles), {s['episodes']} episodes: "
+    print(f"{args.agent} on {env_cfg.town} ({env_cfg.observation}, {env_cfg.num_vehicles} vehicles), "
+          f"{s['episodes']} episodes: "
           f"reward {s['mean_reward']:.1f}, distance {s['mean_distance_m']:.0f} m, progress "
           f"{s['mean_progress']:.2f} routes, speed {s['mean_speed_kmh']:.1f} km/h, ends {s['terminations']}")
     return 0
@@ -87,8 +83,7 @@ def _cmd_compare_sources(args: argparse.Namespace) -> int:
 
     configs = {}
     for source in args.sources:
-        args.observation = source
-        configs[source] = _env_config(args, replan_at_destination=not args.no_replan)
+        configs[source] = _env_config(args, observation=source)
         _check_sources(configs[source])
     result = compare_sources(configs, args.agent, args.episodes, args.seed, args.max_steps, Path(args.out))
     for name, entry in result["sources"].items():
@@ -138,29 +133,17 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from policy.train import TrainConfig
+
     parser = argparse.ArgumentParser(prog="mtarl-policy", description=__doc__)
     parser.add_argument("-v", "--verbose", action="store_true")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("train", help="SAC on DrivingEnv (paper Table II defaults), resumable")
     _env_args(p)
-    p.add_argument("--steps", type=int, default=1_000_000, help="total env steps (all workers)")
-    p.add_argument("--out", required=True, help="run directory")
+    add_config_arguments(p, TrainConfig, exclude=("out",))  # one option per TrainConfig field
+    p.add_argument("--out", required=True, help="run directory")  # the config's default suits the API, not a CLI
     p.add_argument("--resume", action="store_true", help="continue the run in --out from its latest checkpoint")
-    p.add_argument("--workers", type=int, default=1, help="env processes (SubprocVecEnv); N updates per vector step")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--lr", type=float, default=3e-4)
-    p.add_argument("--buffer-size", type=int, default=400_000)
-    p.add_argument("--learning-starts", type=int, default=50_000)
-    p.add_argument("--batch-size", type=int, default=256)
-    p.add_argument("--gamma", type=float, default=0.99)
-    p.add_argument("--tau", type=float, default=0.005)
-    p.add_argument("--net-arch", default="256,256", help="hidden layer widths, comma separated")
-    p.add_argument("--checkpoint-every", type=int, default=50_000, help="env steps between checkpoints")
-    p.add_argument("--device", default="cpu")
-    p.add_argument("--backend", choices=("auto", "sb3", "sbx"), default="auto",
-                   help="auto: sbx (JAX, faster) when sbx-rl is installed, else sb3 (PyTorch)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_train)
 
     p = sub.add_parser("evaluate-quick", help="a few seeded episodes of one agent (sanity check, not mtarl-eval)")
@@ -169,7 +152,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=5)
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--max-steps", type=int, default=None, help="stop each episode after this many steps")
-    p.add_argument("--no-replan", action="store_true", help="end at the destination (ROUTE_COMPLETED)")
     p.add_argument("--out", help="JSON with the per-episode records and the summary")
     p.set_defaults(func=_cmd_evaluate_quick)
 
@@ -180,7 +162,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=5)
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--max-steps", type=int, default=None)
-    p.add_argument("--no-replan", action="store_true")
     p.add_argument("--out", required=True, help="JSON with driving summaries and observation errors per source")
     p.set_defaults(func=_cmd_compare_sources)
 

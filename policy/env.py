@@ -47,6 +47,7 @@ import numpy as np
 from gymnasium import spaces
 
 from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE, Affordances
+from data_engine.config_cli import option
 from data_engine.config_io import DictConfig
 from data_engine.sim.planner import Route, RouteError
 from data_engine.sim.traffic import TrafficConfig
@@ -92,25 +93,31 @@ _ZERO_TERMS = dict.fromkeys(_TERM_KEYS, 0.0)
 class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_from_dict)
     """Everything that defines a DrivingEnv; saved as JSON next to every training run."""
 
-    town: str = "town03"
-    num_vehicles: int = 60
-    pedestrians: bool = True  # random pedestrian crossings ahead of the ego (and ambient ones)
-    observation: Literal["ground_truth", "noisy", "predicted"] = "ground_truth"
-    perception_checkpoint: str | None = None  # required for "predicted"
-    error_model: str | None = None  # JSON of policy.error_model, required for "noisy"
-    seed: int = 0
-    max_episode_steps: int = 2000  # control steps (200 s) before truncation
-    replan_at_destination: bool = True
-    no_progress_steps: int = 50
+    # help / cli: the mtarl-policy options (data_engine.config_cli derives them from these fields)
+    town: str = option("town03", "town01|town02|town03|procedural[:seed]|path to a .net.xml")
+    num_vehicles: int = option(60, "background vehicles", cli="--vehicles")
+    pedestrians: bool = option(True, "random pedestrian crossings ahead of the ego (and ambient ones)")
+    observation: Literal["ground_truth", "noisy", "predicted"] = option("ground_truth", "what the agent observes")
+    perception_checkpoint: str | None = option(None, "perception checkpoint (.pt), required for --observation "
+                                                     "predicted")
+    error_model: str | None = option(None, "error-model JSON (policy.error_model, fit-error-model), required for "
+                                           "--observation noisy")
+    seed: int = option(0, "EnvConfig.seed (episode seeds are drawn from it)", cli="--env-seed")
+    max_episode_steps: int = option(2000, "control steps (10 Hz) before truncation")
+    replan_at_destination: bool = option(True, "plan a new route at the destination; --no-replan: end there "
+                                               "(ROUTE_COMPLETED)", cli="--replan")
+    no_progress_steps: int = option(50, "control steps without progress before NO_PROGRESS")
+    # the CLI's --reward sets reward.shaping (nested configs have no options of their own)
     reward: RewardConfig = field(default_factory=RewardConfig)
-    safety_wrapper: bool = False
-    route_min_length: float = 300.0  # m, random start-goal routes
-    replan_min_length: float = 250.0  # m, routes planned at the destination
-    map_seed: int = 0  # props (buildings, parked cars) of the town
-    perception_device: str = "cpu"
+    safety_wrapper: bool = option(False, "brake for observed red lights / stops / hazards")
+    route_min_length: float = option(300.0, "m, random start-goal routes")
+    replan_min_length: float = option(250.0, "m, routes planned at the destination; not given: "
+                                             "min(250, --route-min-length)")
+    map_seed: int = option(0, "props (buildings, parked cars) of the town")
+    perception_device: str = option("cpu", "torch device of the perception model (--observation predicted)")
     # SensorConfig.to_dict() of the rig for "predicted"; None: the sensors the checkpoint's training data
     # was recorded with (its shards' meta/mtarl.json), else the rig's defaults (with a warning).
-    sensors: dict[str, Any] | None = None
+    sensors: dict[str, Any] | None = field(default=None, metadata={"cli": None})  # no command-line form
 
     def __post_init__(self) -> None:
         if not isinstance(self.town, str) or not self.town:

@@ -38,6 +38,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from data_engine.config_cli import option
 from data_engine.config_io import config_from_dict
 from data_engine.jsonio import write_json
 from policy.env import DrivingEnv, EnvConfig, Termination
@@ -59,27 +60,30 @@ class ResumeError(ValueError):
 class TrainConfig:
     """SAC hyper-parameters (paper Table II defaults; the rest SB3's defaults) and run settings."""
 
+    # help / cli: the mtarl-policy train options (data_engine.config_cli derives them from these fields)
     env: EnvConfig = field(default_factory=EnvConfig)
-    out: str = "runs/policy/sac"
-    steps: int = 1_000_000
-    workers: int = 1
-    seed: int = 0
-    learning_rate: float = 3e-4
-    buffer_size: int = 400_000
-    learning_starts: int = 50_000
-    batch_size: int = 256
-    gamma: float = 0.99
-    tau: float = 0.005
-    net_arch: tuple[int, ...] = (256, 256)
-    ent_coef: str = "auto"
-    checkpoint_every: int = 50_000
-    keep_checkpoints: int = 2
-    device: str = "cpu"
-    torch_threads: int = 1  # small MLPs on CPU: more intra-op threads only add synchronisation
+    out: str = option("runs/policy/sac", "run directory")
+    steps: int = option(1_000_000, "total env steps (all workers)")
+    workers: int = option(1, "env processes (SubprocVecEnv); N updates per vector step")
+    seed: int = option(0, "seed of SAC and of the workers' episodes")
+    learning_rate: float = option(3e-4, "Adam learning rate", cli="--lr")
+    buffer_size: int = option(400_000, "replay buffer transitions")
+    learning_starts: int = option(50_000, "env steps of random actions before the first update")
+    batch_size: int = option(256, "transitions per gradient step")
+    gamma: float = option(0.99, "discount")
+    tau: float = option(0.005, "target network soft-update coefficient")
+    net_arch: tuple[int, ...] = option((256, 256), "hidden layer widths, comma separated", sep=",")
+    ent_coef: str = option("auto", "SAC entropy coefficient: auto, auto_INIT or a number")
+    checkpoint_every: int = option(50_000, "env steps between checkpoints")
+    keep_checkpoints: int = option(2, "periodic checkpoints kept on disk")
+    device: str = option("cpu", "torch device of SAC")
+    # small MLPs on CPU: more intra-op threads only add synchronisation
+    torch_threads: int = option(1, "torch intra-op threads")
     # "auto": SBX (the SB3 maintainers' JAX SAC, 1.8-2.1x SB3's update speed here, see BENCHMARKS.md) when the
     # optional package sbx-rl is installed, else SB3; the resolved name is what config.json records.
-    backend: Literal["auto", "sb3", "sbx"] = "auto"
-    progress_bar: bool = True
+    backend: Literal["auto", "sb3", "sbx"] = option(
+        "auto", "auto: sbx (JAX, faster) when sbx-rl is installed, else sb3 (PyTorch)")
+    progress_bar: bool = option(True, "progress bar (--no-progress: none)", cli="--progress")
 
     def __post_init__(self) -> None:
         for name in ("steps", "workers", "buffer_size", "batch_size", "checkpoint_every", "keep_checkpoints",
@@ -95,6 +99,8 @@ class TrainConfig:
             raise ValueError(f"TrainConfig.gamma and tau must be in (0, 1], got {self.gamma}, {self.tau}")
         if not self.net_arch or any(not isinstance(n, int) or n < 1 for n in self.net_arch):
             raise ValueError(f"TrainConfig.net_arch must be positive layer widths, got {self.net_arch!r}")
+        if not isinstance(self.ent_coef, str) or not (self.ent_coef.startswith("auto") or _is_number(self.ent_coef)):
+            raise ValueError(f"TrainConfig.ent_coef must be 'auto', 'auto_INIT' or a number, got {self.ent_coef!r}")
         if self.backend not in ("auto", "sb3", "sbx"):
             raise ValueError(f"TrainConfig.backend must be 'auto', 'sb3' or 'sbx', got {self.backend!r}")
         if self.backend == "auto":
@@ -110,6 +116,14 @@ class TrainConfig:
         """The inverse of :meth:`to_dict` (:func:`data_engine.config_io.config_from_dict`: unknown keys are an
         error, nested configs and tuples rebuilt from JSON)."""
         return config_from_dict(cls, data)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def config_differences(saved: dict[str, Any], current: dict[str, Any], prefix: str = "") -> list[str]:
