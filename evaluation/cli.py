@@ -13,27 +13,16 @@ def _fail(message: str) -> int:
     return 2
 
 
-def _towns(args: argparse.Namespace) -> tuple[str, ...]:
-    """--towns as given; without --towns and --routes, the paper's three towns."""
-    if args.towns is not None:
-        return tuple(args.towns)
-    return () if args.routes else ("town01", "town02", "town03")
-
-
 def _cmd_run(args: argparse.Namespace) -> int:
+    from data_engine.config_cli import config_from_args
     from evaluation.config import EvalConfig
     from evaluation.runner import EvalInputError, run
 
     try:
-        config = EvalConfig(out=args.out, agent=args.agent, observation=args.observation, perception=args.perception,
-                            error_model=args.error_model,
-                            towns=_towns(args), routes=tuple(args.routes or ()),
-                            densities=tuple(args.densities), repeats=args.repeats, max_routes=args.max_routes,
-                            pedestrians=not args.no_pedestrians, seed=args.seed, time_cap_base_s=args.time_cap_base,
-                            time_cap_min_speed_mps=args.time_cap_min_speed, workers=args.workers,
-                            torch_threads=args.torch_threads,
-                            shard_index=args.shard_index, num_shards=args.num_shards, resume=args.resume,
-                            record_episodes=tuple(args.record_episode or ()), report=not args.no_report)
+        given = argparse.Namespace(**vars(args))
+        if hasattr(given, "routes") and not hasattr(given, "towns"):  # --routes alone: not the paper's towns too
+            given.towns = ()
+        config = config_from_args(EvalConfig, given, base=EvalConfig(out=args.out))
         info = run(config, progress=not args.quiet)
     except (EvalInputError, ValueError, FileNotFoundError) as exc:
         return _fail(str(exc).splitlines()[0])
@@ -91,34 +80,17 @@ def _cmd_make_routes(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from data_engine.config_cli import add_config_arguments
+    from evaluation.config import EvalConfig
+
     parser = argparse.ArgumentParser(prog="mtarl-eval", description=__doc__)
     parser.add_argument("-v", "--verbose", action="store_true")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("run", help="evaluate an agent on the fixed routes (town x route x density x repeat)")
-    p.add_argument("--agent", default="expert", help="expert | rule | random | sac:PATH")
-    p.add_argument("--observation", default="ground_truth", help="ground_truth | noisy | predicted")
-    p.add_argument("--perception", help="perception checkpoint (with --observation predicted)")
-    p.add_argument("--error-model", help="fitted perception error model JSON (with --observation noisy)")
-    p.add_argument("--towns", nargs="*",
-                   help="built-in towns (shipped routes) or route files (.json); default town01 town02 town03")
-    p.add_argument("--routes", nargs="*", help="route files made by make-routes")
-    p.add_argument("--densities", nargs="+", type=int, default=[20, 40, 60], help="background vehicles")
-    p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--max-routes", type=int, help="only the first N routes of each file (smoke runs)")
-    p.add_argument("--no-pedestrians", action="store_true")
-    p.add_argument("--seed", type=int, default=0, help="base seed of the episode seed formula")
-    p.add_argument("--time-cap-base", type=float, default=60.0, help="s; cap = base + length / min speed")
-    p.add_argument("--time-cap-min-speed", type=float, default=2.0, help="m/s")
-    p.add_argument("--workers", type=int, default=1)
-    p.add_argument("--torch-threads", type=int, default=1, help="torch threads per worker (SAC / perception)")
-    p.add_argument("--shard-index", type=int, default=0)
-    p.add_argument("--num-shards", type=int, default=1)
-    p.add_argument("--resume", action="store_true", help="skip episodes whose records exist in --out")
-    p.add_argument("--record-episode", nargs="*", help="episode keys town/route_id/density/repeat to film (MP4)")
-    p.add_argument("--no-report", action="store_true")
+    add_config_arguments(p, EvalConfig, exclude=("out",))  # one option per EvalConfig field
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.add_argument("--out", required=True)
+    p.add_argument("--out", required=True, help="output directory")  # required here, a default for the API
     p.set_defaults(func=_cmd_run)
 
     p = sub.add_parser("merge", help="join shard directories of one evaluation")

@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import hashlib
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
+
+from data_engine.config_cli import option
+from data_engine.config_io import config_from_dict
 
 OBSERVATIONS = ("ground_truth", "noisy", "predicted")
 AGENT_KINDS = ("expert", "rule", "random")
@@ -39,31 +42,36 @@ class EvalConfig:
     route files made by ``mtarl-eval make-routes``; ``routes`` adds route files explicitly.
     """
 
-    out: str = "out/eval"
-    agent: str = "expert"  # expert | rule | random | sac:PATH
-    observation: str = "ground_truth"
-    perception: str | None = None  # perception checkpoint (observation="predicted")
-    error_model: str | None = None  # fitted perception error model JSON (observation="noisy", policy.error_model)
-    towns: tuple[str, ...] = ("town01", "town02", "town03")
-    routes: tuple[str, ...] = ()
-    densities: tuple[int, ...] = (20, 40, 60)
-    repeats: int = 3
-    max_routes: int | None = None  # first N routes of every route file (demo / smoke runs)
-    pedestrians: bool = True
-    seed: int = 0  # base seed of the episode seed formula
-    time_cap_base_s: float = 60.0  # time cap = base + route length / min speed (truncation, counted apart)
-    time_cap_min_speed_mps: float = 2.0
-    no_progress_steps: int = 50  # the paper's "stuck for more than 50 steps"
-    trajectory_stride: int = 5  # ego x, y, speed kept every N control steps (plots)
-    workers: int = 1
+    # help / cli: the mtarl-eval run options (data_engine.config_cli derives them from these fields)
+    out: str = option("out/eval", "output directory")
+    agent: str = option("expert", "expert | rule | random | sac:PATH")
+    observation: str = option("ground_truth", "ground_truth | noisy | predicted")
+    perception: str | None = option(None, "perception checkpoint (with --observation predicted)")
+    error_model: str | None = option(None, "fitted perception error model JSON (policy.error_model, with "
+                                           "--observation noisy)")
+    towns: tuple[str, ...] = option(("town01", "town02", "town03"), "built-in towns (shipped routes) or route "
+                                    "files (.json); the CLI's default with --routes: none")
+    routes: tuple[str, ...] = option((), "route files made by make-routes")
+    densities: tuple[int, ...] = option((20, 40, 60), "background vehicles")
+    repeats: int = option(3, "episodes per town x route x density")
+    max_routes: int | None = option(None, "only the first N routes of each file (demo / smoke runs)")
+    pedestrians: bool = option(True, "random pedestrian crossings")
+    seed: int = option(0, "base seed of the episode seed formula")
+    # time cap = base + route length / min speed (truncation, counted apart)
+    time_cap_base_s: float = option(60.0, "s; time cap = base + route length / min speed", cli="--time-cap-base")
+    time_cap_min_speed_mps: float = option(2.0, "m/s", cli="--time-cap-min-speed")
+    no_progress_steps: int = option(50, "the paper's \"stuck for more than N steps\"")
+    trajectory_stride: int = option(5, "ego x, y, speed kept every N control steps (plots)")
+    workers: int = option(1, "worker processes (episodes in parallel)")
     # torch intra-op threads per worker (SAC / perception in the loop). 1: the grid is parallel over
     # episodes (workers), and OpenMP threads that spin on a shared CPU run ~10x slower (measured).
-    torch_threads: int = 1
-    shard_index: int = 0
-    num_shards: int = 1
-    resume: bool = False
-    record_episodes: tuple[str, ...] = ()  # episode keys (town/route_id/density/repeat) to record as MP4
-    report: bool = True
+    torch_threads: int = option(1, "torch threads per worker (SAC / perception)")
+    shard_index: int = option(0, "this run's slice of the grid (0 .. num-shards - 1)")
+    num_shards: int = option(1, "slices of the grid (join them with mtarl-eval merge)")
+    resume: bool = option(False, "skip episodes whose records exist in --out")
+    record_episodes: tuple[str, ...] = option((), "episode keys town/route_id/density/repeat to film (MP4)",
+                                              cli="--record-episode")
+    report: bool = option(True, "write report.md and the plots")
 
     def __post_init__(self) -> None:
         if not self.out:
@@ -115,10 +123,6 @@ class EvalConfig:
         return data
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> EvalConfig:
-        known = {f.name: f for f in fields(cls)}
-        unknown = sorted(set(data) - set(known))
-        if unknown:
-            raise ValueError(f"EvalConfig: unknown field(s) {', '.join(unknown)}")
-        values = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items()}
-        return cls(**values)
+    def from_dict(cls, data: dict[str, Any], where: str | None = None) -> EvalConfig:
+        """The inverse of :meth:`to_dict` (JSON lists back to tuples; an unknown key is an error naming it)."""
+        return config_from_dict(cls, data, where)
