@@ -51,12 +51,17 @@ class TrafficConfig(DictConfig):
     stuck_respawn_time: float = 60.0  # s standing still before a far-away respawn
     respawn_min_ego_distance: float = 60.0
     spawn_min_gap: float = 12.0
+    # s a car may wait at a junction line for conflicting reservations before later conflicting requests
+    # wait behind it (without it a permissive left turn facing a steady oncoming stream never went)
+    starvation_wait: float = 4.0
 
     def __post_init__(self) -> None:
         if self.num_vehicles < 0:
             raise ValueError(f"TrafficConfig.num_vehicles must be >= 0, got {self.num_vehicles}")
         if self.decision_interval < 1:
             raise ValueError(f"TrafficConfig.decision_interval must be >= 1, got {self.decision_interval}")
+        if self.starvation_wait < 0:
+            raise ValueError(f"TrafficConfig.starvation_wait must be >= 0, got {self.starvation_wait}")
         lo, hi = self.speed_factor_range
         if not 0 < lo <= hi <= 1.5:
             raise ValueError(f"TrafficConfig.speed_factor_range must satisfy 0 < lo <= hi <= 1.5, got {lo, hi}")
@@ -169,6 +174,7 @@ class Traffic:
         self._front_lane = np.full(n, -1, dtype=np.int64)
         self.respawn_log: list[tuple[int, float, float, float, float]] = []  # (vehicle, from x,y, to x,y)
         self._held_count = np.zeros(len(network.lanes), dtype=np.int64)
+        self._pending_count = np.zeros(len(network.lanes), dtype=np.int64)  # connectors starved requests want
         self._occ = np.full(len(network.wp_xy), -1, dtype=np.int64)
         self._occ_static = np.full(len(network.wp_xy), -1, dtype=np.int64)
         self._lookahead = np.arange(1, LOOKAHEAD + 1)
@@ -605,14 +611,36 @@ class Traffic:
         # (exit-lane room changes with moving traffic, not with reservations).
         every_third = self._step % (3 * cfg.decision_interval) == 0
         retry = (self._denied_version[requesting] != self._res_version) | every_third
-        requesting = requesting[retry]
+        # Starvation: a car that has waited starvation_wait s at the line for conflicting reservations only
+        # makes every later conflicting request wait behind it, so the stream it yields to dries up and it
+        # goes (town02 seed 510908054, 60 vehicles: a permissive left turn stood 74 s, and the queue behind
+        # it with the ego in it until the time cap). Priority follows request time, a total order: no wait
+        # cycles. A car holding a connector that crosses a starved request's movement is exempt: the starved
+        # car waits for it to clear (holding anything exempted the circulating Town03 roundabout cars forever).
+        aged = self.time - self.request_time[requesting] > cfg.starvation_wait
+        if aged.any():
+            retried = set(requesting[retry].tolist())
+            requesting = requesting[retry | aged]  # aged ones keep their priority between retries
+        else:
+            retried = None
+            requesting = requesting[retry]
         order = requesting[np.argsort(self.request_time[requesting], kind="stable")]
         granted = np.zeros(n, dtype=bool)
+        pending = self._pending_count
+        pending_touched: list[int] = []
         for i in order:
             i = int(i)
             chain = self.chain[i]
-            if chain_passable(self._signal, chain) and all(self._can_enter(i, c) for c in chain) and \
-                    self._exit_room(i, chain[-1]):
+            if retried is not None and i not in retried:  # denied, nothing changed since: still waiting
+                pending[chain] += 1
+                pending_touched.extend(chain)
+                continue
+            if not chain_passable(self._signal, chain):
+                continue
+            free = all(self._can_enter(i, c) for c in chain)
+            exit_room = free and self._exit_room(i, chain[-1])
+            if exit_room and (not pending_touched or not any(self._pending_conflict(c) for c in chain)
+                              or any(self._pending_conflict(h) for h in self.held[i])):
                 for c, start in zip(chain, self.chain_starts[i], strict=True):
                     self.held[i].append(c)
                     self.held_end[i].append(start + net.lane_length[c] + 0.5)
@@ -621,6 +649,12 @@ class Traffic:
                 self._res_version += 1
                 granted[i] = True
                 self._update_next_connector(i)
+            elif self.time - self.request_time[i] > cfg.starvation_wait and \
+                    (exit_room or not free):  # (exit room is judged once the conflicts are clear)
+                pending[chain] += 1
+                pending_touched.extend(chain)
+        if pending_touched:
+            pending[pending_touched] = 0
         # Red-light runners are never created: granted vehicles simply pass; others wait at the line.
         self._denied_version[order[~granted[order]]] = self._res_version
         blocked = idx[~granted[idx]]
@@ -634,6 +668,11 @@ class Traffic:
 
     def _can_enter(self, i: int, c: int) -> bool:
         return movement_free(self.net.conflicts.get(c), self._held_count, self.ego_claim, self.held[i])
+
+    def _pending_conflict(self, c: int) -> bool:
+        """Whether a connector crossing or merging with ``c`` is wanted by a starved earlier request."""
+        conflicts = self.net.conflicts.get(c)
+        return conflicts is not None and len(conflicts) > 0 and bool(self._pending_count[conflicts].any())
 
     def _exit_room(self, i: int, c: int) -> bool:
         """The first metres of the exit lane must be free of standing traffic (don't block the box)."""
@@ -695,15 +734,18 @@ class Traffic:
             target = options[int(rng.integers(len(options)))] if len(options) > 1 else options[0]
             tl = net.lanes[target]
             ratio = tl.length / max(lane.length, 1e-6)
-            ts = s * ratio
             spacing = tl.length / tl.wp_count
-            k = int(ts / spacing)
+            k = int(s * ratio / spacing)
             lo, hi = max(0, k - 14), min(tl.wp_count, k + 22)
             seg = occ[tl.wp_start + lo: tl.wp_start + hi]
             if np.any((seg >= 0) & (seg != i)):
                 continue
-            # Do it: rebuild the row on the target lane, keep the physical position via lateral offset.
+            # Where the car is, projected onto the target lane (scaling s by the lane-length ratio put it up
+            # to ~2 m ahead or behind on curved Town03 lanes: a visible jump).
             pos_old = net.project_to_lane(target, float(self.x[i]), float(self.y[i]))
+            ts = min(max(pos_old.s, 0.0), tl.length - 1e-3)
+            k = min(int(ts / spacing), tl.wp_count - 1)
+            # Do it: rebuild the row on the target lane, keep the physical position via lateral offset.
             self.shadow_gid[i] = gid
             self.shadow_end[i] = lane.wp_start + lane.wp_count
             back = min(k, ROW_BACK)

@@ -92,3 +92,9 @@ def test_a_chain_is_entered_only_if_every_later_signal_is_passable():
     assert chain_passable(signals, [0, 1, 2, 4, 5])
     assert not chain_passable(signals, [1, 3])
     assert not chain_passable(signals, [1, 0])
+
+
+def test_starvation_wait_must_not_be_negative():
+    assert TrafficConfig(starvation_wait=0.0).starvation_wait == 0.0
+    with pytest.raises(ValueError, match="starvation_wait"):
+        TrafficConfig(starvation_wait=-1.0)
