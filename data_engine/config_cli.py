@@ -2,7 +2,7 @@
 
 Each init field with a plain type becomes ``--field-name`` (or ``metadata["cli"]``), with the
 field's type, ``metadata["help"]``, ``metadata["choices"]`` and its default shown in the help;
-``Literal[...]`` fields take one of their values, ``tuple[X, ...]`` fields take one or more values (each
+``Literal[...]`` fields take one of their values, ``tuple[X, ...]`` (or ``| None``) fields take one or more values (each
 also split at ``metadata["sep"]`` when given: ``--net-arch 256,256``), ``bool`` fields are flags
 (``--name`` when the default is False, ``--name/--no-name`` otherwise). Nested configs and
 fields marked ``metadata["cli"] = None`` are left out. Options not given on the command line are
@@ -38,6 +38,15 @@ def _scalar(hint: Any) -> type | None:
         options = [a for a in typing.get_args(hint) if a is not type(None)]
         return options[0] if len(options) == 1 and options[0] in _SCALARS else None
     return hint if hint in _SCALARS else None
+
+
+def _optional(hint: Any) -> Any:
+    """``X | None`` -> ``X`` (a ``tuple[str, ...] | None`` field takes values like a tuple one); else ``hint``."""
+    if typing.get_origin(hint) in (typing.Union, types.UnionType):
+        options = [a for a in typing.get_args(hint) if a is not type(None)]
+        if len(options) == 1:
+            return options[0]
+    return hint
 
 
 def cli_fields(cls: type) -> list[tuple[dataclasses.Field, str, Any]]:
@@ -89,12 +98,13 @@ def add_config_arguments(parser: argparse.ArgumentParser, cls: type, exclude: Co
             kwargs["metavar"] = flag.lstrip("-").upper().replace("-", "_")
         if hint is bool:
             kwargs["action"] = "store_true" if default is False else argparse.BooleanOptionalAction
-        elif typing.get_origin(hint) is tuple and _scalar(typing.get_args(hint)[0]) is not None:
-            kwargs |= {"nargs": "+", "type": _scalar(typing.get_args(hint)[0])}
+        elif typing.get_origin(_optional(hint)) is tuple and _scalar(typing.get_args(_optional(hint))[0]) is not None:
+            kwargs |= {"nargs": "+", "type": _scalar(typing.get_args(_optional(hint))[0])}
             if "sep" in f.metadata:
                 kwargs |= {"type": _Split(kwargs["type"], f.metadata["sep"]), "action": _Flatten}
             joiner = f.metadata.get("sep", " ")
-            default = (joiner.join(str(v) for v in default) or "none") if not required else default
+            if not required and default is not None:
+                default = joiner.join(str(v) for v in default) or "none"
         elif _scalar(hint) is not None:
             kwargs["type"] = _scalar(hint)
         else:

@@ -3,34 +3,35 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import logging
 import sys
 from pathlib import Path
 
 
-def _cmd_train(args: argparse.Namespace) -> int:
-    from perception.train import TrainConfig, train
+def _train_config(args: argparse.Namespace):
+    """TrainConfig from the parsed options (fields on top of the defaults) and the model overrides."""
+    from data_engine.config_cli import config_from_args
+    from perception.config import TrainConfig
 
-    # Without a split file the historical default is town03 only; with one, every town of its train subset.
-    towns = tuple(args.towns) if args.towns else (None if args.split else ("town03",))
+    given = argparse.Namespace(**vars(args))
+    if getattr(given, "split", None) and not hasattr(given, "train_towns"):
+        given.train_towns = None  # with a split file: every town of its train subset (else town03 only)
     overrides = {}
     if args.image_size:
         overrides["image_height"], overrides["image_width"] = args.image_size
     if args.signal_view_height:
         overrides["signal_view_height"] = args.signal_view_height
         overrides["signal_view_rows"] = tuple(args.signal_view_rows)
+    return dataclasses.replace(config_from_args(TrainConfig, given), model_overrides=overrides)
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from perception.train import train
+
     try:
-        config = TrainConfig(data=tuple(args.data), out=args.out, preset=args.preset, variant=args.variant,
-                             train_towns=towns, val_fraction=args.val_fraction, epochs=args.epochs, split=args.split,
-                             model_overrides=overrides,
-                             max_steps=args.max_steps, batch_size=args.batch_size, lr=args.lr, seed=args.seed,
-                             num_workers=args.num_workers, cache_dir=args.cache_dir, resume=args.resume,
-                             weight_decay=args.weight_decay, warmup_steps=args.warmup_steps,
-                             grad_clip=args.grad_clip, ce_weight=args.ce_weight, mse_weight=args.mse_weight,
-                             positive_class_weight=args.positive_class_weight,
-                             freeze_batchnorm=args.freeze_batchnorm, augment=args.augment, patience=args.patience)
-        result = train(config)
+        result = train(_train_config(args))
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -135,44 +136,21 @@ def _image_size(text: str) -> tuple[int, int]:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from data_engine.config_cli import add_config_arguments
+    from perception.config import TrainConfig
+
     parser = argparse.ArgumentParser(prog="mtarl-perception", description="mta-rl perception")
     parser.add_argument("-v", "--verbose", action="store_true")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("train", help="train a TransFuser-style affordance network on data engine shards")
-    p.add_argument("--data", nargs="+", required=True, help="generation directories and/or shard roots")
-    p.add_argument("--out", required=True, help="run directory (last.pt, best.pt, config.json, logs)")
-    p.add_argument("--preset", choices=["paper", "cpu"], default="cpu")
-    p.add_argument("--variant", choices=["transfuser", "latent", "geometric", "image_only"], default="transfuser")
-    p.add_argument("--towns", nargs="+", default=None,
-                   help="training towns (default: town03, or every town of the --split train subset)")
-    p.add_argument("--split", default=None, help="split manifest: train on its 'train', validate on its 'val' subset")
-    p.add_argument("--val-fraction", type=float, default=0.1, help="without --split: share of episodes validated on")
+    add_config_arguments(p, TrainConfig)  # one option per TrainConfig field
+    # ModelConfig.model_overrides (a dict, no generic form): the network input size and the signal view strip
     p.add_argument("--image-size", type=_image_size, default=None,
                    help="network input HEIGHTxWIDTH of the composite (default: the preset's; cpu 64x352)")
     p.add_argument("--signal-view-height", type=int, default=0,
                    help="rows of a front-camera signal-head strip stacked under the composite (multiple of 32; 0 off)")
     p.add_argument("--signal-view-rows", type=float, nargs=2, default=(0.0, 0.4), metavar=("TOP", "BOTTOM"),
                    help="the strip's rows as fractions of the front camera height")
-    p.add_argument("--epochs", type=int, default=10)
-    p.add_argument("--max-steps", type=int, default=None)
-    p.add_argument("--batch-size", type=int, default=16)
-    p.add_argument("--lr", type=float, default=3e-4)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--num-workers", type=int, default=0)
-    p.add_argument("--cache-dir", default=None, help="on-disk cache of preprocessed tensors")
-    p.add_argument("--weight-decay", type=float, default=0.01)
-    p.add_argument("--warmup-steps", type=int, default=50)
-    p.add_argument("--grad-clip", type=float, default=1.0)
-    p.add_argument("--ce-weight", type=float, default=1.0, help="lambda of each categorical (CE) head")
-    p.add_argument("--mse-weight", type=float, default=1.0, help="lambda of each regression (MSE) head")
-    p.add_argument("--positive-class-weight", type=float, default=None,
-                   help="CE weight of class 1 (default: inverse frequency of the training set, clipped to [1, 10])")
-    p.add_argument("--freeze-batchnorm", action="store_true", help="keep BatchNorm on running statistics")
-    p.add_argument("--augment", action="store_true",
-                   help="photometric jitter of the composite (brightness, contrast, saturation), seeded")
-    p.add_argument("--resume", action="store_true")
-    p.add_argument("--patience", type=int, default=None,
-                   help="stop after this many epochs without a new best validation loss (default: never)")
     p.set_defaults(func=_cmd_train)
     p = sub.add_parser("benchmark", help="metrics.json + report.md (paper Table I) + plots; --compare for Table III")
     p.add_argument("--checkpoint")

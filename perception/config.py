@@ -5,12 +5,15 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any, Literal
 
+from data_engine.config_cli import option
+from data_engine.config_io import DictConfig
+
 VARIANTS = ("transfuser", "latent", "geometric", "image_only")
 PRESETS = ("paper", "cpu")
 
 
 @dataclass(frozen=True)
-class BEVConfig:
+class BEVConfig(DictConfig):
     """LiDAR bird's-eye view: ``size`` x ``size`` cells over ``extent`` x ``extent`` metres.
 
     Orientation (documented contract, see ``perception/preprocess.py``): the grid covers
@@ -40,7 +43,7 @@ class BEVConfig:
 
 
 @dataclass(frozen=True)
-class ModelConfig:
+class ModelConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io: bev and tuples rebuilt)
     """Network architecture. ``preset`` fills sizes: ``paper`` (GPU) or ``cpu`` (2 cores, < 1 h)."""
 
     variant: Literal["transfuser", "latent", "geometric", "image_only"] = "transfuser"
@@ -122,15 +125,69 @@ class ModelConfig:
         values = {f.name: getattr(base, f.name) for f in fields(base)} | overrides
         return ModelConfig(**values)
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
 
-    @staticmethod
-    def from_dict(data: dict[str, Any]) -> ModelConfig:
-        data = dict(data)
-        if isinstance(data.get("bev"), dict):
-            data["bev"] = BEVConfig(**data["bev"])
-        for key in ("img_anchors", "lidar_anchors", "signal_view_rows"):
-            if isinstance(data.get(key), list):
-                data[key] = tuple(data[key])
-        return ModelConfig(**data)
+@dataclass(frozen=True)
+class TrainConfig(DictConfig):
+    """One training run (saved in the run's config.json and in every checkpoint).
+
+    help / cli: the ``mtarl-perception train`` options (data_engine.config_cli derives them from these fields).
+    """
+
+    data: tuple[str, ...] = option(help="generation directories and/or shard roots")
+    out: str = option(help="run directory (last.pt, best.pt, config.json, logs)")
+    preset: Literal["paper", "cpu"] = option("cpu", "network sizes: paper (GPU) or cpu (2 cores)")
+    variant: Literal["transfuser", "latent", "geometric", "image_only"] = option("transfuser", "architecture")
+    # None: every town (of the split's train subset)
+    train_towns: tuple[str, ...] | None = option(("town03",), "training towns (the CLI's default with --split: "
+                                                 "every town of its train subset)", cli="--towns")
+    # without a split file: scene_hash(episode) < val_fraction is validation
+    val_fraction: float = option(0.1, "without --split: share of episodes validated on")
+    split: str | None = option(None, "split manifest (mtarl-perception split): train on its 'train', validate on "
+                                     "its 'val' subset")
+    epochs: int = option(10, "passes over the training frames")
+    max_steps: int | None = option(None, "optimiser steps in all (not given: --epochs decides)")
+    batch_size: int = option(16, "frames per optimiser step (per process)")
+    lr: float = option(3e-4, "AdamW learning rate")
+    weight_decay: float = option(0.01, "AdamW weight decay")
+    warmup_steps: int = option(50, "steps of linear learning-rate warm-up (then cosine decay)")
+    grad_clip: float = option(1.0, "gradient norm clip")
+    seed: int = option(0, "seed of initialisation, shuffling and augmentation")
+    num_workers: int = option(0, "DataLoader worker processes")
+    cache_dir: str | None = option(None, "on-disk cache of preprocessed tensors")
+    ce_weight: float = option(1.0, "lambda of each categorical (CE) head")
+    mse_weight: float = option(1.0, "lambda of each regression (MSE) head")
+    positive_class_weight: float | None = option(
+        None, "CE weight of class 1 (not given: inverse frequency of the training set, clipped to [1, 10])")
+    resume: bool = option(False, "continue the run in --out from its last.pt")
+    # Keep BatchNorm layers on their running statistics. Standard for small per-device batches; it
+    # also makes DDP on CPU exactly equal to one process (SyncBatchNorm is GPU-only).
+    freeze_batchnorm: bool = option(False, "keep BatchNorm on running statistics")
+    augment: bool = option(False, "photometric jitter of the composite (brightness, contrast, saturation), seeded")
+    augment_strength: float = option(0.3, "jitter amplitude of --augment (perception/augment.py)")
+    # Early stopping: end the run after this many epochs without a new best validation loss (None: never).
+    # Together with --resume and a large --epochs this trains "for as long as it keeps improving".
+    patience: int | None = option(None, "stop after this many epochs without a new best validation loss "
+                                        "(not given: never)")
+    # ModelConfig fields that differ from the preset; the CLI's --image-size / --signal-view-* fill it
+    model_overrides: dict[str, Any] = field(default_factory=dict, metadata={"cli": None})
+
+    def __post_init__(self) -> None:
+        if not self.data:
+            raise ValueError("TrainConfig.data needs at least one dataset path")
+        if self.batch_size < 1:
+            raise ValueError(f"TrainConfig.batch_size must be >= 1, got {self.batch_size}")
+        if self.lr <= 0:
+            raise ValueError(f"TrainConfig.lr must be > 0, got {self.lr}")
+        if not 0.0 <= self.val_fraction < 1.0:
+            raise ValueError(f"TrainConfig.val_fraction must be in [0, 1), got {self.val_fraction}")
+        if self.epochs < 1:
+            raise ValueError(f"TrainConfig.epochs must be >= 1, got {self.epochs}")
+        if self.train_towns is not None and not self.train_towns:
+            raise ValueError("TrainConfig.train_towns must name at least one town (or be None for all)")
+        if self.patience is not None and self.patience < 1:
+            raise ValueError(f"TrainConfig.patience must be >= 1 epochs (or None), got {self.patience}")
+        if not 0.0 <= self.augment_strength < 1.0:
+            raise ValueError(f"TrainConfig.augment_strength must be in [0, 1), got {self.augment_strength}")
+
+    def model_config(self) -> ModelConfig:
+        return ModelConfig.from_preset(self.preset, self.variant, **self.model_overrides)

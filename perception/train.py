@@ -13,9 +13,7 @@ import logging
 import math
 import os
 import time
-from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import torch
@@ -25,68 +23,10 @@ from tqdm import tqdm
 
 from data_engine.affordances import AFFORDANCE_INDEX, CATEGORICAL_NAMES, REGRESSION_NAMES, spec_as_dict
 from perception.augment import photometric_jitter
-from perception.config import ModelConfig
+from perception.config import ModelConfig, TrainConfig  # TrainConfig: here for the callers' imports
 
 logger = logging.getLogger(__name__)
 CHECKPOINT_FORMAT = "mtarl-perception/1"
-
-
-@dataclass(frozen=True)
-class TrainConfig:
-    data: tuple[str, ...]
-    out: str
-    preset: str = "cpu"
-    variant: str = "transfuser"
-    train_towns: tuple[str, ...] | None = ("town03",)  # None: every town (of the split's train subset)
-    val_fraction: float = 0.1  # without a split file: scene_hash(episode) < val_fraction is validation
-    split: str | None = None  # a split manifest (mtarl-perception split): train on "train", validate on "val"
-    epochs: int = 10
-    max_steps: int | None = None
-    batch_size: int = 16
-    lr: float = 3e-4
-    weight_decay: float = 0.01
-    warmup_steps: int = 50
-    grad_clip: float = 1.0
-    seed: int = 0
-    num_workers: int = 0
-    cache_dir: str | None = None
-    ce_weight: float = 1.0  # lambda for each categorical head
-    mse_weight: float = 1.0  # lambda for each regression head
-    positive_class_weight: float | None = None  # CE weight of class 1; None = from the training class balance
-    resume: bool = False
-    # Keep BatchNorm layers on their running statistics. Standard for small per-device batches; it
-    # also makes DDP on CPU exactly equal to one process (SyncBatchNorm is GPU-only).
-    freeze_batchnorm: bool = False
-    augment: bool = False  # seeded photometric jitter of the composite (perception/augment.py)
-    augment_strength: float = 0.3
-    # Early stopping: end the run after this many epochs without a new best validation loss (None: never).
-    # Together with --resume and a large --epochs this trains "for as long as it keeps improving".
-    patience: int | None = None
-    model_overrides: dict[str, Any] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        if not self.data:
-            raise ValueError("TrainConfig.data needs at least one dataset path")
-        if self.batch_size < 1:
-            raise ValueError(f"TrainConfig.batch_size must be >= 1, got {self.batch_size}")
-        if self.lr <= 0:
-            raise ValueError(f"TrainConfig.lr must be > 0, got {self.lr}")
-        if not 0.0 <= self.val_fraction < 1.0:
-            raise ValueError(f"TrainConfig.val_fraction must be in [0, 1), got {self.val_fraction}")
-        if self.epochs < 1:
-            raise ValueError(f"TrainConfig.epochs must be >= 1, got {self.epochs}")
-        if self.train_towns is not None and not self.train_towns:
-            raise ValueError("TrainConfig.train_towns must name at least one town (or be None for all)")
-        if self.patience is not None and self.patience < 1:
-            raise ValueError(f"TrainConfig.patience must be >= 1 epochs (or None), got {self.patience}")
-        if not 0.0 <= self.augment_strength < 1.0:
-            raise ValueError(f"TrainConfig.augment_strength must be in [0, 1), got {self.augment_strength}")
-
-    def model_config(self) -> ModelConfig:
-        return ModelConfig.from_preset(self.preset, self.variant, **self.model_overrides)
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
 
 
 # ---------------------------------------------------------------------- loss
