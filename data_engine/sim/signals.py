@@ -29,6 +29,8 @@ class SignalController:
         self._codes = [[np.array([int(SIGNAL_CODES.get(ch, Signal.RED)) for ch in state], dtype=np.int8)
                         for _, state in prog.phases] for prog in self.programs]
         self._durations = [np.array([d for d, _ in prog.phases], dtype=np.float64) for prog in self.programs]
+        self._lane_light = {int(lane): (i, int(link)) for i, (lanes, links) in enumerate(self._links)
+                            for lane, link in zip(lanes, links, strict=True)}
         self.offsets = np.zeros(len(self.programs))
         self.phase = np.zeros(len(self.programs), dtype=np.int64)
         self.next_switch = np.zeros(len(self.programs))
@@ -52,6 +54,25 @@ class SignalController:
         lanes, links = self._links[i]
         if len(lanes):
             self.state[lanes] = self._codes[i][phase][links]
+
+    def time_to_red(self, lane: int) -> float:
+        """Seconds from now until connector ``lane`` shows red (0 if it does; inf without a light or
+        if its program never shows it red)."""
+        found = self._lane_light.get(lane)
+        if found is None:
+            return np.inf
+        i, link = found
+        codes, durations = self._codes[i], self._durations[i]
+        phase = int(self.phase[i])
+        if codes[phase][link] == Signal.RED:
+            return 0.0
+        wait = float(self.next_switch[i] - self.time)
+        for k in range(1, len(durations)):
+            p = (phase + k) % len(durations)
+            if codes[p][link] == Signal.RED:
+                return max(wait, 0.0)
+            wait += float(durations[p])
+        return np.inf
 
     def step(self, t: float) -> bool:
         """Advance to sim time ``t``; returns True when some light changed."""

@@ -18,6 +18,7 @@ served). Lights and unfinished stops act as stopped virtual leaders at the stop 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -192,6 +193,7 @@ class Traffic:
         self._conn_exit = np.array([ln.to_lane if ln.to_lane is not None else -1 for ln in network.lanes])
         self._conn_stop = np.array([ln.stop_sign for ln in network.lanes], dtype=bool)
         self._signal = np.zeros(len(network.lanes), dtype=np.int8)
+        self._time_to_red: Callable[[int], float] | None = None
         self.ego_claim = -1  # connector the ego is on or about to enter
         self.ego_state = (0.0, 0.0, 0.0, 0.0)  # x, y, yaw, speed of the ego
 
@@ -635,7 +637,7 @@ class Traffic:
                 pending[chain] += 1
                 pending_touched.extend(chain)
                 continue
-            if not chain_passable(self._signal, chain):
+            if not chain_passable(self._signal, chain) or not self._chain_in_time(i, chain, self.chain_starts[i]):
                 continue
             free = all(self._can_enter(i, c) for c in chain)
             exit_room = free and self._exit_room(i, chain[-1])
@@ -764,5 +766,23 @@ class Traffic:
             self.request_time[i] = np.inf
 
     # ------------------------------------------------------------------ signals
-    def bind_signals(self, signal_state: np.ndarray) -> None:
+    def bind_signals(self, signal_state: np.ndarray, time_to_red: Callable[[int], float] | None = None) -> None:
+        """The per-connector signal array (updated in place) and, optionally, each connector's time to red."""
         self._signal = signal_state
+        self._time_to_red = time_to_red
+
+    def _chain_in_time(self, i: int, chain: list[int], starts: list[float]) -> bool:
+        """A chain's later lights must not turn red before the car reaches them (it cannot stop in between).
+
+        Town03 seed 2, 60 vehicles: a car granted :82_2_0 -> :1019_0_1 -> :103_6_0 on green entered :103_6_0
+        on red 5 s later. Arrival is estimated at no less than 3 m/s over the distance, plus 1 s.
+        """
+        if len(chain) == 1 or self._time_to_red is None:
+            return True
+        front = self.s[i] + self.length[i] / 2
+        speed = max(float(self.speed[i]), 3.0)
+        for c, start in zip(chain[1:], starts[1:], strict=True):
+            if self.net.lanes[c].tl_id is not None and \
+                    self._time_to_red(c) <= max(start - front, 0.0) / speed + 1.0:
+                return False
+        return True

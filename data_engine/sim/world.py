@@ -121,7 +121,7 @@ class World:
         self.planner = RoutePlanner(network)
         self.signals = SignalController(network)
         self.traffic = Traffic(network, config.traffic, config.dt)
-        self.traffic.bind_signals(self.signals.state)
+        self.traffic.bind_signals(self.signals.state, self.signals.time_to_red)
         self.ego = EgoVehicle(config.ego)
         self.pedestrians = Pedestrians(network, config.max_pedestrians)
         self.props: StaticProps = generate_props(network, config.props, config.map_seed)

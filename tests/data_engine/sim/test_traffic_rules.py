@@ -98,3 +98,33 @@ def test_starvation_wait_must_not_be_negative():
     assert TrafficConfig(starvation_wait=0.0).starvation_wait == 0.0
     with pytest.raises(ValueError, match="starvation_wait"):
         TrafficConfig(starvation_wait=-1.0)
+
+
+def test_time_to_red_follows_the_light_program():
+    from data_engine.sim.signals import SignalController
+
+    net = load_town("town03")
+    lane = next(ln for ln in net.lanes if ln.lane_id == ":103_6_0")  # 103: g 42 s, y 3 s, r 42 s, r 3 s
+    signals = SignalController(net)
+    signals.reset(np.random.default_rng(0))
+    signals.set_phase("103", 0, t=0.0)
+    assert signals.time_to_red(lane.index) == pytest.approx(45.0)
+    signals.set_phase("103", 1, t=0.0)
+    assert signals.time_to_red(lane.index) == pytest.approx(3.0)
+    signals.set_phase("103", 2, t=0.0)
+    assert signals.time_to_red(lane.index) == 0.0
+    unsignalised = next(ln for ln in net.lanes if ln.is_connector and ln.tl_id is None)
+    assert signals.time_to_red(unsignalised.index) == math.inf
+
+
+def test_a_chain_is_not_granted_when_a_later_light_turns_red_before_the_car_gets_there():
+    """Town03 seed 2, 60 vehicles: a car granted :82_2_0 -> :1019_0_1 -> :103_6_0 on green entered
+    :103_6_0 on red (t = 18.45 s)."""
+    from data_engine.sim.vehicle import EgoControl
+    from data_engine.sim.world import World, WorldConfig
+
+    world = World.from_config(WorldConfig(town="town03", traffic=TrafficConfig(num_vehicles=60)))
+    world.reset(2)
+    for _ in range(400):
+        world.step(EgoControl(0.0, -1.0))
+    assert world.traffic.red_light_crossings == 0
