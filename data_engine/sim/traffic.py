@@ -194,6 +194,7 @@ class Traffic:
         self._conn_stop = np.array([ln.stop_sign for ln in network.lanes], dtype=bool)
         self._signal = np.zeros(len(network.lanes), dtype=np.int8)
         self._time_to_red: Callable[[int], float] | None = None
+        self._lit = [ln.tl_id is not None for ln in network.lanes]  # connectors with a traffic light
         self.ego_claim = -1  # connector the ego is on or about to enter
         self.ego_state = (0.0, 0.0, 0.0, 0.0)  # x, y, yaw, speed of the ego
 
@@ -606,6 +607,9 @@ class Traffic:
         # Commit only when close: the grant is taken near the line, so it is used right away.
         close = dist[idx] < np.maximum(3.0, stop_needed_dist + 4.0)
         requesting = idx[allowed & close]
+        if not len(requesting):  # nobody at a line may go: all wait (the common tick, kept cheap)
+            out[idx] = dist[idx]
+            return out
         for i in requesting:
             if not np.isfinite(self.request_time[i]):
                 self.request_time[i] = self.time + i * 1e-6
@@ -637,12 +641,17 @@ class Traffic:
                 pending[chain] += 1
                 pending_touched.extend(chain)
                 continue
-            if not chain_passable(self._signal, chain) or not self._chain_in_time(i, chain, self.chain_starts[i]):
+            if not chain_passable(self._signal, chain):
                 continue
-            free = all(self._can_enter(i, c) for c in chain)
-            exit_room = free and self._exit_room(i, chain[-1])
-            if exit_room and (not pending_touched or not any(self._pending_conflict(c) for c in chain)
-                              or any(self._pending_conflict(h) for h in self.held[i])):
+            # Held back by an earlier starved request (checked first: it is cheaper than the conflicts)?
+            if pending_touched and any(self._pending_conflict(c) for c in chain) and \
+                    not any(self._pending_conflict(h) for h in self.held[i]):
+                free = in_time = False
+            else:
+                free = all(self._can_enter(i, c) for c in chain)
+                in_time = free and self._exit_room(i, chain[-1]) and \
+                    self._chain_in_time(i, chain, self.chain_starts[i])
+            if in_time:
                 for c, start in zip(chain, self.chain_starts[i], strict=True):
                     self.held[i].append(c)
                     self.held_end[i].append(start + net.lane_length[c] + 0.5)
@@ -651,8 +660,8 @@ class Traffic:
                 self._res_version += 1
                 granted[i] = True
                 self._update_next_connector(i)
-            elif self.time - self.request_time[i] > cfg.starvation_wait and \
-                    (exit_room or not free):  # (exit room is judged once the conflicts are clear)
+            elif not free and self.time - self.request_time[i] > cfg.starvation_wait:
+                # (exit room and lights are judged once the conflicts are clear)
                 pending[chain] += 1
                 pending_touched.extend(chain)
         if pending_touched:
@@ -777,12 +786,11 @@ class Traffic:
         Town03 seed 2, 60 vehicles: a car granted :82_2_0 -> :1019_0_1 -> :103_6_0 on green entered :103_6_0
         on red 5 s later. Arrival is estimated at no less than 3 m/s over the distance, plus 1 s.
         """
-        if len(chain) == 1 or self._time_to_red is None:
+        if len(chain) == 1 or self._time_to_red is None or not any(self._lit[c] for c in chain[1:]):
             return True
         front = self.s[i] + self.length[i] / 2
         speed = max(float(self.speed[i]), 3.0)
         for c, start in zip(chain[1:], starts[1:], strict=True):
-            if self.net.lanes[c].tl_id is not None and \
-                    self._time_to_red(c) <= max(start - front, 0.0) / speed + 1.0:
+            if self._lit[c] and self._time_to_red(c) <= max(start - front, 0.0) / speed + 1.0:
                 return False
         return True
