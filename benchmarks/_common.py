@@ -1,4 +1,10 @@
-"""Shared bits of the benchmark scripts: machine description and result files."""
+"""Shared bits of the benchmark scripts: machine description and result files.
+
+Every script writes one JSON through :func:`write_result`: the run header (date, git SHA, code version,
+command, machine, load average before and after), ``benchmark`` (the script's name), ``reference`` (what
+the figures are a ratio against, measured in the same run) and the script's own figures. ``tables.py``
+turns these files into the BENCHMARKS.md tables.
+"""
 
 from __future__ import annotations
 
@@ -31,22 +37,43 @@ def git_sha() -> str:
         return "unknown"
 
 
+def load_average() -> list[float]:
+    return [round(v, 2) for v in os.getloadavg()]
+
+
 def run_header() -> dict[str, Any]:
-    """Date, code version (git SHA), command line, machine and load of this run (recorded with every result)."""
+    """Date, git SHA, code version, command line, machine and load of this run (recorded with every result)."""
     from data_engine import code_version
 
     return {"date": datetime.now().isoformat(timespec="seconds"),
+            "git_sha": git_sha(),
             "code_version": code_version(),
-            "load_average_1_5_15min": [round(v, 2) for v in os.getloadavg()],
+            "load_average_1_5_15min": load_average(),
             "command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]),
             "machine": {"processor": platform.processor() or cpu_model(), "machine": platform.machine(),
                         "cpu_count": os.cpu_count(), "platform": platform.platform(),
                         "python": platform.python_version()}}
 
 
-def write_result(path: str | Path, payload: dict[str, Any]) -> Path:
+# Load average when the script module was imported: the "before" of the run (the header adds the "after").
+LOAD_AT_START = load_average()
+
+
+def write_result(path: str | Path, payload: dict[str, Any], *, benchmark: str, reference: str) -> Path:
+    """Write ``run header | benchmark | reference | payload`` as JSON (temp file then rename: never half-written).
+
+    ``reference`` names what the payload's ratios are measured against in the same run (one sentence).
+    """
+    if not reference.strip():
+        raise ValueError(f"{benchmark}: reference must name what the figures are a ratio against")
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(run_header() | payload, indent=2))
+    header = run_header()
+    header["load_average_at_start_1_5_15min"] = LOAD_AT_START
+    header["load_average_at_end_1_5_15min"] = header.pop("load_average_1_5_15min")
+    record = {**header, "benchmark": benchmark, "reference": reference, **payload}
+    tmp = out.with_name(out.name + ".partial")
+    tmp.write_text(json.dumps(record, indent=2) + "\n")
+    os.replace(tmp, out)
     print(f"wrote {out}")
     return out

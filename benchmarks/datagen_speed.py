@@ -64,7 +64,12 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{workers} worker(s): {result['frames_per_s']:.2f} recorded frames/s "
                   f"({result['frames']} frames in {result['seconds']} s, {result['bytes_per_frame'] / 1024:.0f} KiB "
                   f"per frame, 220k frames in {result['hours_for_220k_frames']} h)", flush=True)
-    write_result(args.out, {"reference_sensors_only": reference, "results": results})
+    write_result(args.out, {"town": "town03", "vehicles": args.vehicles, "frames_per_episode": args.frames,
+                            "episodes_per_worker": args.episodes_per_worker,
+                            "reference_sensors_only": reference, "results": results},
+                 benchmark="datagen_speed",
+                 reference="the sensor rig alone (one world step + one SensorRig.read per frame, one process, "
+                           "default sensors), measured first in the same run")
     return 0
 
 

@@ -28,33 +28,38 @@ def _count(value: object) -> float:
     return float(value or 0.0)
 
 
-def driving_table(dirs: list[Path], density: int) -> str:
+def driving_table(dirs: list[Path], density: int, source_column: bool = False) -> str:
+    """One Markdown table; ``source_column`` adds a column naming each row's ``eval_info.json`` and git SHA."""
     runs = []
     for d in dirs:
         info = json.loads((d / "eval_info.json").read_text())
         config = json.loads((d / "config.json").read_text())
         sha = str(config.get("provenance", {}).get("git_sha", ""))[:7]
-        runs.append((f"{config['agent']} ({config['observation']}, {sha})", info["aggregated"]))
-    towns = sorted({t for _, agg in runs for t in agg})
-    lines = ["| Town | agent | AS km/h | RC | TD m | CR | DPV m |", "|---|---|---:|---:|---:|---:|---:|"]
+        src = f" | `{d.name}/eval_info.json` @ {sha or 'unknown'}" if source_column else ""
+        runs.append((f"{config['agent']} ({config['observation']}, {sha})", info["aggregated"], src))
+    towns = sorted({t for _, agg, _ in runs for t in agg})
+    extra = (" | source", "|---") if source_column else ("", "")
+    lines = [f"| Town | agent | AS km/h | RC | TD m | CR | DPV m{extra[0]} |",
+             f"|---|---|---:|---:|---:|---:|---:{extra[1]}|"]
     for town in towns:
         name = TOWN_NAMES.get(town, town)
-        for label, agg in runs:
+        for label, agg, src in runs:
             cell = agg.get(town, {}).get(str(density))
             if cell is None:
                 continue
             # DPV of a repeat without violations is TD / 1: a lower bound, marked as the reports do.
             bound = "≥ " if _count(cell.get("zero_violation_repeats")) > 0 else ""
             lines.append(f"| {name} | {label} | {_cell(cell['AS'], 2)} | {_cell(cell['RC'], 3)} | "
-                         f"{_cell(cell['TD'], 1)} | {cell['CR']['mean']:.3f} | {bound}{_cell(cell['DPV'], 1)} |")
+                         f"{_cell(cell['TD'], 1)} | {cell['CR']['mean']:.3f} | {bound}{_cell(cell['DPV'], 1)}{src} |")
         quoted = {m: paper_cell(density, town, "MTA-RL", m) for m in ("AS", "RC", "TD", "CR", "DPV")}
         if any(v is not None for v in quoted.values()):
             text = {m: "N/A" if v is None else f"{v[0]:.{dec}f} ± {v[1]:.{dec}f}"
                     for (m, dec), v in zip((("AS", 2), ("RC", 3), ("TD", 1), ("CR", 3), ("DPV", 1)),
                                            quoted.values(), strict=True)}
             cr = "N/A" if quoted["CR"] is None else f"{quoted['CR'][0]:.3f}"
+            quote = " | paper Tables IV-VI (`evaluation/paper_tables.py`)" if source_column else ""
             lines.append(f"| {name} | MTA-RL (paper, quoted, CARLA) | {text['AS']} | {text['RC']} | {text['TD']} | "
-                         f"{cr} | {text['DPV']} |")
+                         f"{cr} | {text['DPV']}{quote} |")
     return "\n".join(lines)
 
 

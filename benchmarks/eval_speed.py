@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _common import git_sha, write_result  # benchmarks/ is on sys.path when run as a script
+from _common import write_result  # benchmarks/ is on sys.path when run as a script
 
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import EventKind
@@ -160,7 +160,7 @@ def main() -> None:
     world_sps = steps / sum(e["world_s"] for e in episodes)
     predicted = predicted_speed(args, route_sets, args.predicted_steps) if args.predicted_steps else None
     write_result(args.out, {
-        "benchmark": "eval_speed", "git_sha": git_sha(), "load": args.load,
+        "load": args.load,
         "setting": {"town": args.town, "vehicles": args.vehicles, "agent": args.agent, "observation": "ground_truth",
                     "routes": args.routes, "max_steps": args.max_steps, "control_hz": 10,
                     "sim_steps_per_control_step": env.world.config.control_interval},
@@ -170,7 +170,9 @@ def main() -> None:
                     "ratio_eval_to_world": round(eval_sps / world_sps, 3),
                     "all_replays_reproduce_the_state": all(e["same_final_state"] for e in episodes)},
         "predicted": predicted,
-    })
+    }, benchmark="eval_speed",
+        reference="World.reset + World.step replaying the controls the evaluation executed (same final state "
+                  "hash), interleaved rounds, best of each; predicted: sensor rig + Predictor alone on the same frames")
 
 
 if __name__ == "__main__":

@@ -221,7 +221,10 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['pybullet_rays_per_s']:>16,} {r['ratio']:>6.1f}x {100 * r['agreement']:>9.2f}%")
 
     write_result(args.out, {"open3d_version": o3d.__version__, "pybullet_api_version": pybullet.getAPIVersion(),
-                            "results": results})
+                            "results": results},
+                 benchmark="lidar_speed",
+                 reference="pybullet.rayTestBatch over the same rays against the same boxes + ground plane, same "
+                           "run, same threads (only the rayTestBatch calls timed); ratio = pybullet ms / ours ms")
     return 0
 
 

@@ -101,7 +101,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{k:36s} {summary[k]:6.1f} px  ({ratios[k]:.2f} x native)")
     write_result(args.out, {"town": args.town, "distance_m": args.distance, "approaches": len(rows),
                             "mean_lit_pixels": summary, "ratio_to_native": ratios, "per_approach": rows,
-                            "load": "shared 2-core machine; pixel counts do not depend on load"})
+                            "load": "shared 2-core machine; pixel counts do not depend on load"},
+                 benchmark="perception_lamp_pixels",
+                 reference="the lit-pixel count of the native front camera at the same approaches")
     return 0
 
 

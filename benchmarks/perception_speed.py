@@ -137,7 +137,11 @@ def main(argv: list[str] | None = None) -> int:
         results[preset] = row
         print(f"{preset}: {json.dumps(row)}", flush=True)
     write_result(args.out, {"torch": torch.__version__, "threads": torch.get_num_threads(), "batch": args.batch,
-                            "results": results})
+                            "steps": args.steps, "data": args.data, "results": results},
+                 benchmark="perception_speed",
+                 reference="plain torchvision image + BEV ResNets (the preset's backbones) forward + backward + AdamW "
+                           "at the same input sizes and batch, alternated with ours twice in the same run, best of "
+                           "each")
     return 0
 
 

@@ -25,14 +25,13 @@ Measured in one run, interleaved in rounds so a change of machine load hits both
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
-from _common import git_sha, write_result  # benchmarks/ is on sys.path when run as a script
+from _common import write_result  # benchmarks/ is on sys.path when run as a script
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -190,7 +189,6 @@ def main() -> None:
     error_model = args.error_model or str(synthetic_error_model(tmp / "error_model.json"))
     base = dict(town=args.town, num_vehicles=args.vehicles)
     figures: dict[str, object] = {}
-    load_before = os.getloadavg()
     if not args.skip_env:
         measure_envs(args, base, error_model, figures)
     if not args.skip_predicted:
@@ -235,12 +233,13 @@ def main() -> None:
         if "sbx" in backends:
             figures["sbx_vs_sb3_on_env"] = figures["sbx_env_steps_per_s"] / figures["sac_env_steps_per_s"]
     write_result(args.out, {
-        "benchmark": "policy_speed", "git_sha": git_sha(),
         "settings": {**base, "steps": args.steps, "rounds": args.rounds, "predicted_steps": args.predicted_steps,
                      "sac_steps": args.sac_steps, "torch_threads": 1, "sac": "SB3, Table II (learning_starts 100)"},
-        "load_average_before": load_before, "load_average_after": os.getloadavg(),
         "note": "best of rounds; the CPU is shared with other jobs, see the load averages",
-        "figures": figures, "sbx": sbx_note})
+        "figures": figures, "sbx": sbx_note},
+        benchmark="policy_speed",
+        reference="ground_truth / noisy: World.step alone on a World of the same config; predicted: sensor rig + "
+                  "Predictor alone; SAC: the same SAC on a trivial 12-dim env; interleaved rounds in the same run")
 
 
 if __name__ == "__main__":

@@ -191,7 +191,9 @@ def main(argv: list[str] | None = None) -> int:
         sections["camera"] = profile_camera(args.frames)
     if "datagen" in args.what:
         sections["datagen"] = profile_datagen(args.datagen_frames)
-    write_result(args.out, sections)
+    write_result(args.out, sections, benchmark="profile_breakdown",
+                 reference="each section's own total in the same profiled run (World.step, SensorRig.read, "
+                           "generate() wall time): shares and ms within it, not speeds")
     return 0
 
 

@@ -111,8 +111,15 @@ def main(argv: list[str] | None = None) -> int:
     print(f"LiDAR {ours['rays']} rays: ours {ours['rays_per_s'] / 1e6:.2f} M rays/s ({ours['ms_per_scan']} ms), "
           f"pybullet.rayTestBatch {reference['rays_per_s'] / 1e6:.2f} M rays/s ({reference['ms_per_scan']} ms), "
           f"ratio {ratio:.1f}x; hits ours {ours['hits']} vs pybullet {reference['hits']}")
-    write_result(args.out, {"town": args.town, "vehicles": args.vehicles, "modes": modes,
-                            "lidar": {"ours": ours, "pybullet_rayTestBatch": reference, "ratio": round(ratio, 2)}})
+    write_result(args.out, {"town": args.town, "vehicles": args.vehicles, "frames": args.frames,
+                            "repeats": args.repeats, "modes": modes,
+                            "camera_culling_speedup": round(modes["cameras"]["frames_per_s"]
+                                                            / modes["cameras_no_culling"]["frames_per_s"], 2),
+                            "lidar": {"ours": ours, "pybullet_rayTestBatch": reference, "ratio": round(ratio, 2)}},
+                 benchmark="sensor_speed",
+                 reference="cameras: the same TinyRenderer cameras with every body drawn (no culling); LiDAR: "
+                           "pybullet.rayTestBatch over the same rays, scene and actors (only the calls timed); "
+                           "both in the same run")
     return 0
 
 

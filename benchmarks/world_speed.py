@@ -140,7 +140,11 @@ def main(argv: list[str] | None = None) -> int:
 
     for r in ours:
         r["ratio_to_highway_env"] = round(r["steps_per_s"] / ref, 2) if ref else None
-    write_result(args.out, {"steps": args.steps, "repeats": args.repeats, "ours": ours, "highway_env": highway})
+    write_result(args.out, {"town": args.town, "steps": args.steps, "repeats": args.repeats, "ours": ours,
+                            "highway_env": highway},
+                 benchmark="world_speed",
+                 reference=f"highway-env {HIGHWAY_ENV_ID} (IDLE action, render_mode=None) in its own venv, same run, "
+                           "best of the same repeats; sim steps/s = policy steps/s x frames per policy step")
     return 0
 
 

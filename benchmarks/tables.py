@@ -1,0 +1,713 @@
+"""Rewrite the generated sections of BENCHMARKS.md from the result files (no hand-copied figures).
+
+Each generated section sits between two marker comments::
+
+    <!-- tables.py:begin world_speed -->
+    ... replaced on every run ...
+    <!-- tables.py:end world_speed -->
+
+and is rebuilt from the JSON files the benchmark scripts write to ``benchmarks/results/`` (see
+``_common.write_result``) or, for ``driving``, from the evaluation directories under
+``reports/driving/``. Every table row names the file it comes from and the git SHA it was measured
+at; a section whose file is missing says so instead of keeping an old figure. Prose outside the
+markers is left alone.
+
+    .venv/bin/python benchmarks/tables.py            # rewrite BENCHMARKS.md in place
+    .venv/bin/python benchmarks/tables.py --check    # exit 1 if BENCHMARKS.md is not up to date
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import shlex
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "benchmarks" / "results"
+DRIVING_DIRS = (
+    "reports/driving/expert-ground_truth",
+    "reports/driving/rule-ground_truth",
+    "reports/driving/random-ground_truth",
+)
+MARKER = re.compile(
+    r"<!-- tables\.py:begin (?P<name>[\w-]+) -->\n(?P<body>.*?)<!-- tables\.py:end (?P=name) -->", re.DOTALL
+)
+
+Payload = dict[str, Any]
+
+
+class MissingResult(Exception):
+    """A result file a section needs does not exist (the section then says so)."""
+
+
+# ---------------------------------------------------------------------------------------------- helpers
+
+
+def load(results: Path, name: str) -> Payload:
+    path = results / name
+    if not path.is_file():
+        raise MissingResult(name)
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc})") from exc
+
+
+def sha_of(payload: Payload) -> str:
+    """Short git SHA of the run, ``-dirty`` when the tree had uncommitted changes (from ``code_version``)."""
+    version = str(payload.get("code_version", ""))
+    dirty = "-dirty" if version.endswith("-dirty") else ""
+    sha = str(payload.get("git_sha") or "")
+    if not sha and "+g" in version:
+        sha = version.split("+g", 1)[1].removesuffix("-dirty")
+    return f"{sha[:7]}{dirty}" if sha else "unknown"
+
+
+def source(name: str, payload: Payload) -> str:
+    return f"`{name}` @ {sha_of(payload)}"
+
+
+def command_of(payload: Payload) -> str:
+    """The recorded command with the interpreter and checkout paths made relative (as a reader types it)."""
+    words = shlex.split(str(payload.get("command", "")))
+    if words and words[0].endswith("python"):
+        words[0] = ".venv/bin/python" if "/.venv/" in words[0] else "python"
+    prefix = str(ROOT) + "/"
+    words = [w.replace(prefix, "") if w.startswith(prefix) or "=" + prefix in w else w for w in words]
+    return " ".join(shlex.quote(w) for w in words)
+
+
+def load_text(payload: Payload) -> str:
+    start = payload.get("load_average_at_start_1_5_15min") or payload.get("load_average_before")
+    end = (
+        payload.get("load_average_at_end_1_5_15min")
+        or payload.get("load_average_after")
+        or payload.get("load_average_1_5_15min")
+    )
+    fmt = lambda v: "/".join(f"{x:.2f}" for x in v[:3])  # noqa: E731
+    if start and end:
+        return f"load average (1/5/15 min) {fmt(start)} at the start, {fmt(end)} at the end"
+    return f"load average (1/5/15 min) {fmt(end)} when written" if end else "load not recorded"
+
+
+def run_lines(name: str, payload: Payload) -> list[str]:
+    machine = payload.get("machine", {})
+    lines = [
+        f"- `{name}`: {payload.get('date', 'date not recorded')}, git {sha_of(payload)}, "
+        f"{machine.get('cpu_count', '?')}-core {machine.get('processor') or machine.get('machine', '?')}, "
+        f"Python {machine.get('python', '?')}; {load_text(payload)}.",
+        f"  Command: `{command_of(payload)}`",
+    ]
+    lines.append(
+        f"  Reference (same run): {payload['reference']}."
+        if payload.get("reference")
+        else "  Reference: not recorded in this file (written before `_common.write_result` required it)."
+    )
+    return lines
+
+
+def num(value: float | None, digits: int = 1) -> str:
+    return "n/a" if value is None else f"{value:,.{digits}f}"
+
+
+def ratio(value: float | None, digits: int = 2) -> str:
+    return "n/a" if value is None else f"{value:.{digits}f}x"
+
+
+def target(label: str, value: float | None, bound: float, fmt: str = "{:,.1f}") -> str:
+    if value is None:
+        return f"- Target {label}: not measured."
+    return f"- Target {label}: **{'met' if value >= bound else 'missed'}** ({fmt.format(value)})."
+
+
+def table(header: list[str], rows: list[list[str]], align: str | None = None) -> list[str]:
+    align = align or ("|---" + "|---:" * (len(header) - 2) + "|---|")
+    return ["| " + " | ".join(header) + " |", align, *("| " + " | ".join(r) + " |" for r in rows)]
+
+
+# ---------------------------------------------------------------------------------------------- sections
+
+
+def world_speed(results: Path) -> list[str]:
+    name = "world_speed.json"
+    p = load(results, name)
+    highway = p.get("highway_env")
+    ref = highway["sim_steps_per_s"] if highway else None
+    src = source(name, p)
+    rows = [
+        [
+            f"mta-rl {p.get('town', r.get('town'))}, {r['vehicles']} vehicles",
+            num(r["steps_per_s"]),
+            ratio(r["steps_per_s"] / ref if ref else None, 1),
+            src,
+        ]
+        for r in p["ours"]
+    ]
+    if highway:
+        rows.append(
+            [
+                f"highway-env {highway['env']} ({highway['vehicles_mean']} vehicles on average)",
+                f"{num(ref)} ({num(highway['sim_steps_per_s_with_resets'])} counting resets)",
+                "1.0x",
+                src,
+            ]
+        )
+    else:
+        rows.append(["highway-env intersection-v0", "not measured (its venv could not be set up)", "n/a", src])
+    sixty = next((r["steps_per_s"] for r in p["ours"] if r["vehicles"] == 60), None)
+    lines = [
+        *run_lines(name, p),
+        "",
+        *table(["simulator", "sim steps/s", "ratio to highway-env (step only)", "source"], rows),
+    ]
+    lines += [
+        "",
+        target(">= 3,000 sim steps/s with 60 vehicles", sixty, 3000.0),
+        target(">= 10x highway-env with 60 vehicles", sixty / ref if sixty and ref else None, 10.0, "{:.1f}x"),
+    ]
+    return lines
+
+
+def profile_world(results: Path) -> list[str]:
+    name = "profile_breakdown.json"
+    p = load(results, name)
+    if "world" not in p:
+        raise MissingResult(f"{name} (section world)")
+    w, src = p["world"], source(name, p)
+    rows = [
+        [f"own time in `{module}`", f"{100 * share:.1f} %", src]
+        for module, share in w["own_time_share_by_module"].items()
+    ]
+    rows += [
+        [f"cumulative `{function}`", f"{100 * share:.1f} %", src]
+        for function, share in w["top_cumulative_share"].items()
+        if share < 1.0
+    ]
+    return [
+        *run_lines(name, p),
+        "",
+        f"cProfile of {w['steps']} world steps, {w['town']}, {w['vehicles']} vehicles "
+        f"({w['profiled_ms_per_step']} ms per step under the profiler; shares of "
+        "`World.step`):",
+        "",
+        *table(["where", "share of World.step", "source"], rows),
+    ]
+
+
+def sensor_speed(results: Path) -> list[str]:
+    name = "sensor_speed.json"
+    p = load(results, name)
+    src = source(name, p)
+    labels = {
+        "cameras": "cameras only (distance + per-camera frustum culling)",
+        "cameras_no_culling": "cameras only, no culling (reference: every body drawn)",
+        "lidar": "LiDAR only",
+        "all": "**full frame (cameras + LiDAR)**",
+    }
+    rows = [
+        [labels.get(k, k), num(m["frames_per_s"]), num(m["sensor_ms_per_frame"]), src] for k, m in p["modes"].items()
+    ]
+    ours, theirs = p["lidar"]["ours"], p["lidar"]["pybullet_rayTestBatch"]
+    same = "identical" if ours["hits"] == theirs["hits"] else f"{ours['hits']} vs {theirs['hits']}"
+    lidar_rows = [
+        [
+            "ours (open3d Embree `RaycastingScene`, static + per-scan dynamic scene)",
+            num(ours["rays_per_s"] / 1e6, 2),
+            num(ours["ms_per_scan"]),
+            f"{ours['hits']:,}",
+            src,
+        ],
+        [
+            "plain `pybullet.rayTestBatch` (chunks of 16,383; only the calls timed)",
+            num(theirs["rays_per_s"] / 1e6, 2),
+            num(theirs["ms_per_scan"]),
+            f"{theirs['hits']:,}",
+            src,
+        ],
+        ["ratio", f"**{ratio(p['lidar']['ratio'], 1)}**", "", same, src],
+    ]
+    culling = p.get("camera_culling_speedup") or (
+        p["modes"]["cameras"]["frames_per_s"] / p["modes"]["cameras_no_culling"]["frames_per_s"]
+    )
+    lines = [
+        *run_lines(name, p),
+        "",
+        f"{p['town']}, {p['vehicles']} vehicles; each frame = one world step + one sensor read.",
+        "",
+    ]
+    lines += table(["mode", "frames/s", "sensor ms / frame", "source"], rows)
+    lines += ["", f"Culling buys {culling:.2f}x on the cameras.", ""]
+    lines += table(
+        [f"LiDAR, same {ours['rays']:,} rays, same scene + actors", "M rays/s", "ms / scan", "hits", "source"],
+        lidar_rows,
+    )
+    lines += [
+        "",
+        target(">= 10 full frames/s", p["modes"].get("all", {}).get("frames_per_s"), 10.0),
+        target(">= 2 M LiDAR rays/s", ours["rays_per_s"] / 1e6, 2.0, "{:.2f} M"),
+        target(">= 4x the plain pybullet call", p["lidar"]["ratio"], 4.0, "{:.1f}x"),
+    ]
+    return lines
+
+
+def profile_camera(results: Path) -> list[str]:
+    name = "profile_breakdown.json"
+    p = load(results, name)
+    if "camera" not in p:
+        raise MissingResult(f"{name} (section camera)")
+    c, src = p["camera"], source(name, p)
+    rows = [
+        ["`SensorRig.read` (3 cameras, no LiDAR), ms per frame", num(c["ms_per_frame"]), src],
+        ["`getCameraImage` (TinyRenderer), ms per camera", num(c["getCameraImage_ms_per_camera"]), src],
+        ["`getCameraImage` share of the frame", f"{100 * c['getCameraImage_share']:.0f} %", src],
+        ["image post-processing (sky, tint, noise), ms per camera", num(c["post_process_ms_per_camera"]), src],
+        ["pose sync + culling, ms per frame", num(c["pose_sync_and_culling_ms_per_frame"]), src],
+    ]
+    return [
+        *run_lines(name, p),
+        "",
+        f"cProfile of {c['frames']} camera frames, {c['town']}, {c['vehicles']} "
+        "vehicles (the profiler inflates Python-side times; the shares are the "
+        "figure):",
+        "",
+        *table(["what", "value", "source"], rows),
+    ]
+
+
+def lidar_speed(results: Path) -> list[str]:
+    name = "lidar_speed.json"
+    p = load(results, name)
+    src = source(name, p)
+    rows = [
+        [
+            f"{r['channels']} x {r['azimuth_steps']}",
+            f"{r['rays_per_scan']:,}",
+            num(r["ours_rays_per_s"] / 1e6, 2),
+            num(r["open3d_cast_only_rays_per_s"] / 1e6, 2),
+            num(r["pybullet_rays_per_s"] / 1e6, 2),
+            f"**{ratio(r['ratio'], 1)}**",
+            f"{100 * r['agreement']:.2f} %",
+            src,
+        ]
+        for r in p["results"]
+    ]
+    first = p["results"][0]
+    return [
+        *run_lines(name, p),
+        "",
+        f"Synthetic grid: {first['static_boxes']} buildings + ground, "
+        f"{first['dynamic_boxes']} vehicles, {first['threads']} thread(s); ratio = "
+        "pybullet ms / ours ms.",
+        "",
+        *table(
+            [
+                "scan",
+                "rays",
+                "ours M rays/s",
+                "open3d cast only M rays/s",
+                "pybullet M rays/s",
+                "ratio",
+                "hit/range agreement",
+                "source",
+            ],
+            rows,
+        ),
+    ]
+
+
+def datagen_speed(results: Path) -> list[str]:
+    name = "datagen_speed.json"
+    p = load(results, name)
+    src, ref = source(name, p), p["reference_sensors_only"]
+    rows = [
+        [
+            str(r["workers"]),
+            num(r["frames_per_s"]),
+            ratio(r["ratio_to_sensor_floor"]),
+            f"{r['bytes_per_frame'] / 1024:.0f} KiB",
+            f"{r['hours_for_220k_frames']} h",
+            f"{r['frames']:,}",
+            src,
+        ]
+        for r in p["results"]
+    ]
+    two = next((r["frames_per_s"] for r in p["results"] if r["workers"] == 2), None)
+    size = (
+        f"{p['episodes_per_worker']} episode(s) per worker x {p['frames_per_episode']} recorded frames, "
+        f"{p['vehicles']} vehicles, "
+        if "episodes_per_worker" in p
+        else ""
+    )
+    return [
+        *run_lines(name, p),
+        "",
+        f"{size}sensor rig alone: {num(ref['frames_per_s'])} frames/s.",
+        "",
+        *table(
+            [
+                "workers",
+                "recorded frames/s",
+                "ratio to sensor floor",
+                "bytes / frame",
+                "220k frames",
+                "frames timed",
+                "source",
+            ],
+            rows,
+        ),
+        "",
+        target(">= 15 recorded frames/s with 2 workers", two, 15.0),
+    ]
+
+
+def profile_datagen(results: Path) -> list[str]:
+    name = "profile_breakdown.json"
+    p = load(results, name)
+    if "datagen" not in p:
+        raise MissingResult(f"{name} (section datagen)")
+    d, src = p["datagen"], source(name, p)
+    labels = {
+        "cameras_ms": "camera rendering",
+        "lidar_ms": "LiDAR",
+        "world_ms": "world steps (all control steps)",
+        "expert_ms": "expert",
+        "lerobot_add_frame_ms": "LeRobot add_frame",
+        "lerobot_save_episode_ms": "LeRobot save_episode",
+        "lerobot_finalize_ms": "LeRobot finalize",
+        "scene_build_ms": "scene build (one-off)",
+        "other_ms": "other (process set-up, sidecar, card)",
+    }
+    rows = [[labels.get(k, k), num(v), src] for k, v in d["per_recorded_frame"].items()]
+    rows.append(["**wall time**", f"**{num(d['wall_ms_per_frame'])}**", src])
+    return [
+        *run_lines(name, p),
+        "",
+        f"One `generate()` episode of {d['frames']} recorded frames ({d['town']}, "
+        f"{d['vehicles']} vehicles, one worker, wall-clock wrappers): {d['note']}.",
+        "",
+        *table(["stage", "ms per recorded frame", "source"], rows),
+    ]
+
+
+def perception_speed(results: Path) -> list[str]:
+    name = "perception_speed.json"
+    p = load(results, name)
+    src = source(name, p)
+    rows, flops = [], []
+    for preset, r in p["results"].items():
+        with_data = r.get("ours_with_data_samples_per_s")
+        rows.append(
+            [
+                preset,
+                num(r["plain_backbones_samples_per_s"]),
+                f"{num(r['ours_synthetic_samples_per_s'])} (**{ratio(r['ratio_synthetic'])}**)",
+                "not measured (no --data)"
+                if with_data is None
+                else f"{num(with_data)} ({ratio(r['ratio_with_data'])})",
+                f"{num(r['latency_batch1_ms'])} ms",
+                src,
+            ]
+        )
+        flops.append(
+            [
+                preset,
+                num(r["ours_gflops"], 2),
+                num(r["plain_backbones_gflops"], 2),
+                ratio(r["flop_ceiling_ratio"], 3),
+                ratio(r["ratio_synthetic"], 2),
+                src,
+            ]
+        )
+    return [
+        *run_lines(name, p),
+        "",
+        f"torch {p.get('torch')}, {p.get('threads')} threads, batch {p.get('batch')}.",
+        "",
+        *table(
+            [
+                "preset",
+                "plain backbones samples/s",
+                "ours, synthetic batches (ratio)",
+                "ours, from the cache via DataLoader (ratio)",
+                "latency batch 1",
+                "source",
+            ],
+            rows,
+        ),
+        "",
+        *table(
+            [
+                "preset",
+                "ours GFLOPs",
+                "plain backbones GFLOPs",
+                "FLOP ceiling of the ratio",
+                "measured (synthetic)",
+                "source",
+            ],
+            flops,
+        ),
+        "",
+        target(
+            ">= 0.8x of the backbone floor, cpu preset",
+            p["results"].get("cpu", {}).get("ratio_synthetic"),
+            0.8,
+            "{:.2f}x",
+        ),
+    ]
+
+
+POLICY_FILES = ("policy_speed_env_before_oracle_speedup.json", "policy_speed_env.json", "policy_speed.json")
+
+
+def policy_speed(results: Path) -> list[str]:
+    found = {}
+    for name in POLICY_FILES:
+        try:
+            found[name] = load(results, name)
+        except MissingResult:
+            continue
+    if not found:
+        raise MissingResult(" / ".join(POLICY_FILES))
+    lines: list[str] = []
+    for name, p in found.items():
+        lines += run_lines(name, p)
+    env_rows, sac_rows = [], []
+    for name, p in found.items():
+        f, src = p["figures"], source(name, p)
+        world = f.get("world_control_steps_per_s")
+        for obs in ("ground_truth", "noisy"):
+            if f"{obs}_env_steps_per_s" in f:
+                env_rows.append(
+                    [
+                        obs,
+                        num(f[f"{obs}_env_steps_per_s"], 0),
+                        f"World.step {num(world, 0)}",
+                        f"**{ratio(f[f'{obs}_vs_world'])}**",
+                        ">= 0.7",
+                        src,
+                    ]
+                )
+        if "predicted_env_steps_per_s" in f:
+            env_rows.append(
+                [
+                    f"predicted ({f.get('predicted_checkpoint', '')})",
+                    num(f["predicted_env_steps_per_s"]),
+                    f"rig + Predictor {num(f['rig_plus_predictor_per_s'])}",
+                    f"**{ratio(f['predicted_vs_rig_plus_predictor'])}**",
+                    ">= 0.8",
+                    src,
+                ]
+            )
+        for prefix, label in (("sac", "SB3 SAC (torch, 1 thread)"), ("sbx", "SBX SAC (JAX)")):
+            if f"{prefix}_env_steps_per_s" in f:
+                sac_rows.append(
+                    [
+                        label,
+                        num(f[f"{prefix}_env_steps_per_s"]),
+                        num(f[f"{prefix}_trivial_env_steps_per_s"]),
+                        f"**{ratio(f[f'{prefix}_env_vs_trivial'])}**",
+                        src,
+                    ]
+                )
+    lines += ["", "Control steps at 10 Hz (2 sim steps), fixed action, best of rounds:", ""]
+    lines += table(["observation", "env steps/s", "reference steps/s", "ratio", "target", "source"], env_rows)
+    if sac_rows:
+        lines += ["", "SAC training throughput (Table II settings, one update per env step):", ""]
+        lines += table(
+            ["backend", "on DrivingEnv (env steps/s)", "on a trivial 12-dim env", "ratio (env cost)", "source"],
+            sac_rows,
+        )
+    for name, p in found.items():
+        f = p["figures"]
+        if "sac_env_steps_per_s" in f:
+            hours = [
+                f"{label} {1e6 / f[key] / 3600:.1f} h"
+                for key, label in (("sac_env_steps_per_s", "SB3"), ("sbx_env_steps_per_s", "SBX"))
+                if f.get(key)
+            ]
+            sbx = f"; SBX is {f['sbx_vs_sb3_on_env']:.2f}x SB3 on the env" if f.get("sbx_vs_sb3_on_env") else ""
+            lines += ["", f"1M env steps at these rates (`{name}`): {', '.join(hours)}{sbx}."]
+    return lines
+
+
+def eval_speed(results: Path) -> list[str]:
+    name = "eval_speed.json"
+    p = load(results, name)
+    f, src, s = p["figures"], source(name, p), p.get("setting", {})
+    rows = [
+        [
+            "evaluation, ground truth",
+            num(f["evaluation_control_steps_per_s"]),
+            f"World.step replay {num(f['world_step_alone_control_steps_per_s'])}"
+            f"{'' if f.get('all_replays_reproduce_the_state') else ' (replay state differs!)'}",
+            f"**{ratio(f['ratio_eval_to_world'])}**",
+            ">= 0.8",
+            src,
+        ]
+    ]
+    pred = p.get("predicted")
+    if pred:
+        rows.append(
+            [
+                f"evaluation, predicted (`{pred['preset']}` preset, {pred['torch_threads']} torch thread)",
+                num(pred["evaluation_control_steps_per_s"], 2),
+                f"rig + Predictor {num(pred['rig_plus_predictor_alone_steps_per_s'], 2)}",
+                f"**{ratio(pred['ratio_eval_to_rig_plus_predictor'])}**",
+                "—",
+                src,
+            ]
+        )
+    setting = (
+        f"{s.get('agent')} on {s.get('routes')} {s.get('town')} routes, {s.get('vehicles')} vehicles, at most "
+        f"{s.get('max_steps')} control steps each"
+        if s
+        else ""
+    )
+    extra = [f"Machine load noted by the run: {p['load']}."] if p.get("load") else []
+    return [
+        *run_lines(name, p),
+        "",
+        f"{setting}.",
+        *extra,
+        "",
+        *table(["what", "control steps/s", "reference", "ratio", "target", "source"], rows),
+    ]
+
+
+def driving(results: Path) -> list[str]:
+    from driving_tables import driving_table
+
+    dirs = [ROOT / d for d in DRIVING_DIRS]
+    missing = [d for d in dirs if not (d / "eval_info.json").is_file()]
+    if missing:
+        raise MissingResult(", ".join(str(d.relative_to(ROOT)) + "/eval_info.json" for d in missing))
+    lines = [
+        f"Generated from {', '.join(f'`{d}`' for d in DRIVING_DIRS)} (`eval_info.json` + `config.json`; "
+        "mean ± std over the repeats, density 60):",
+        "",
+        driving_table(dirs, 60, source_column=True),
+    ]
+    return [
+        *lines,
+        "",
+        "How the episodes of each whole grid (all towns and densities) ended, and their summed episode wall time:",
+        "",
+        *termination_table(dirs),
+    ]
+
+
+def termination_table(dirs: list[Path]) -> list[str]:
+    """Episode ends per agent over the whole grid, and the summed episode wall time (not the grid's clock time)."""
+    runs = []
+    for d in dirs:
+        info = json.loads((d / "eval_info.json").read_text())
+        episodes = info["per_episode"]
+        counts: dict[str, int] = {}
+        for e in episodes:
+            counts[e["termination"]] = counts.get(e["termination"], 0) + 1
+        runs.append((d, info, episodes, counts))
+    kinds = sorted({k for *_, counts in runs for k in counts}, key=lambda k: (k != "route_completed", k))
+    rows = []
+    for d, info, episodes, counts in runs:
+        wall = sum(float(e.get("wall_seconds", 0.0)) for e in episodes)
+        steps = sum(int(e.get("steps", 0)) for e in episodes)
+        sha = str(info.get("provenance", {}).get("git_sha", ""))[:7] or "unknown"
+        rows.append(
+            [
+                episodes[0]["agent"] if episodes else d.name,
+                str(len(episodes)),
+                *(str(counts.get(k, 0)) for k in kinds),
+                f"{wall:,.0f} s",
+                num(steps / wall if wall else None, 0),
+                f"`{d.name}/eval_info.json` @ {sha}",
+            ]
+        )
+    return table(["agent", "episodes", *kinds, "episode wall time", "control steps/s per worker", "source"], rows)
+
+
+@dataclass(frozen=True)
+class Section:
+    render: Callable[[Path], list[str]]
+    command: str  # what produces the missing file
+
+
+SECTIONS: dict[str, Section] = {
+    "world_speed": Section(world_speed, "benchmarks/world_speed.py"),
+    "profile_world": Section(profile_world, "benchmarks/profile_breakdown.py --what world camera datagen"),
+    "sensor_speed": Section(sensor_speed, "benchmarks/sensor_speed.py"),
+    "profile_camera": Section(profile_camera, "benchmarks/profile_breakdown.py --what world camera datagen"),
+    "lidar_speed": Section(lidar_speed, "benchmarks/lidar_speed.py"),
+    "datagen_speed": Section(datagen_speed, "benchmarks/datagen_speed.py"),
+    "profile_datagen": Section(profile_datagen, "benchmarks/profile_breakdown.py --what world camera datagen"),
+    "perception_speed": Section(perception_speed, "benchmarks/perception_speed.py"),
+    "policy_speed": Section(policy_speed, "benchmarks/policy_speed.py"),
+    "eval_speed": Section(eval_speed, "benchmarks/eval_speed.py"),
+    "driving": Section(driving, "mtarl-eval (see the Driving section)"),
+}
+
+
+def render_section(name: str, results: Path) -> str:
+    section = SECTIONS.get(name)
+    if section is None:
+        raise ValueError(f"unknown generated section {name!r} (known: {', '.join(SECTIONS)})")
+    try:
+        lines = section.render(results)
+    except MissingResult as exc:
+        lines = [
+            f"_No result file for this section ({exc} is missing), so no figure is shown: run "
+            f"`{section.command}` to produce it._"
+        ]
+    except (KeyError, TypeError) as exc:
+        raise ValueError(f"section {name}: a result file lacks the field {exc} (rerun its script)") from exc
+    return "\n".join(lines) + "\n"
+
+
+def rewrite(markdown: str, results: Path) -> str:
+    """``markdown`` with every generated section rebuilt from ``results``."""
+    begins = re.findall(r"<!-- tables\.py:begin ([\w-]+) -->", markdown)
+    found = [m.group("name") for m in MARKER.finditer(markdown)]
+    if begins != found:
+        unclosed = sorted(set(begins) - set(found)) or begins
+        raise ValueError(f"unbalanced markers: no matching '<!-- tables.py:end NAME -->' for {', '.join(unclosed)}")
+    return MARKER.sub(
+        lambda m: (
+            f"<!-- tables.py:begin {m['name']} -->\n{render_section(m['name'], results)}"
+            f"<!-- tables.py:end {m['name']} -->"
+        ),
+        markdown,
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--file", type=Path, default=ROOT / "BENCHMARKS.md")
+    parser.add_argument("--results", type=Path, default=RESULTS)
+    parser.add_argument("--check", action="store_true", help="exit 1 if the file is not up to date; write nothing")
+    args = parser.parse_args(argv)
+    try:
+        old = args.file.read_text()
+        new = rewrite(old, args.results)
+    except (OSError, ValueError) as exc:
+        print(f"{args.file}: {exc}", file=sys.stderr)
+        return 2
+    if args.check:
+        if new != old:
+            print(f"{args.file}: generated sections are out of date (run benchmarks/tables.py)", file=sys.stderr)
+            return 1
+        return 0
+    tmp = args.file.with_name(args.file.name + ".partial")
+    tmp.write_text(new)
+    os.replace(tmp, args.file)
+    print(f"rewrote {len(MARKER.findall(new))} section(s) of {args.file}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
