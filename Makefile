@@ -44,9 +44,11 @@ install: system-deps $(STAMP)
 lint: install
 	$(VENV)/bin/ruff check .
 
+# The suite takes ~6 min on 2 cores; the outer timeout turns any hang that pytest-timeout cannot end (a
+# child process joined at interpreter exit) into a failure with output, well inside CI's 90 minutes.
 test: install
 	$(VENV)/bin/ruff check .
-	HF_HUB_OFFLINE=1 HF_DATASETS_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/pytest -q
+	HF_HUB_OFFLINE=1 HF_DATASETS_OFFLINE=1 MPLBACKEND=Agg timeout --kill-after=60 2700 $(VENV)/bin/pytest -q
 
 demo: install
 	HF_HUB_OFFLINE=1 MPLBACKEND=Agg $(VENV)/bin/mtarl-data demo --out out/demo

@@ -147,29 +147,66 @@ def test_resume_continues_the_step_count(tiny_data, tmp_path):
     assert train_steps == list(range(1, 9))
 
 
-def _ddp_worker(rank: int, world: int, port: int, data: str, out: str, result_dir: str) -> None:
-    import os
+_DDP_WORKER = """
+import json, os, sys
+from pathlib import Path
 
-    os.environ.update(MASTER_ADDR="127.0.0.1", MASTER_PORT=str(port), RANK=str(rank), WORLD_SIZE=str(world),
-                      LOCAL_RANK=str(rank))
-    torch.set_num_threads(1)
-    result = train(_config(data, out, max_steps=3, batch_size=2, freeze_batchnorm=True,
-                           model_overrides=_overrides() | {"dropout": 0.0}))
-    (Path(result_dir) / f"rank{rank}.json").write_text(json.dumps(result["losses"]))
+import torch
+
+from perception.config import BEVConfig
+from perception.train import TrainConfig, train
+
+rank, data, out, result_dir, tiny = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4], json.loads(sys.argv[5])
+tiny["bev"] = BEVConfig(**tiny["bev"])
+torch.set_num_threads(1)
+cfg = TrainConfig(data=(data,), out=out, preset="cpu", train_towns=("procedural:1",), val_fraction=0.0, epochs=50,
+                  batch_size=2, lr=1e-3, warmup_steps=1, max_steps=3, freeze_batchnorm=True,
+                  model_overrides=tiny | {"dropout": 0.0})
+result = train(cfg)
+(Path(result_dir) / f"rank{rank}.json").write_text(json.dumps(result["losses"]))
+# Skip interpreter teardown: a rank once finished and wrote its losses, then never exited (gloo / thread
+# teardown under load, not reproducible on demand); that is not what this test checks.
+sys.stdout.flush(); sys.stderr.flush()
+os._exit(0)
+"""
 
 
 @pytest.mark.slow
 def test_ddp_two_cpu_processes_match_one_process(tiny_data, tmp_path):
+    import os
     import socket
-
-    import torch.multiprocessing as mp
+    import subprocess
+    import sys
 
     single = train(_config(tiny_data, tmp_path / "single", max_steps=3, batch_size=4, freeze_batchnorm=True,
                            model_overrides=_overrides() | {"dropout": 0.0}))
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))
         port = sock.getsockname()[1]
-    mp.spawn(_ddp_worker, args=(2, port, str(tiny_data), str(tmp_path / "ddp"), str(tmp_path)), nprocs=2)
+    # Two plain subprocesses (not torch.multiprocessing.spawn): a rank that hangs is killed at the deadline
+    # instead of being joined forever by multiprocessing's exit handler, which once held a CI run to its limit.
+    script = tmp_path / "ddp_worker.py"
+    script.write_text(_DDP_WORKER)
+    logs = [open(tmp_path / f"rank{rank}.log", "w") for rank in range(2)]
+    procs = [subprocess.Popen([sys.executable, str(script), str(rank), str(tiny_data), str(tmp_path / "ddp"),
+                               str(tmp_path), json.dumps(TINY_MODEL)],
+                              env=os.environ | {"MASTER_ADDR": "127.0.0.1", "MASTER_PORT": str(port),
+                                                "RANK": str(rank), "WORLD_SIZE": "2", "LOCAL_RANK": str(rank),
+                                                "PYTHONPATH": str(Path(__file__).resolve().parents[2])},
+                              stdout=log, stderr=subprocess.STDOUT) for rank, log in enumerate(logs)]
+    try:
+        codes = [proc.wait(timeout=300) for proc in procs]
+    except subprocess.TimeoutExpired:
+        codes = None
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+        for log in logs:
+            log.close()
+    tails = "\n".join(f"rank {r}: " + (tmp_path / f"rank{r}.log").read_text()[-2000:] for r in range(2))
+    assert codes == [0, 0], f"DDP ranks exited {codes} (None: killed after 300 s)\n{tails}"
     ddp = json.loads((tmp_path / "rank0.json").read_text())
     assert json.loads((tmp_path / "rank1.json").read_text()) == pytest.approx(ddp, rel=1e-6)
     assert ddp == pytest.approx(single["losses"], rel=1e-4)
