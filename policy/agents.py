@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from data_engine.config_io import DictConfig
 from data_engine.sim.planner import RoadOption
 from policy.env import decode_observation
 
@@ -70,7 +71,7 @@ class ExpertAgent:
 
 # ---------------------------------------------------------------------- CAL rule-based controller
 @dataclass(frozen=True)
-class CALConfig:
+class CALConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_from_dict)
     """CAL's rule-based affordance controller (xl-sr/CAL ``CAL_agent.py``, ``controller/params``), adapted.
 
     CAL works in km/h at CARLA's 20 fps with a wall-clock PID; we keep its km/h laws and gains and

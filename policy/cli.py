@@ -5,25 +5,28 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
+from dataclasses import fields
 from pathlib import Path
 
 from data_engine.config_cli import add_config_arguments, config_from_args
 from data_engine.sim.planner import RouteError
-from policy.env import OBSERVATION_SOURCES, EnvConfig
+from policy.env import EnvConfig
 from policy.error_model import ErrorModelError
 from policy.reward import RewardConfig
 
 BAD_INPUT = (ValueError, FileNotFoundError, RouteError, ErrorModelError)
 
 
-def _env_args(p: argparse.ArgumentParser) -> None:
-    """One option per EnvConfig field (help, names, defaults: the field metadata), plus --reward."""
-    add_config_arguments(p, EnvConfig, dest_prefix=_ENV)
-    p.add_argument("--reward", choices=("dense", "sparse"), default="dense",
-                   help="RewardConfig.shaping: sparse drops R_rule (Table VII)")
-
-
 _ENV = "env."  # namespace prefix of the EnvConfig options (EnvConfig.seed is --env-seed, apart from --seed)
+_REWARD = "reward."
+_REWARD_CLI = ("shaping",)  # RewardConfig fields on the command line (--reward); the coefficients stay in code
+
+
+def _env_args(p: argparse.ArgumentParser) -> None:
+    """One option per EnvConfig field and RewardConfig.shaping (help, names, defaults: the field metadata)."""
+    add_config_arguments(p, EnvConfig, dest_prefix=_ENV)
+    add_config_arguments(p, RewardConfig, exclude=[f.name for f in fields(RewardConfig) if f.name not in _REWARD_CLI],
+                         dest_prefix=_REWARD)
 
 
 def _env_config(args: argparse.Namespace, **overrides: object) -> EnvConfig:
@@ -35,8 +38,8 @@ def _env_config(args: argparse.Namespace, **overrides: object) -> EnvConfig:
     if not hasattr(given, _ENV + "replan_min_length"):  # routes planned at the destination: no longer than random ones
         route_min_length = getattr(given, _ENV + "route_min_length", EnvConfig.route_min_length)
         setattr(given, _ENV + "replan_min_length", min(EnvConfig.replan_min_length, route_min_length))
-    cfg = config_from_args(EnvConfig, given, base=EnvConfig(reward=RewardConfig(shaping=args.reward)),
-                           dest_prefix=_ENV)
+    reward = config_from_args(RewardConfig, given, dest_prefix=_REWARD)
+    cfg = config_from_args(EnvConfig, given, base=EnvConfig(reward=reward), dest_prefix=_ENV)
     load_town(cfg.town)  # unknown town / unreadable net -> one clear error before anything starts
     return cfg
 
@@ -65,13 +68,13 @@ def _cmd_train(args: argparse.Namespace) -> int:
 
 
 def _cmd_evaluate_quick(args: argparse.Namespace) -> int:
-    from policy.quick_eval import evaluate_quick
+    from policy.quick_eval import QuickEvalConfig, evaluate_quick
 
+    run = config_from_args(QuickEvalConfig, args)
     env_cfg = _env_config(args)
-    result = evaluate_quick(env_cfg, args.agent, args.episodes, args.seed, args.max_steps,
-                            Path(args.out) if args.out else None)
+    result = evaluate_quick(env_cfg, run)
     s = result["summary"]
-    print(f"{args.agent} on {env_cfg.town} ({env_cfg.observation}, {env_cfg.num_vehicles} vehicles), "
+    print(f"{run.agent} on {env_cfg.town} ({env_cfg.observation}, {env_cfg.num_vehicles} vehicles), "
           f"{s['episodes']} episodes: "
           f"reward {s['mean_reward']:.1f}, distance {s['mean_distance_m']:.0f} m, progress "
           f"{s['mean_progress']:.2f} routes, speed {s['mean_speed_kmh']:.1f} km/h, ends {s['terminations']}")
@@ -79,26 +82,26 @@ def _cmd_evaluate_quick(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare_sources(args: argparse.Namespace) -> int:
-    from policy.quick_eval import compare_sources
+    from policy.quick_eval import CompareSourcesConfig, compare_sources
 
+    run = config_from_args(CompareSourcesConfig, args)
     configs = {}
-    for source in args.sources:
+    for source in run.sources:
         configs[source] = _env_config(args, observation=source)
         _check_sources(configs[source])
-    result = compare_sources(configs, args.agent, args.episodes, args.seed, args.max_steps, Path(args.out))
+    result = compare_sources(configs, run)
     for name, entry in result["sources"].items():
         d = entry["driving"]
         print(f"{name}: reward {d['mean_reward']:.1f}, distance {d['mean_distance_m']:.0f} m, progress "
               f"{d['mean_progress']:.2f}, ends {d['terminations']}")
-    print(f"details: {args.out}")
+    print(f"details: {run.out}")
     return 0
 
 
 def _cmd_fit_error_model(args: argparse.Namespace) -> int:
-    from policy.error_model import ErrorModel
+    from policy.error_model import FitErrorModelConfig, fit_error_model
 
-    model = ErrorModel.fit_parquet(Path(args.predictions), fps=args.fps)
-    path = model.save(Path(args.out))
+    model, path = fit_error_model(config_from_args(FitErrorModelConfig, args))
     summary = ", ".join(f"{k} {v:.3f}" for k, v in model.summary().items() if "rate" in k)
     print(f"{path}: fitted on {model.meta['frames']} frames / {model.meta['episodes']} episodes; {summary}")
     return 0
@@ -107,33 +110,31 @@ def _cmd_fit_error_model(args: argparse.Namespace) -> int:
 def _cmd_demo(args: argparse.Namespace) -> int:
     from policy.demo import PolicyDemoConfig, run_policy_demo
 
-    summary = run_policy_demo(PolicyDemoConfig(out=args.out, steps=args.steps, seed=args.seed))
+    config = config_from_args(PolicyDemoConfig, args)
+    summary = run_policy_demo(config)
     for name, s in summary["agents"].items():
         print(f"{name:>7}: reward {s['mean_reward']:8.1f}  distance {s['mean_distance_m']:6.0f} m  "
               f"progress {s['mean_progress']:.2f}  ends {s['terminations']}")
-    print(f"{args.out}/policy_demo.json, reward curve {summary['reward_curve']}")
+    print(f"{config.out}/policy_demo.json, reward curve {summary['reward_curve']}")
     return 0
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from policy.train import plot_reward_curves
+    from policy.train import PlotConfig, plot_runs
 
-    runs = {}
-    for item in args.run:
-        label, sep, path = item.partition("=")
-        if not sep:
-            raise ValueError(f"--run {item!r}: expected LABEL=DIR")
-        csv_path = Path(path) / "progress.csv"
-        if not csv_path.is_file():
-            raise FileNotFoundError(f"{csv_path}: no progress.csv in that run directory")
-        runs[label] = csv_path
-    out = plot_reward_curves(runs, Path(args.out), window=args.window)
-    print(f"{out}: reward curves of {', '.join(runs)}")
+    config = config_from_args(PlotConfig, args, base=PlotConfig(out=args.out, runs=tuple(args.run)))
+    out = plot_runs(config)
+    if out is None:
+        raise ValueError(f"--run: no episodes in {[r.partition('=')[2] for r in config.runs]} to plot")
+    print(f"{out}: reward curves of {', '.join(r.partition('=')[0] for r in config.runs)}")
     return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from policy.train import TrainConfig
+    from policy.demo import PolicyDemoConfig
+    from policy.error_model import FitErrorModelConfig
+    from policy.quick_eval import CompareSourcesConfig, QuickEvalConfig
+    from policy.train import PlotConfig, TrainConfig
 
     parser = argparse.ArgumentParser(prog="mtarl-policy", description=__doc__)
     parser.add_argument("-v", "--verbose", action="store_true")
@@ -148,41 +149,26 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("evaluate-quick", help="a few seeded episodes of one agent (sanity check, not mtarl-eval)")
     _env_args(p)
-    p.add_argument("--agent", required=True, help="expert | rule | random | sac:PATH")
-    p.add_argument("--episodes", type=int, default=5)
-    p.add_argument("--seed", type=int, default=0, help="first episode seed")
-    p.add_argument("--max-steps", type=int, default=None, help="stop each episode after this many steps")
-    p.add_argument("--out", help="JSON with the per-episode records and the summary")
+    add_config_arguments(p, QuickEvalConfig)
     p.set_defaults(func=_cmd_evaluate_quick)
 
     p = sub.add_parser("compare-sources", help="one agent, same seeds, several sources (noisy vs predicted)")
     _env_args(p)
-    p.add_argument("--sources", nargs="+", choices=OBSERVATION_SOURCES, default=["noisy", "predicted"])
-    p.add_argument("--agent", required=True, help="expert | rule | random | sac:PATH")
-    p.add_argument("--episodes", type=int, default=5)
-    p.add_argument("--seed", type=int, default=0, help="first episode seed")
-    p.add_argument("--max-steps", type=int, default=None)
-    p.add_argument("--out", required=True, help="JSON with driving summaries and observation errors per source")
+    add_config_arguments(p, CompareSourcesConfig)
     p.set_defaults(func=_cmd_compare_sources)
 
     p = sub.add_parser("fit-error-model", help="fit the noisy-observation error model from predictions.parquet")
-    p.add_argument("--predictions", required=True,
-                   help="predictions.parquet of a perception benchmark (or its report directory)")
-    p.add_argument("--out", required=True, help="error-model JSON (put it next to the checkpoint)")
-    p.add_argument("--fps", type=float, default=None,
-                   help="frame rate of frame_index (default: the table's fps column, else 10)")
+    add_config_arguments(p, FitErrorModelConfig)
     p.set_defaults(func=_cmd_fit_error_model)
 
     p = sub.add_parser("demo", help="train a small SAC for a few minutes on a procedural town and compare agents")
-    p.add_argument("--out", required=True)
-    p.add_argument("--steps", type=int, default=5000)
-    p.add_argument("--seed", type=int, default=0)
+    add_config_arguments(p, PolicyDemoConfig)
     p.set_defaults(func=_cmd_demo)
 
     p = sub.add_parser("plot", help="reward curves of several runs in one figure (Fig. 4 style)")
+    add_config_arguments(p, PlotConfig)
+    # PlotConfig.runs (cli=None): repeatable, which config_cli's one-option-per-field form does not express
     p.add_argument("--run", action="append", required=True, help="LABEL=RUN_DIR (repeatable)")
-    p.add_argument("--out", required=True, help="PNG path")
-    p.add_argument("--window", type=int, default=20, help="rolling-mean window (episodes)")
     p.set_defaults(func=_cmd_plot)
     return parser
 

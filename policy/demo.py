@@ -11,10 +11,12 @@ paper trains 2M steps; the episode reward is still rising at 10k, see ``sac/rewa
 from __future__ import annotations
 
 import logging
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from data_engine.config_cli import option
+from data_engine.config_io import DictConfig
 from data_engine.jsonio import write_json
 from policy.env import DrivingEnv, EnvConfig
 from policy.quick_eval import run_episodes, summarise
@@ -24,13 +26,15 @@ logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
-class PolicyDemoConfig:
-    out: str
-    steps: int = 5000  # ~1 min on 2 cores
-    learning_starts: int = 300
-    episodes: int = 3
-    episode_steps: int = 200
-    seed: int = 0
+class PolicyDemoConfig(DictConfig):
+    """``mtarl-policy demo`` (help / cli: its options, derived by data_engine.config_cli)."""
+
+    out: str = option(help="output directory (the SAC run in OUT/sac, the comparison in OUT/policy_demo.json)")
+    steps: int = option(5000, "SAC training env steps (~1 min on 2 cores)")
+    learning_starts: int = option(300, "env steps of random actions before the first update (< steps)")
+    episodes: int = option(3, "seeded evaluation episodes per agent")
+    episode_steps: int = option(200, "control steps per episode (training and evaluation)")
+    seed: int = option(0, "seed of SAC and of the evaluation episodes")
 
     def __post_init__(self) -> None:
         for name in ("steps", "episodes", "episode_steps"):
@@ -57,7 +61,7 @@ def run_policy_demo(config: PolicyDemoConfig) -> dict[str, Any]:
     seeds = [10_000 + config.seed + k for k in range(config.episodes)]
     agents = {"sac": f"sac:{final}", "rule": "rule", "expert": "expert", "random": "random"}
     results = {name: summarise(run_episodes(env, spec, seeds, config.episode_steps)) for name, spec in agents.items()}
-    summary = {"config": asdict(config), "env": env_cfg.to_dict(), "seeds": seeds, "agents": results,
+    summary = {"config": config.to_dict(), "env": env_cfg.to_dict(), "seeds": seeds, "agents": results,
                "reward_curve": str(run_dir / "reward_curve.png"), "policy": str(final)}
     write_json(out / "policy_demo.json", summary)
     return summary

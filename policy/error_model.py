@@ -41,6 +41,8 @@ from data_engine.affordances import (
     REGRESSION_NAMES,
     spec_as_dict,
 )
+from data_engine.config_cli import option
+from data_engine.config_io import DictConfig
 
 logger = logging.getLogger(__name__)
 
@@ -57,6 +59,25 @@ DEFAULT_EDGES: dict[str, list[float]] = {
 
 class ErrorModelError(ValueError):
     """An error-model file or a predictions table that cannot be used."""
+
+
+@dataclass(frozen=True)
+class FitErrorModelConfig(DictConfig):
+    """``mtarl-policy fit-error-model`` (help / cli: its options, derived by data_engine.config_cli)."""
+
+    predictions: str = option(help="predictions.parquet of a perception benchmark (or its report directory)")
+    out: str = option(help="error-model JSON (put it next to the checkpoint)")
+    fps: float | None = option(None, "frame rate of frame_index (None: the table's fps column, else 10)")
+
+    def __post_init__(self) -> None:
+        if self.fps is not None and not (math.isfinite(self.fps) and self.fps > 0):
+            raise ValueError(f"FitErrorModelConfig.fps must be a number > 0 or None, got {self.fps!r}")
+
+
+def fit_error_model(config: FitErrorModelConfig) -> tuple[ErrorModel, Path]:
+    """Fit from ``config.predictions`` and save to ``config.out`` (atomic); (model, path written)."""
+    model = ErrorModel.fit_parquet(Path(config.predictions), fps=config.fps)
+    return model, model.save(Path(config.out))
 
 
 def _to_10hz_eigen(lam: float, fps: float) -> float:

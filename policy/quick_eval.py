@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import Counter
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -10,9 +11,58 @@ import numpy as np
 from tqdm import tqdm
 
 from data_engine.affordances import CATEGORICAL_NAMES, REGRESSION_NAMES
+from data_engine.config_cli import option
+from data_engine.config_io import DictConfig
 from data_engine.jsonio import write_json
 from policy.agents import load_agent
-from policy.env import DrivingEnv, EnvConfig
+from policy.env import OBSERVATION_SOURCES, DrivingEnv, EnvConfig
+
+AGENT_HELP = "expert | rule | random | sac:PATH"
+
+
+def _check_episodes(cfg: Any) -> None:
+    name = type(cfg).__name__
+    if isinstance(cfg.episodes, bool) or not isinstance(cfg.episodes, int) or cfg.episodes < 1:
+        raise ValueError(f"{name}.episodes must be an integer >= 1, got {cfg.episodes!r}")
+    if cfg.max_steps is not None and (not isinstance(cfg.max_steps, int) or cfg.max_steps < 1):
+        raise ValueError(f"{name}.max_steps must be an integer >= 1 or None, got {cfg.max_steps!r}")
+    if not cfg.agent:
+        raise ValueError(f"{name}.agent must name an agent ({AGENT_HELP})")
+
+
+# help / cli: the mtarl-policy evaluate-quick / compare-sources options (data_engine.config_cli derives them)
+@dataclass(frozen=True)
+class QuickEvalConfig(DictConfig):
+    """``mtarl-policy evaluate-quick``: one agent on ``episodes`` seeded episodes (seeds seed, seed + 1, ...)."""
+
+    agent: str = option(help=AGENT_HELP)
+    episodes: int = option(5, "episodes")
+    seed: int = option(0, "first episode seed")
+    max_steps: int | None = option(None, "stop each episode after this many steps (None: the env's cap)")
+    out: str | None = option(None, "JSON with the per-episode records and the summary")
+
+    def __post_init__(self) -> None:
+        _check_episodes(self)
+
+
+@dataclass(frozen=True)
+class CompareSourcesConfig(DictConfig):
+    """``mtarl-policy compare-sources``: one agent, the same seeds, under several observation sources."""
+
+    agent: str = option(help=AGENT_HELP)
+    out: str = option(help="JSON with driving summaries and observation errors per source")
+    sources: tuple[str, ...] = option(("noisy", "predicted"), "observation sources to compare",
+                                      choices=OBSERVATION_SOURCES)
+    episodes: int = option(5, "episodes per source")
+    seed: int = option(0, "first episode seed")
+    max_steps: int | None = option(None, "stop each episode after this many steps (None: the env's cap)")
+
+    def __post_init__(self) -> None:
+        _check_episodes(self)
+        bad = [s for s in self.sources if s not in OBSERVATION_SOURCES]
+        if not self.sources or bad:
+            raise ValueError(f"CompareSourcesConfig.sources must be some of {list(OBSERVATION_SOURCES)}, "
+                             f"got {list(self.sources)}")
 
 
 class ObservationErrors:
@@ -85,32 +135,32 @@ def _write_result(out: Path, result: dict[str, Any]) -> None:
     write_json(out, result)
 
 
-def evaluate_quick(env_cfg: EnvConfig, agent_spec: str, episodes: int, seed: int, max_steps: int | None,
-                   out: Path | None) -> dict[str, Any]:
+def evaluate_quick(env_cfg: EnvConfig, run: QuickEvalConfig) -> dict[str, Any]:
+    """``run.agent`` on ``run.episodes`` seeded episodes of ``env_cfg``; written to ``run.out`` when set."""
     env = DrivingEnv(env_cfg)
     try:
-        seeds = [seed + k for k in range(episodes)]
-        records = run_episodes(env, agent_spec, seeds, max_steps, progress=True)
+        seeds = [run.seed + k for k in range(run.episodes)]
+        records = run_episodes(env, run.agent, seeds, run.max_steps, progress=True)
     finally:
         env.close()
-    result = {"agent": agent_spec, "env": env_cfg.to_dict(), "max_steps": max_steps, "summary": summarise(records),
-              "episodes": records}
-    if out is not None:
-        _write_result(Path(out), result)
+    result = {"agent": run.agent, "config": run.to_dict(), "env": env_cfg.to_dict(), "max_steps": run.max_steps,
+              "summary": summarise(records), "episodes": records}
+    if run.out is not None:
+        _write_result(Path(run.out), result)
     return result
 
 
-def compare_sources(configs: dict[str, EnvConfig], agent_spec: str, episodes: int, seed: int,
-                    max_steps: int | None, out: Path | None) -> dict[str, Any]:
+def compare_sources(configs: dict[str, EnvConfig], run: CompareSourcesConfig) -> dict[str, Any]:
     """The same agent on the same seeds under several observation sources (e.g. ``noisy`` vs ``predicted``):
     driving outcomes and the observed-vs-true affordance errors the agent saw, per source."""
-    seeds = [seed + k for k in range(episodes)]
-    result: dict[str, Any] = {"agent": agent_spec, "seeds": seeds, "max_steps": max_steps, "sources": {}}
+    seeds = [run.seed + k for k in range(run.episodes)]
+    result: dict[str, Any] = {"agent": run.agent, "config": run.to_dict(), "seeds": seeds,
+                              "max_steps": run.max_steps, "sources": {}}
     for name, cfg in configs.items():
         env = DrivingEnv(cfg)
         errors = ObservationErrors()
         try:
-            records = run_episodes(env, agent_spec, seeds, max_steps, progress=True, errors=errors)
+            records = run_episodes(env, run.agent, seeds, run.max_steps, progress=True, errors=errors)
         finally:
             env.close()
         result["sources"][name] = {"env": cfg.to_dict(), "driving": summarise(records),
@@ -124,6 +174,5 @@ def compare_sources(configs: dict[str, EnvConfig], agent_spec: str, episodes: in
                                    if a["observation_errors"][k] is not None and b["observation_errors"][k]
                                    is not None else None for k in a["observation_errors"]},
             "of": f"{names[0]} - {names[1]}"}
-    if out is not None:
-        _write_result(Path(out), result)
+    _write_result(Path(run.out), result)
     return result

@@ -61,6 +61,7 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Literal
 
+from data_engine.config_cli import option
 from data_engine.config_io import DictConfig
 from data_engine.sim.oracle import STOP_SPEED
 
@@ -75,7 +76,9 @@ RULE_KINDS: frozenset[str] = frozenset({"red_light", "stop_sign", "pedestrian"})
 class RewardConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_from_dict)
     """Coefficients of the paper's reward (defaults as printed) and our documented choices."""
 
-    shaping: Literal["dense", "sparse"] = "dense"
+    # the one field on the command line (mtarl-policy --reward); the coefficients stay the paper's unless set in code
+    shaping: Literal["dense", "sparse"] = option("dense", "reward shaping: sparse drops R_rule (Table VII)",
+                                                 cli="--reward")
     # R_lane
     w_l1: float = 1.0
     w_l2: float = 0.2

@@ -24,11 +24,12 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from data_engine.config_io import DictConfig
 from policy.env import decode_observation
 
 
 @dataclass(frozen=True)
-class SafetyConfig:
+class SafetyConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_from_dict)
     decel: float = 4.0  # m/s^2 assumed for the braking distance
     margin: float = 4.0  # m added to the braking distance
     stop_margin: float = 1.0  # m before the line where the shield aims to stand

@@ -39,7 +39,7 @@ from typing import Any, Literal
 import numpy as np
 
 from data_engine.config_cli import option
-from data_engine.config_io import config_from_dict
+from data_engine.config_io import DictConfig
 from data_engine.jsonio import write_json
 from policy.env import DrivingEnv, EnvConfig, Termination
 from policy.reward import TERM_NAMES
@@ -57,7 +57,7 @@ class ResumeError(ValueError):
 
 
 @dataclass(frozen=True)
-class TrainConfig:
+class TrainConfig(DictConfig):  # from_dict: config_io.config_from_dict (unknown keys an error, JSON lists -> tuples)
     """SAC hyper-parameters (paper Table II defaults; the rest SB3's defaults) and run settings."""
 
     # help / cli: the mtarl-policy train options (data_engine.config_cli derives them from these fields)
@@ -108,14 +108,8 @@ class TrainConfig:
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)
-        data["net_arch"] = list(self.net_arch)
+        data["net_arch"] = list(self.net_arch)  # as config.json holds it, so a resume compares like with like
         return data
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
-        """The inverse of :meth:`to_dict` (:func:`data_engine.config_io.config_from_dict`: unknown keys are an
-        error, nested configs and tuples rebuilt from JSON)."""
-        return config_from_dict(cls, data)
 
 
 def _is_number(text: str) -> bool:
@@ -431,6 +425,40 @@ def train(cfg: TrainConfig, resume: bool = False) -> Path:
 
 
 # ---------------------------------------------------------------------- plots
+@dataclass(frozen=True)
+class PlotConfig(DictConfig):
+    """``mtarl-policy plot``: reward curves of several runs in one figure (help / cli: its options).
+
+    ``runs`` is ``LABEL=RUN_DIR`` entries; on the command line it is the repeatable ``--run`` (an append
+    option, which data_engine.config_cli does not derive), so it has ``cli=None``.
+    """
+
+    out: str = option(help="PNG path")
+    runs: tuple[str, ...] = option((), "LABEL=RUN_DIR entries", cli=None)
+    window: int = option(20, "rolling-mean window (episodes)")
+
+    def __post_init__(self) -> None:
+        if not self.runs:
+            raise ValueError("PlotConfig.runs: give at least one LABEL=RUN_DIR (--run)")
+        for item in self.runs:
+            if not item.partition("=")[1] or not item.partition("=")[0]:
+                raise ValueError(f"PlotConfig.runs: {item!r} is not LABEL=RUN_DIR")
+        if isinstance(self.window, bool) or not isinstance(self.window, int) or self.window < 1:
+            raise ValueError(f"PlotConfig.window must be an integer >= 1, got {self.window!r}")
+
+
+def plot_runs(config: PlotConfig) -> Path | None:
+    """:func:`plot_reward_curves` of ``config.runs``; FileNotFoundError names a run directory without progress.csv."""
+    runs = {}
+    for item in config.runs:
+        label, _, path = item.partition("=")
+        csv_path = Path(path) / "progress.csv"
+        if not csv_path.is_file():
+            raise FileNotFoundError(f"{csv_path}: no progress.csv in that run directory")
+        runs[label] = csv_path
+    return plot_reward_curves(runs, Path(config.out), window=config.window)
+
+
 def plot_reward_curves(runs: dict[str, Path], path: Path, window: int = 20) -> Path | None:
     """Episode reward vs env steps (rolling mean and band), one line per run, like the paper's Fig. 4."""
     import matplotlib
