@@ -30,7 +30,15 @@ Values the paper leaves open, and what we chose (also in the README):
   i.e. 0.2 m/s).
 - ``I_free``: 1 when no stopping constraint is active (``world.stopping_constraint() is None``),
   so standing still at a red light, a stop line, behind a stopped queue or for a pedestrian is not
-  punished as "not moving".
+  punished as "not moving". **Deviation: a constraint farther than ``hold_distance`` (6 m) does not
+  excuse standing** (``I_free`` = 1 there too, :func:`is_free`): the paper's "free" would let a car park
+  anywhere before a light, stop sign or queue within D = 30 m without the "not moving" penalty, and SAC
+  did (red team R1: standing 14-28 m before a stop sign until the time cap, ~1.4 per step with no risk).
+  The expert stands 3-4 m before its stand point (town03, 60 vehicles, 4 seeds: p95 4.0 m at red lights and
+  junction yields, 3.0 m behind a stopped lead), CAL's rule agent 2.0 m before red lights and 5.0 m behind a
+  stopped lead (p95); 6 m leaves room for both. The no-progress *counter* is the world's
+  (``World.no_progress_steps``, suspended while any constraint is active); the red team's R1 asks the world
+  to suspend it only near the stand point as well.
 - ``R_rule``'s ``d(t)``: the distance of that same active stopping constraint. **Deviation:** R_rule
   (penalty and bonus) applies only to the paper's rule constraints -- red light, stop sign, pedestrian
   (``RULE_KINDS``) -- not to ``VEHICLE`` (a stopped / slow lead, a queue) or ``JUNCTION_YIELD``, which
@@ -103,6 +111,7 @@ class RewardConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.confi
     stop_match_distance: float = 2.0  # m: same kind and stand point within this = the same stop
     # v_des / v_max
     stop_decel: float = 2.0  # m/s^2 of the stopping profile that caps v_des near a constraint
+    hold_distance: float = 6.0  # m: a stopping constraint farther than this does not make I_free 0, deviation
     min_v_max: float = 1.0  # floor of v_max (the lane speed limit), m/s
     # R_event (one-time rewards, Table III)
     red_light_violation: float = -100.0
@@ -119,7 +128,7 @@ class RewardConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.confi
         if self.shaping not in ("dense", "sparse"):
             raise ValueError(f"RewardConfig.shaping must be 'dense' or 'sparse', got {self.shaping!r}")
         for name in ("waypoint_spacing", "d_stop", "v_stop", "stop_zone", "stop_decel", "min_v_max", "v_stop_sign",
-                     "stop_match_distance"):
+                     "stop_match_distance", "hold_distance"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ValueError(f"RewardConfig.{name} must be a finite number > 0, got {value!r}")
@@ -226,6 +235,11 @@ def smooth_reward(cfg: RewardConfig, steer: float, prev_steer: float, relative_a
                   prev_relative_angle: float) -> float:
     dtheta = abs(math.remainder(relative_angle - prev_relative_angle, 2.0 * math.pi))
     return cfg.w_sm1 * abs(steer - prev_steer) + cfg.w_sm2 * dtheta
+
+
+def is_free(cfg: RewardConfig, constraint_distance: float | None) -> bool:
+    """I_free: nothing holds the car here -- no active stopping constraint, or one farther than ``hold_distance``."""
+    return constraint_distance is None or float(constraint_distance) > cfg.hold_distance
 
 
 def progress_reward(cfg: RewardConfig, delta_k: float, free: bool) -> float:
@@ -335,7 +349,7 @@ def compute_reward(cfg: RewardConfig, x: RewardInputs, stop: FullStop | None = N
         lane=lane_reward(cfg, x.lateral_distance, x.relative_angle),
         speed=speed_reward(cfg, x.speed, v_des, vmax),
         smooth=smooth_reward(cfg, x.steer, x.prev_steer, x.relative_angle, x.prev_relative_angle),
-        prog=progress_reward(cfg, waypoint_increment(cfg, x.progress_delta), x.constraint_distance is None),
+        prog=progress_reward(cfg, waypoint_increment(cfg, x.progress_delta), is_free(cfg, x.constraint_distance)),
         rule=rule_reward(cfg, x.constraint_kind, x.constraint_distance, x.speed, vmax, stop, x.bonus_steps_used),
         event=event_reward(cfg, x.termination, x.destinations),
     )

@@ -15,6 +15,7 @@ from policy.reward import (
     desired_speed,
     event_reward,
     full_stop,
+    is_free,
     lane_reward,
     progress_reward,
     rule_reward,
@@ -86,6 +87,22 @@ def test_progress_term_free_and_held() -> None:
     assert progress_reward(CFG, 0.0, free=True) == pytest.approx(-0.4)  # standing on a free road
     assert progress_reward(CFG, 0.01, free=True) == pytest.approx(0.4 * (0.01 - 1.0))  # creeping counts as still
     assert progress_reward(CFG, 0.0, free=False) == 0.0  # held by a constraint: no penalty
+
+
+def test_a_far_constraint_does_not_excuse_standing() -> None:
+    """I_free (red team R1): only a constraint within hold_distance (6 m) holds the car; 18 m before a stop
+    sign standing is "not moving" (SAC parked there until the time cap at ~1.4 per step)."""
+    assert CFG.hold_distance == 6.0
+    assert is_free(CFG, None) and is_free(CFG, 6.01) and is_free(CFG, 18.0)
+    assert not is_free(CFG, 6.0) and not is_free(CFG, 4.0) and not is_free(CFG, 0.0)
+    for kind in ("stop_sign", "red_light", "vehicle", "junction_yield", "pedestrian"):
+        parked = compute_reward(CFG, _inputs(constraint_distance=18.0, constraint_kind=kind, speed=0.0,
+                                             progress_delta=0.0))
+        assert parked.prog == pytest.approx(-0.4), kind  # was 0.0
+        waiting = compute_reward(CFG, _inputs(constraint_distance=4.0, constraint_kind=kind, speed=0.0,
+                                              progress_delta=0.0))
+        assert waiting.prog == 0.0, kind  # where the expert stands (3-4 m): still held
+    assert is_free(RewardConfig(hold_distance=20.0), 18.0) is False
 
 
 def _rule(kind: str | None, d: float | None, v: float, vmax: float = 10.0, cfg: RewardConfig = CFG,

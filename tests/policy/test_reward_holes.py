@@ -128,3 +128,28 @@ def test_a_creeping_car_ends_with_no_progress() -> None:
             break
     assert info["termination"] == Termination.NO_PROGRESS and k == 50
     assert 1.0 < info["distance_m"] < 2.5
+
+
+def test_parking_far_before_a_stop_sign_is_not_moving() -> None:
+    """Red team R1: SAC stood 14-28 m before a stop sign until the time cap, ~1.4 per step with no risk,
+    because any stopping constraint within 30 m made I_free 0. Now only one within hold_distance (6 m) does."""
+    env = make()
+    _at_line(env, light=False, gap=18.0)
+    world = env.world
+    c = world.stopping_constraint()
+    assert c.kind == "stop_sign" and 17.0 < c.distance < 19.0
+    progs, totals = [], []
+    for _ in range(20):
+        _, reward, terminated, truncated, info = env.step(BRAKE)
+        assert not (terminated or truncated)
+        progs.append(info["reward_prog"])
+        totals.append(reward)
+    assert world.ego.speed < 0.01 and world.stopping_constraint().kind == "stop_sign"
+    assert progs[-10:] == pytest.approx([-0.4] * 10)  # the "not moving" penalty (was 0.0)
+    assert max(totals[-10:]) < 1.2  # was ~1.6: lane 1.2 + speed 0.4 (v_des 8.5 m/s)
+    # Standing where the expert stands at a red light (4 m before the line) is still held: no penalty.
+    _at_line(env, light=True, gap=4.0)
+    for _ in range(5):
+        _, _, _, _, info = env.step(BRAKE)
+    c = env.world.stopping_constraint()
+    assert c.kind == "red_light" and 3.5 < c.distance < 4.5 and info["reward_prog"] == 0.0
