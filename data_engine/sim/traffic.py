@@ -31,6 +31,7 @@ _SHADOW_SPAN = np.arange(-2, 3)
 ROW_CAPACITY = 768
 ROW_BACK = 12  # waypoints kept behind a vehicle when its row is rebuilt
 LOOKAHEAD = 48  # waypoints scanned for a leader (~48 m)
+AXLE_FRACTION = 0.3  # axles at +-30 % of the body length from its centre (wheelbase ~60 %)
 EGO_ID_OFFSET = 0  # occupant ids: [0, N) vehicles, N ego, N+1.. pedestrians, then static
 
 
@@ -420,17 +421,28 @@ class Traffic:
         self._compute_poses()
 
     # ------------------------------------------------------------------ poses
+    def _row_points(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Positions at fractional row indices ``pos`` (one per vehicle) and the first waypoint's id."""
+        base = np.maximum(np.minimum(pos.astype(np.int64), self.row_len - 2), 0)
+        frac = np.clip(pos - base, 0.0, 1.0)
+        g0 = self.row[self._arange, base]
+        p0 = self.net.wp_xy[g0]
+        p1 = self.net.wp_xy[self.row[self._arange, base + 1]]
+        return p0 + (p1 - p0) * frac[:, None], g0
+
     def _compute_poses(self) -> None:
         net = self.net
-        base = np.minimum(self.pos.astype(np.int64), self.row_len - 2)
-        base = np.maximum(base, 0)
-        frac = self.pos - base
-        g0 = self.row[self._arange, base]
-        g1 = self.row[self._arange, base + 1]
-        p0 = net.wp_xy[g0]
-        p1 = net.wp_xy[g1]
-        p = p0 + (p1 - p0) * frac[:, None]
-        heading = net.wp_heading[g0]
+        p, g0 = self._row_points(self.pos)
+        # The body is oriented along the chord between its axles (the path points AXLE_FRACTION of the length
+        # ahead and behind; waypoints are ~1 m apart), as a real car's is. The heading of the centre waypoint
+        # swung a 7.5 m truck's rear ~1.4 m out of its lane as its centre entered a turn: Town03 connector
+        # :1820_3_0 hit the ego passing on the adjacent :1820_6_0 (town03_01, 20 vehicles, seed 1114197458).
+        axle = AXLE_FRACTION * self.length
+        ahead, _ = self._row_points(np.minimum(self.pos + axle, (self.row_len - 1).astype(float)))
+        behind, _ = self._row_points(np.maximum(self.pos - axle, 0.0))
+        chord = ahead - behind
+        heading = np.where((chord * chord).sum(axis=1) > 0.25, np.arctan2(chord[:, 1], chord[:, 0]),
+                           net.wp_heading[g0])
         if self._any_lateral:
             c, s = np.cos(heading), np.sin(heading)
             self.x = p[:, 0] - s * self.lat

@@ -128,3 +128,30 @@ def test_a_chain_is_not_granted_when_a_later_light_turns_red_before_the_car_gets
     for _ in range(400):
         world.step(EgoControl(0.0, -1.0))
     assert world.traffic.red_light_crossings == 0
+
+
+def test_a_long_vehicle_entering_a_turn_turns_smoothly_and_misses_the_car_beside_it():
+    """Town03 town03_01, 20 vehicles, seed 1114197458: a 7.5 m truck on the right turn :1820_3_0 was drawn along
+    its centre waypoint's heading, which jumps at the kinks of the SUMO shape (174 -> 157 deg), so its rear
+    swung out into the ego passing on the adjacent turn :1820_6_0 (a 23 km/h side collision; the movements do
+    not cross, both cars were in their lanes). The body now lies along the chord between its axles."""
+    from data_engine.sim.geometry import oriented_boxes_overlap
+
+    net = load_town("town03")
+    ids = {ln.lane_id: ln.index for ln in net.lanes}
+    turn = net.lanes[ids[":1820_3_0"]]
+    traffic = Traffic(net, TrafficConfig(num_vehicles=1), 0.05)
+    traffic.length[:], traffic.width[:] = 7.5, 2.4
+    traffic._assign_row(0, [turn.from_lane, turn.index, turn.to_lane])
+    ego = (15.29, 198.86, math.radians(19.3), 4.7, 1.9)  # the ego at the impact, 0.49 m left of its route
+    entry = float(net.lanes[turn.from_lane].length)
+    yaws = []
+    for s in np.arange(entry - 4.0, entry + turn.length + 4.0, 0.25):
+        traffic.s[0] = s
+        traffic._sync_pos(np.array([0]))
+        traffic._compute_poses()
+        yaws.append(float(traffic.yaw[0]))
+        hit = oriented_boxes_overlap(*ego, traffic.x[:1], traffic.y[:1], traffic.yaw[:1], traffic.length[:1],
+                                     traffic.width[:1])
+        assert not np.any(hit), f"truck centre {s - entry:.2f} m into the turn hits the ego"
+    assert np.max(np.abs(np.diff(np.unwrap(yaws)))) < math.radians(5.0)  # no jumps of the waypoint heading
