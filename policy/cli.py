@@ -3,16 +3,20 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import logging
 import sys
-from dataclasses import fields
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from data_engine.config_cli import add_config_arguments, config_from_args
 from data_engine.sim.planner import RouteError
 from policy.env import EnvConfig
 from policy.error_model import ErrorModelError
 from policy.reward import RewardConfig
+
+if TYPE_CHECKING:
+    from policy.train import TrainConfig
 
 BAD_INPUT = (ValueError, FileNotFoundError, RouteError, ErrorModelError)
 
@@ -25,8 +29,8 @@ _REWARD_CLI = ("shaping",)  # RewardConfig fields on the command line (--reward)
 def _env_args(p: argparse.ArgumentParser) -> None:
     """One option per EnvConfig field and RewardConfig.shaping (help, names, defaults: the field metadata)."""
     add_config_arguments(p, EnvConfig, dest_prefix=_ENV)
-    add_config_arguments(p, RewardConfig, exclude=[f.name for f in fields(RewardConfig) if f.name not in _REWARD_CLI],
-                         dest_prefix=_REWARD)
+    coefficients = [f.name for f in dataclasses.fields(RewardConfig) if f.name not in _REWARD_CLI]
+    add_config_arguments(p, RewardConfig, exclude=coefficients, dest_prefix=_REWARD)
 
 
 def _env_config(args: argparse.Namespace, **overrides: object) -> EnvConfig:
@@ -56,12 +60,24 @@ def _check_sources(cfg: EnvConfig) -> None:
             raise FileNotFoundError(f"{path}: perception checkpoint not found")
 
 
-def _cmd_train(args: argparse.Namespace) -> int:
-    from policy.train import TrainConfig, train
+def _train_config(args: argparse.Namespace) -> TrainConfig:
+    """The TrainConfig of ``mtarl-policy train``; ``--resume`` without ``--backend`` keeps the run's backend (an
+    ``auto`` that resolves differently since, e.g. sbx-rl installed later, must not refuse the resume)."""
+    from policy.train import TrainConfig, saved_config
 
     env_cfg = _env_config(args)
-    _check_sources(env_cfg)
-    cfg = config_from_args(TrainConfig, args, base=TrainConfig(env=env_cfg, out=args.out))
+    base = TrainConfig(env=env_cfg, out=args.out)
+    saved = saved_config(Path(args.out)) if args.resume and not hasattr(args, "backend") else None
+    if saved is not None and saved.get("backend") in ("sb3", "sbx"):
+        base = dataclasses.replace(base, backend=saved["backend"])
+    return config_from_args(TrainConfig, args, base=base)
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from policy.train import train
+
+    cfg = _train_config(args)
+    _check_sources(cfg.env)
     final = train(cfg, resume=args.resume)
     print(f"{final}: trained to {cfg.steps} steps; curves in {Path(args.out) / 'reward_curve.png'}")
     return 0

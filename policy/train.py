@@ -33,6 +33,7 @@ import shutil
 import time
 from collections import Counter, deque
 from dataclasses import asdict, dataclass, field
+from functools import cache
 from pathlib import Path
 from typing import Any, Literal
 
@@ -79,10 +80,10 @@ class TrainConfig(DictConfig):  # from_dict: config_io.config_from_dict (unknown
     device: str = option("cpu", "torch device of SAC")
     # small MLPs on CPU: more intra-op threads only add synchronisation
     torch_threads: int = option(1, "torch intra-op threads")
-    # "auto": SBX (the SB3 maintainers' JAX SAC, 1.8-2.1x SB3's update speed here, see BENCHMARKS.md) when the
-    # optional package sbx-rl is installed, else SB3; the resolved name is what config.json records.
+    # "auto": SBX (the SB3 maintainers' JAX SAC, 1.98x SB3's env steps/s here, see BENCHMARKS.md) when the
+    # optional package sbx-rl is installed and imports, else SB3; the resolved name is what config.json records.
     backend: Literal["auto", "sb3", "sbx"] = option(
-        "auto", "auto: sbx (JAX, faster) when sbx-rl is installed, else sb3 (PyTorch)")
+        "auto", "auto: sbx (JAX, ~2x faster) when sbx-rl is installed and imports, else sb3 (PyTorch)")
     progress_bar: bool = option(True, "progress bar (--no-progress: none)", cli="--progress")
 
     def __post_init__(self) -> None:
@@ -335,13 +336,23 @@ def _truncate_progress(path: Path, max_timesteps: int) -> None:
     os.replace(tmp, path)
 
 
+def saved_config(out: Path) -> dict[str, Any] | None:
+    """The ``config`` of the run in ``out`` as its config.json holds it (``TrainConfig.to_dict``), or None."""
+    path = Path(out) / "config.json"
+    if not path.is_file():
+        return None
+    try:
+        return json.loads(path.read_text())["config"]
+    except (json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise ResumeError(f"{path}: not a run config ({exc})") from exc
+
+
 def check_resume(cfg: TrainConfig) -> tuple[Path, dict[str, Any]]:
     """(checkpoint dir, saved state) of the run in ``cfg.out``; ResumeError if it cannot be continued."""
     out = Path(cfg.out)
-    saved_path = out / "config.json"
-    if not saved_path.is_file():
+    saved = saved_config(out)
+    if saved is None:
         raise ResumeError(f"{out}: nothing to resume (no config.json)")
-    saved = json.loads(saved_path.read_text())["config"]
     current = cfg.to_dict()
     diffs = [d for d in config_differences(saved, current) if d.split(" ")[0] not in RESUMABLE_FIELDS]
     if diffs:
@@ -352,10 +363,24 @@ def check_resume(cfg: TrainConfig) -> tuple[Path, dict[str, Any]]:
     return ckpt, json.loads((ckpt / "state.json").read_text())
 
 
+@cache
 def sbx_available() -> bool:
+    """sbx-rl is installed *and* imports (a broken JAX install must not make ``--backend auto`` fail later).
+
+    Imported only when present (then JAX loads once, ~1 s); cached for the process.
+    """
+    import importlib
     import importlib.util
 
-    return importlib.util.find_spec("sbx") is not None
+    if importlib.util.find_spec("sbx") is None:
+        return False
+    try:
+        importlib.import_module("sbx")
+    except Exception as exc:  # an ImportError, or whatever JAX / flax raise at import on a broken install
+        logger.warning("sbx-rl is installed but does not import (%s: %s); --backend auto uses sb3",
+                       type(exc).__name__, exc)
+        return False
+    return True
 
 
 def sac_class(backend: str):

@@ -236,3 +236,25 @@ def test_bad_subcommand_values_exit_2_naming_the_field(argv: list[str], message:
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and len(err.splitlines()) == 1, err
+
+
+def test_resume_without_backend_keeps_the_runs_backend(tmp_path) -> None:
+    """A run started as sbx (auto with sbx-rl installed) resumes as sbx where auto would now say sb3, and the
+    other way round; an explicit --backend still wins (and check_resume then names the difference)."""
+    from policy.cli import _train_config as cli_train_config
+    from policy.train import sbx_available
+
+    run = tmp_path / "run"
+    run.mkdir()
+    other = "sb3" if sbx_available() else "sbx"
+    saved = TrainConfig(out=str(run), backend=other).to_dict()
+    (run / "config.json").write_text(json.dumps({"config": saved}))
+    args = build_parser().parse_args(["train", "--out", str(run), "--resume"])
+    assert cli_train_config(args).backend == other
+    args = build_parser().parse_args(["train", "--out", str(run)])  # a new run: auto
+    assert cli_train_config(args).backend == TrainConfig().backend != other
+    args = build_parser().parse_args(["train", "--out", str(run), "--resume", "--backend", "sb3"])
+    assert cli_train_config(args).backend == "sb3"
+    (run / "config.json").write_text("{")
+    with pytest.raises(ValueError, match=r"config\.json: not a run config"):
+        cli_train_config(build_parser().parse_args(["train", "--out", str(run), "--resume"]))

@@ -160,6 +160,27 @@ def test_backend_auto_resolves_to_an_installed_one() -> None:
     assert TrainConfig(backend="sb3").backend == "sb3"
 
 
+@pytest.mark.parametrize("body, backend", [("", "sbx"), ("raise ImportError('jaxlib is broken')\n", "sb3"),
+                                           ("raise RuntimeError('no CPU backend')\n", "sb3")])
+def test_backend_auto_picks_sbx_only_when_it_imports(tmp_path, monkeypatch, body: str, backend: str) -> None:
+    """auto = sbx when sbx-rl imports; a package that is present but fails at import falls back to sb3."""
+    import sys
+
+    from policy.train import sbx_available
+
+    if "sbx" in sys.modules or sbx_available():
+        pytest.skip("a real sbx-rl is installed here (test_backend_auto_resolves_to_an_installed_one covers it)")
+    (tmp_path / "sbx").mkdir()
+    (tmp_path / "sbx" / "__init__.py").write_text(body)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    sbx_available.cache_clear()
+    try:
+        assert TrainConfig().backend == backend
+    finally:
+        sys.modules.pop("sbx", None)  # the fake must not outlive the test (monkeypatch drops its path)
+        sbx_available.cache_clear()
+
+
 @pytest.mark.slow
 def test_sbx_backend_trains_resumes_and_loads(tmp_path) -> None:
     pytest.importorskip("sbx")
