@@ -162,6 +162,8 @@ class Traffic:
         self.chain: list[list[int]] = [[] for _ in range(n)]  # connectors to reserve with the next one
         self.chain_starts: list[list[float]] = [[] for _ in range(n)]  # row metres where each chain member starts
         self.dead_end = np.zeros(n, dtype=bool)  # the row ends where the road ends
+        self.chain_truncated = np.zeros(n, dtype=bool)  # the next chain runs past the row's end (extend first)
+        self.truncated_chain_extensions = 0
         self.request_time = np.full(n, np.inf)
         self.stop_done = np.zeros(n, dtype=bool)
         self.shadow_gid = np.full(n, -1, dtype=np.int64)  # old-lane waypoint while changing lanes
@@ -270,6 +272,7 @@ class Traffic:
         lengths = self.net.lane_length
         self.chain[i] = []
         self.chain_starts[i] = []
+        self.chain_truncated[i] = False
         for k, (ln, _, start_s) in enumerate(self.row_lanes[i]):
             if self.net.lanes[ln].is_connector and start_s + lengths[ln] > front - 1e-6 and \
                     not self._occurrence_held(i, ln, start_s):
@@ -302,6 +305,12 @@ class Traffic:
             chain.append(nxt)
             starts.append(entries[k + 2][2])
             k += 2
+        else:
+            # The row (its capacity, not the road) ends inside the chain: the rest is not drawn yet. Granted like
+            # this, the car stood inside the junction at the cut for the rest (Town03 roundabout, 20 vehicles, seed
+            # 384264051: on :1654_3_0 with the ego behind it), so the row is extended before the grant.
+            if not self.dead_end[i] and (k + 1 >= len(entries) or self.net.lane_length[entries[k + 1][0]] < room):
+                self.chain_truncated[i] = True
         return chain, starts
 
     def _extend_row(self, i: int, rng: np.random.Generator) -> None:
@@ -395,6 +404,7 @@ class Traffic:
         self.time = 0.0
         self._step = 0
         self.respawns = 0
+        self.truncated_chain_extensions = 0
         self.red_light_crossings = 0
         self.lane_changes = 0
         self._front_lane.fill(-1)
@@ -518,6 +528,9 @@ class Traffic:
         net = self.net
         n = self.n
         occ = self._occ
+        for i in np.nonzero(self.chain_truncated)[0]:
+            self._extend_row(int(i), rng)
+            self.truncated_chain_extensions += 1
         if self.ego_claim != self._seen_ego_claim:
             self._seen_ego_claim = self.ego_claim
             self._res_version += 1

@@ -155,3 +155,31 @@ def test_a_long_vehicle_entering_a_turn_turns_smoothly_and_misses_the_car_beside
                                      traffic.width[:1])
         assert not np.any(hit), f"truck centre {s - entry:.2f} m into the turn hits the ego"
     assert np.max(np.abs(np.diff(np.unwrap(yaws)))) < math.radians(5.0)  # no jumps of the waypoint heading
+
+
+def test_a_chain_cut_by_the_row_end_is_completed_before_it_is_granted():
+    """Town03 town03_00, 20 vehicles (seed 384264051, with the keep-clear rule): a row that ended (its
+    capacity) inside the roundabout cut a car's chain there; granted so, the car stood inside the ring at the
+    cut, on the connector the ego needed next, waiting for a chain through the ego's connector: both for good."""
+    net = load_town("town03")
+    ids = {ln.lane_id: ln.index for ln in net.lanes}
+    lanes = [ids[x] for x in ("61_0", ":1469_5_0", "-13_0", ":1654_1_0", "-14_0")]  # ends in the ring
+    traffic = Traffic(net, TrafficConfig(num_vehicles=1), 0.05)
+    traffic.length[:], traffic.width[:] = 4.6, 1.85
+    traffic.ego_state = (1e4, 1e4, 0.0, 0.0)
+    traffic.next_lane_change = np.full(1, np.inf)  # (set by reset)
+    traffic._assign_row(0, lanes)
+    assert not traffic.dead_end[0]
+    traffic.s[0] = net.lanes[lanes[0]].length - 1.0 - 2.3  # front 1 m before the roundabout entry
+    traffic._sync_pos(np.array([0]))
+    traffic._update_next_connector(0)
+    rng = np.random.default_rng(0)
+    traffic.step(rng, [], np.zeros(0, dtype=np.int64), 0.0)
+    held = traffic.held[0]
+    assert held[:2] == [ids[":1469_5_0"], ids[":1654_1_0"]]
+    # The grant reaches a lane it can wait on: never the 1.4 m ring lane -14_0 between two connectors.
+    entries = traffic.row_lanes[0]
+    k = max(j for j, (ln, _, _) in enumerate(entries) if ln == held[-1])
+    after = entries[k + 1][0]
+    assert net.lanes[after].length >= 4.6 + 6.0 or not net.lanes[entries[k + 2][0]].is_connector, \
+        [net.lanes[c].lane_id for c in held]
