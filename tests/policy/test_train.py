@@ -19,8 +19,9 @@ TINY_ENV = EnvConfig(**TINY, num_vehicles=0, pedestrians=False, max_episode_step
 
 
 def tiny_train(out, steps: int, **overrides: object) -> TrainConfig:
+    """SB3 unless a test says otherwise: these tests load and compare SB3 models, whatever ``auto`` resolves to."""
     base = dict(env=TINY_ENV, out=str(out), steps=steps, learning_starts=300, buffer_size=5000, batch_size=64,
-                net_arch=(64, 64), learning_rate=1e-3, checkpoint_every=1000, progress_bar=False)
+                net_arch=(64, 64), learning_rate=1e-3, checkpoint_every=1000, progress_bar=False, backend="sb3")
     return TrainConfig(**(base | overrides))  # type: ignore[arg-type]
 
 
