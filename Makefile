@@ -35,7 +35,7 @@ $(STAMP): pyproject.toml | $(PY)
 		echo "building pybullet $(PYBULLET_VERSION) with numpy support (about 4 minutes, once per machine)"; \
 		$(PY) -m pip wheel -q --no-build-isolation --no-deps --no-cache-dir "pybullet==$(PYBULLET_VERSION)" -w $(WHEELHOUSE); }
 	$(PY) -m pip install -q --find-links $(WHEELHOUSE) "pybullet==$(PYBULLET_VERSION)"
-	$(PY) -m pip install -q --find-links $(WHEELHOUSE) -e ".[dev]"
+	$(PY) -m pip install -q --find-links $(WHEELHOUSE) -e ".[dev,sbx]"
 	$(PY) -c "import pybullet, sys; sys.exit(0 if pybullet.isNumpyEnabled() else 'pybullet was built without numpy')"
 	touch $(STAMP)
 
