@@ -120,6 +120,21 @@ def chain_passable(signals: np.ndarray, chain: list[int]) -> bool:
     return len(chain) == 1 or all(signals[c] in _PASSABLE for c in chain[1:])
 
 
+def keep_clear(cfg: TrafficConfig, length: float, clear_from: float, obstacle: float, obstacle_speed: float,
+               next_line: float) -> bool:
+    """The keep-clear rule ("don't block the box"): enter a junction movement only if the car can stop with
+    its rear past ``clear_from`` (row metres: where the movement ends).
+
+    It will stop ``min_gap`` behind the first obstacle ahead on its row (at ``obstacle``, moving at
+    ``obstacle_speed``, which still rolls on by its comfortable stopping distance) or 1 m before the next
+    connector entry ``next_line``. Town02 town02_01, 60 vehicles (seed 1316577962): cars entered behind slow
+    queues (the old check saw only cars under 2 m/s in the exit lane's first metres), stopped with their rear
+    inside junction 298 and blocked the cross traffic; the queues closed a ring round a block.
+    """
+    stop_at = min(obstacle + obstacle_speed ** 2 / (2.0 * cfg.comfort_decel) - cfg.min_gap, next_line - 1.0)
+    return stop_at - length >= clear_from + 0.5
+
+
 VEHICLE_TYPES = np.array([  # length, width, height (m): compact, sedan, SUV, van, truck
     [3.9, 1.75, 1.45], [4.6, 1.85, 1.45], [4.8, 1.95, 1.75], [5.2, 2.0, 2.1], [7.5, 2.4, 3.0]])
 VEHICLE_TYPE_PROB = np.array([0.25, 0.35, 0.2, 0.12, 0.08])
@@ -674,7 +689,7 @@ class Traffic:
                 free = in_time = False
             else:
                 free = all(self._can_enter(i, c) for c in chain)
-                in_time = free and self._exit_room(i, chain[-1]) and \
+                in_time = free and self._keep_clear(i) and \
                     self._chain_in_time(i, chain, self.chain_starts[i])
             if in_time:
                 for c, start in zip(chain, self.chain_starts[i], strict=True):
@@ -710,20 +725,37 @@ class Traffic:
         conflicts = self.net.conflicts.get(c)
         return conflicts is not None and len(conflicts) > 0 and bool(self._pending_count[conflicts].any())
 
-    def _exit_room(self, i: int, c: int) -> bool:
-        """The first metres of the exit lane must be free of standing traffic (don't block the box)."""
+    def _keep_clear(self, i: int) -> bool:
+        """Whether vehicle i's chain leaves it room to stop past the junction (see :func:`keep_clear`).
+
+        Scans its row from the chain's entry for the first occupant (vehicle, ego, walker, parked car) up to
+        the next connector entry after the chain.
+        """
+        chain, starts = self.chain[i], self.chain_starts[i]
         net = self.net
-        exit_lane = self._conn_exit[c]
-        if exit_lane >= 0:
-            start = net.lane_wp_start[exit_lane]
-            need = int(min(self.length[i] + 4.0, net.lane_wp_count[exit_lane]))
-            owners = self._occ[start: start + need]
-            owners = owners[(owners >= 0) & (owners != i)]
-            if len(owners):
-                vehicles = owners[owners < self.n]
-                if len(vehicles) != len(owners) or np.any(self.speed[vehicles] < 2.0):
-                    return False
-        return True
+        last, last_start = chain[-1], starts[-1]
+        chain_end = last_start + float(net.lane_length[last])
+        length = float(self.length[i])
+        next_line = math.inf
+        for ln, _, start_s in self.row_lanes[i]:
+            if start_s > last_start + 1e-6 and net.lanes[ln].is_connector:
+                next_line = start_s
+                break
+        scan_end = min(next_line, chain_end + length + 2.0 * self.cfg.min_gap + 20.0)
+        n_row = int(self.row_len[i])
+        lo, hi = np.searchsorted(self.row_s[i, :n_row], (starts[0], scan_end))
+        owners = self._occ[self.row[i, lo:hi]]
+        found = np.nonzero((owners >= 0) & (owners != i))[0]
+        obstacle, obstacle_speed = math.inf, 0.0
+        if len(found):
+            k = int(found[0])
+            obstacle = float(self.row_s[i, lo + k])
+            o = int(owners[k])
+            if o < self.n:
+                obstacle_speed = float(self.speed[o])
+            elif o == self.n:
+                obstacle_speed = float(self.ego_state[3])
+        return keep_clear(self.cfg, length, chain_end, obstacle, obstacle_speed, next_line)
 
     def _respawn(self, i: int, rng: np.random.Generator) -> None:
         ex, ey = self.ego_state[0], self.ego_state[1]

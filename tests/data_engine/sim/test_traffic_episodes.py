@@ -36,6 +36,9 @@ def _drive(town: str, route_id: str, density: int, seed: int, cap: int) -> tuple
     # A permissive left turn at Town02 junction 242 facing a steady oncoming stream never went; the ego
     # queued behind it 1103 steps (fix: a request starved for TrafficConfig.starvation_wait s has priority).
     ("town02", "town02_03", 60, 510908054, 1633),
+    # Cars entered junction 298 behind a creeping queue on -6_0 and stood in it ~30 s; queues closed a ring
+    # round the block and the ego stood 1300 steps (fix: the keep-clear rule, traffic.keep_clear).
+    ("town02", "town02_01", 60, 1316577962, 1605),
 ])
 def test_expert_finishes_episodes_background_traffic_used_to_block(town, route_id, density, seed, cap):
     termination, steps, red = _drive(town, route_id, density, seed, cap)

@@ -7,7 +7,7 @@ import pytest
 
 from data_engine.sim.road_network import Signal
 from data_engine.sim.towns import load_town
-from data_engine.sim.traffic import Traffic, TrafficConfig, chain_passable, idm_acceleration, movement_free
+from data_engine.sim.traffic import Traffic, TrafficConfig, chain_passable, idm_acceleration, keep_clear, movement_free
 
 CFG = TrafficConfig()
 
@@ -155,6 +155,49 @@ def test_a_long_vehicle_entering_a_turn_turns_smoothly_and_misses_the_car_beside
                                      traffic.width[:1])
         assert not np.any(hit), f"truck centre {s - entry:.2f} m into the turn hits the ego"
     assert np.max(np.abs(np.diff(np.unwrap(yaws)))) < math.radians(5.0)  # no jumps of the waypoint heading
+
+
+def test_keep_clear_needs_room_to_stop_past_the_movement():
+    # A car 4.6 m long; the movement ends at row metre 10.
+    assert keep_clear(CFG, 4.6, 10.0, math.inf, 0.0, math.inf)  # nothing ahead
+    assert keep_clear(CFG, 4.6, 10.0, 10.0 + 4.6 + CFG.min_gap + 0.5, 0.0, math.inf)  # just fits behind a stand
+    assert not keep_clear(CFG, 4.6, 10.0, 10.0 + 4.6 + CFG.min_gap, 0.0, math.inf)
+    # A leader rolling at 6 m/s 3 m past the exit still leaves room (it needs 5.1 m to stop) ...
+    assert keep_clear(CFG, 4.6, 10.0, 13.0, 6.0, math.inf)
+    # ... one creeping at 2.5 m/s there does not: the car would stop inside the junction
+    assert not keep_clear(CFG, 4.6, 10.0, 13.0, 2.5, math.inf)
+    # The next junction's line counts like a standing obstacle 1 m behind it.
+    assert not keep_clear(CFG, 4.6, 10.0, math.inf, 0.0, 15.0)
+    assert keep_clear(CFG, 4.6, 10.0, math.inf, 0.0, 16.2)
+
+
+def test_a_car_does_not_enter_a_movement_behind_a_slow_queue_on_its_exit_lane():
+    """Town02 town02_01, 60 vehicles (seed 1316577962): cars were granted junction movements while the exit
+    lane's queue crept at >= 2 m/s (the old check saw only slower cars, in the first car length + 4 m), stopped
+    with their rears in the junction for ~30 s and blocked the cross traffic."""
+    net = load_town("town02")
+    conn = next(ln for ln in net.lanes if ln.lane_id == ":298_5_0")  # into -6_0, where the queue stood
+    exit_lane = net.lanes[conn.to_lane]
+    traffic = Traffic(net, TrafficConfig(num_vehicles=2), 0.05)
+    traffic.length[:], traffic.width[:] = 4.6, 1.85
+    traffic._assign_row(0, [conn.from_lane, conn.index, conn.to_lane])
+    entry = float(net.lanes[conn.from_lane].length)
+    traffic.s[0] = entry - 1.0 - 2.3  # front 1 m before the line
+    traffic._assign_row(1, [conn.to_lane])
+
+    def room(leader_centre: float, leader_speed: float) -> bool:
+        traffic.s[1], traffic.speed[1] = leader_centre, leader_speed
+        traffic._sync_pos(np.arange(2))
+        traffic._update_next_connector(0)
+        traffic._occ.fill(-1)
+        traffic._mark(traffic._occ)
+        return traffic._keep_clear(0)
+
+    assert exit_lane.length > 30.0
+    assert room(30.0, 0.0)  # a standing car far down the exit lane
+    assert not room(2.3 + 3.0, 2.5)  # a slow one just past the junction: the old rule let the car in
+    assert room(2.3 + 3.0, 8.0)  # moving away briskly
+    assert not room(2.3 + 6.0, 0.0)  # standing with less than a car length behind it
 
 
 def test_a_chain_cut_by_the_row_end_is_completed_before_it_is_granted():
