@@ -193,6 +193,23 @@ def decode_observation(obs: np.ndarray) -> dict[str, float]:
     return out
 
 
+def constraint_observable(kind: str | None, distance: float | None, aff: Affordances) -> bool:
+    """Whether the observation's true affordances show the active stopping constraint (red team R4).
+
+    Red lights, stop signs and slow leads are in the affordances (``red_light`` / ``traffic_light_distance``,
+    ``stop_sign`` / ``stop_sign_distance``, ``vehicle_distance``); a pedestrian only when it is the walker in
+    the path corridor (``pedestrian_distance``), not one beside the route; a JUNCTION_YIELD never. The reward
+    shapes v_des and R_rule only toward observable constraints (``policy.reward`` docstring).
+    """
+    if kind is None or distance is None:
+        return True
+    if kind == "junction_yield":
+        return False
+    if kind == "pedestrian":
+        return aff.pedestrian_distance <= distance + 0.05
+    return True
+
+
 class DrivingEnv(gym.Env):
     """See the module docstring. ``env.world`` is the World (privileged agents, trajectory logging)."""
 
@@ -351,9 +368,10 @@ class DrivingEnv(gym.Env):
         constraint = world.stopping_constraint()
         kind = None if constraint is None else str(constraint.kind)
         distance = None if constraint is None else float(constraint.distance)
+        observable = constraint_observable(kind, distance, aff)
         stop_sign = aff.stop_sign_distance if aff.stop_sign_distance < LOOKAHEAD_DISTANCE else None
         speed = world.ego.speed
-        stop = full_stop(rcfg, kind, distance, stop_sign, speed)
+        stop = full_stop(rcfg, kind if observable else None, distance if observable else None, stop_sign, speed)
         used = 0
         if stop is not None:
             # Where the car must stand, in odometer metres: independent of the route's coordinates (a replan at
@@ -368,7 +386,7 @@ class DrivingEnv(gym.Env):
             prev_relative_angle=self._prev_angle, speed=speed, free_speed=world.desired_speed(),
             speed_limit=aff.speed_limit, steer=float(act[0]), prev_steer=float(self._prev_action[0]),
             progress_delta=max(progress - self._prev_progress, 0.0), constraint_distance=distance,
-            constraint_kind=kind, stop_sign_distance=stop_sign, bonus_steps_used=used,
+            constraint_kind=kind, stop_sign_distance=stop_sign, constraint_observable=observable, bonus_steps_used=used,
             termination=None if termination is None else str(termination), destinations=destinations)
         self._prev_progress = progress
         return compute_reward(rcfg, inputs, stop)

@@ -44,6 +44,15 @@ Values the paper leaves open, and what we chose (also in the README):
   (``RULE_KINDS``) -- not to ``VEHICLE`` (a stopped / slow lead, a queue) or ``JUNCTION_YIELD``, which
   still make ``I_free`` 0 and cap ``v_des``; without a rule constraint R_rule is 0. (Standing behind a
   queue or at a busy junction entry earned the bonus on every step.)
+- **Deviation: v_des and R_rule follow only constraints the observation can show** (red team R4). The
+  oracle's JUNCTION_YIELD (a background car holding a conflicting movement) and a PEDESTRIAN constraint
+  from a walker beside the route (within 4.5 m of it but outside the 1.5 m path corridor the
+  ``pedestrian_distance`` affordance covers) are in none of the 12 observation entries, so capping
+  ``v_des`` or charging R_rule for them shaped the policy toward targets it cannot perceive (in practice:
+  slow down near every junction). For such a constraint (``RewardInputs.constraint_observable`` False, set
+  by ``policy.env.constraint_observable``) ``v_des`` is the free-road target and R_rule is 0; it still
+  holds the car for ``I_free`` (standing while a crossing car passes is not "not moving"), and the
+  collision it warns of still ends the episode.
 - **Deviation: the full-stop bonus is paid for at most ``stop_bonus_steps`` (10 control steps = 1 s)
   per stop.** The paper pays ``w_r2 (1 - v / v_stop)`` on every step with ``d < 2`` m, so standing at a
   red light earned lane 1.2 + speed 0.65 (``v_des`` ~ 0 there) + 1.5 = 3.35 per step against ~1.8 for
@@ -169,6 +178,7 @@ class RewardInputs:
     constraint_distance: float | None  # m to where the car must stand for the active stopping constraint
     constraint_kind: str | None = None  # its ConstraintKind value (required with a distance)
     stop_sign_distance: float | None = None  # m to the stop line of the next stop sign within D (done or not)
+    constraint_observable: bool = True  # the observation shows that constraint (False: only I_free uses it)
     bonus_steps_used: int = 0  # full-stop bonus steps already paid for the stop being made (StopBonusLedger)
     termination: str | None = None  # Termination value that ends the episode this step (None: goes on)
     destinations: int = 0  # destinations reached this step
@@ -339,17 +349,25 @@ def event_reward(cfg: RewardConfig, termination: str | None, destinations: int) 
     return value
 
 
+def shaping_constraint(x: RewardInputs) -> tuple[str | None, float | None]:
+    """(kind, distance) of the constraint v_des and R_rule follow: the active one if the observation shows it."""
+    if x.constraint_kind is None or not x.constraint_observable:
+        return None, None
+    return x.constraint_kind, x.constraint_distance
+
+
 def compute_reward(cfg: RewardConfig, x: RewardInputs, stop: FullStop | None = None) -> RewardTerms:
     """The six terms; ``stop``: :func:`full_stop` of ``x`` if the caller already has it."""
     vmax = v_max(cfg, x.speed_limit)
+    kind, distance = shaping_constraint(x)
     if stop is None:
-        stop = full_stop(cfg, x.constraint_kind, x.constraint_distance, x.stop_sign_distance, x.speed)
-    v_des = desired_speed(cfg, x.free_speed, x.constraint_distance)
+        stop = full_stop(cfg, kind, distance, x.stop_sign_distance, x.speed)
+    v_des = desired_speed(cfg, x.free_speed, distance)
     return RewardTerms(
         lane=lane_reward(cfg, x.lateral_distance, x.relative_angle),
         speed=speed_reward(cfg, x.speed, v_des, vmax),
         smooth=smooth_reward(cfg, x.steer, x.prev_steer, x.relative_angle, x.prev_relative_angle),
         prog=progress_reward(cfg, waypoint_increment(cfg, x.progress_delta), is_free(cfg, x.constraint_distance)),
-        rule=rule_reward(cfg, x.constraint_kind, x.constraint_distance, x.speed, vmax, stop, x.bonus_steps_used),
+        rule=rule_reward(cfg, kind, distance, x.speed, vmax, stop, x.bonus_steps_used),
         event=event_reward(cfg, x.termination, x.destinations),
     )

@@ -5,7 +5,8 @@ Each builds the scene on a real World (procedural town, no traffic) and checks t
 - creeping through a stop sign,
 - the speed observation above 15 m/s,
 - a teleported ego,
-- the no-progress count of a car that never moves or only creeps.
+- the no-progress count of a car that never moves or only creeps,
+- parking far before a stop sign (R1), constraints the observation cannot show (R4).
 """
 
 from __future__ import annotations
@@ -13,8 +14,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from data_engine.affordances import Affordances
 from data_engine.sim.vehicle import EgoVehicleConfig
-from policy.env import SPEED_SCALE, DrivingEnv, EnvConfig, Termination, build_observation, decode_observation
+from policy.env import (
+    SPEED_SCALE,
+    DrivingEnv,
+    EnvConfig,
+    Termination,
+    build_observation,
+    constraint_observable,
+    decode_observation,
+)
+from policy.reward import RewardConfig, RewardInputs, compute_reward
 from tests.policy.helpers import TINY, find_connector, free_start, route_through
 
 BRAKE = np.array([0.0, -1.0], dtype=np.float32)
@@ -153,3 +164,62 @@ def test_parking_far_before_a_stop_sign_is_not_moving() -> None:
         _, _, _, _, info = env.step(BRAKE)
     c = env.world.stopping_constraint()
     assert c.kind == "red_light" and 3.5 < c.distance < 4.5 and info["reward_prog"] == 0.0
+
+
+def _aff(**overrides: float) -> Affordances:
+    base = dict(lateral_distance=0.0, relative_angle=0.0, vehicle_distance=30.0, traffic_light_distance=30.0,
+                stop_sign_distance=30.0, pedestrian_distance=30.0, red_light=0, stop_sign=0, hazard_stop=0,
+                command=0, speed_limit=13.89, in_junction=False, target_point=(5.0, 0.0))
+    return Affordances(**(base | overrides))  # type: ignore[arg-type]
+
+
+def test_constraints_the_observation_cannot_show_do_not_shape_the_reward() -> None:
+    """Red team R4: a held crossing movement (JUNCTION_YIELD) or a walker beside the route is in none of the
+    observation's entries, yet capped v_des and charged R_rule; now they only hold the car (I_free)."""
+    assert not constraint_observable("junction_yield", 8.0, _aff())
+    assert not constraint_observable("pedestrian", 12.0, _aff())  # beside the route: pedestrian_distance 30
+    assert constraint_observable("pedestrian", 12.0, _aff(pedestrian_distance=12.0))  # in the path corridor
+    assert constraint_observable("red_light", 9.0, _aff(red_light=1, traffic_light_distance=9.0))
+    assert constraint_observable("vehicle", 6.0, _aff(vehicle_distance=6.0))
+    assert constraint_observable(None, None, _aff())
+    cfg = RewardConfig()
+    base = dict(lateral_distance=0.0, relative_angle=0.0, prev_relative_angle=0.0, speed=8.0, free_speed=12.0,
+                speed_limit=13.89, steer=0.0, prev_steer=0.0, progress_delta=0.8)
+    for kind in ("junction_yield", "pedestrian"):
+        seen = compute_reward(cfg, RewardInputs(**base, constraint_distance=9.0, constraint_kind=kind))
+        unseen = compute_reward(cfg, RewardInputs(**base, constraint_distance=9.0, constraint_kind=kind,
+                                                  constraint_observable=False))
+        # v_des: the free-road 12 m/s, not sqrt(2 * 2 * 9) = 6 m/s (the old cap)
+        assert unseen.speed == pytest.approx(0.65 * (1 - 4.0 / 13.89)), kind
+        assert seen.speed == pytest.approx(0.65 * (1 - 2.0 / 13.89)), kind
+        assert unseen.rule == 0.0
+    seen = compute_reward(cfg, RewardInputs(**base, constraint_distance=9.0, constraint_kind="pedestrian"))
+    assert seen.rule == pytest.approx(-1.8 * (1 - 9.0 / 15.0) * 8.0 / 13.89)  # the walker in the path: charged
+    standing = base | {"speed": 0.0, "progress_delta": 0.0}
+    held = compute_reward(cfg, RewardInputs(**standing, constraint_distance=4.0, constraint_kind="junction_yield",
+                                            constraint_observable=False))
+    assert held.prog == 0.0 and held.rule == 0.0  # yielding to the unseen crossing car is not "not moving"
+
+
+def test_env_does_not_cap_v_des_for_a_junction_yield() -> None:
+    """The env marks a JUNCTION_YIELD unobservable: its speed term tracks the free-road target (town03 traffic)."""
+    from policy.agents import ExpertAgent
+    from policy.reward import desired_speed, speed_reward, v_max
+
+    env = DrivingEnv(EnvConfig(town="town03", num_vehicles=60, pedestrians=False))
+    agent = ExpertAgent(env)
+    obs, info = env.reset(seed=1)
+    agent.reset(1)
+    cfg, world = env.config.reward, env.world
+    for _ in range(1500):
+        obs, _, terminated, truncated, info = env.step(agent.act(obs, info))
+        c = world.stopping_constraint()
+        if c is not None and c.kind == "junction_yield" and world.ego.speed > 0.3:
+            break
+        assert not (terminated or truncated)
+    else:
+        pytest.fail("no junction yield met while moving in 1500 steps")
+    vmax = v_max(cfg, info["speed_limit"])
+    free = speed_reward(cfg, world.ego.speed, world.desired_speed(), vmax)
+    capped = speed_reward(cfg, world.ego.speed, desired_speed(cfg, world.desired_speed(), c.distance), vmax)
+    assert info["reward_speed"] == pytest.approx(free) and abs(free - capped) > 0.05  # capped: the old value
