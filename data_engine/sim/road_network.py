@@ -33,6 +33,7 @@ HASH_CELL = 4.0
 # entry / stop line, and is squeezed to no less than MIN_LANE_CHANGE_LENGTH before it is refused.
 LANE_CHANGE_JUNCTION_CLEARANCE = 15.0  # m
 MIN_LANE_CHANGE_LENGTH = 8.0  # m
+SERIES_JOINT_LENGTH = 5.0  # m: connectors joined by less than this (lanes between) are one path, not conflicting
 
 
 class LaneKind(IntEnum):
@@ -246,10 +247,11 @@ class RoadNetwork:
         else:
             candidate_pairs = np.zeros((0, 2), dtype=np.int64)
         pairs: dict[int, set[int]] = defaultdict(set)
+        in_series = self._series_connectors()
         for ia, ib in candidate_pairs.tolist():
             a, b = conns[ia], conns[ib]
             la, lb = self.lanes[a], self.lanes[b]
-            if la.from_lane == lb.from_lane:
+            if la.from_lane == lb.from_lane or (a, b) in in_series or (b, a) in in_series:
                 continue
             threshold = 0.5 * (la.width + lb.width) * 0.75
             pa, pb = samples[a], samples[b]
@@ -258,6 +260,29 @@ class RoadNetwork:
                 pairs[a].add(b)
                 pairs[b].add(a)
         self.conflicts: dict[int, np.ndarray] = {a: np.array(sorted(o), dtype=np.int64) for a, o in pairs.items()}
+
+    def _series_connectors(self) -> set[tuple[int, int]]:
+        """Pairs (a, b) of connectors where b follows a through lanes shorter than SERIES_JOINT_LENGTH in all.
+
+        They are one path, driven one after the other (the follower logic handles cars on them), yet their
+        ends touch, so the geometric test made them conflict: 97 of Town03's 407 conflict pairs, mostly along
+        the roundabout ring (:1205_1_0 -> -11_0 (0.2 m) -> :35.11_0_0 -> :1082_5_0), so a car passing one
+        ring connector blocked every car wanting the next, followers on the ring included.
+        """
+        out: set[tuple[int, int]] = set()
+        for a in self.lanes:
+            if not a.is_connector or a.to_lane is None:
+                continue
+            stack = [(a.to_lane, 0.0)]
+            while stack:
+                lane_index, between = stack.pop()
+                lane = self.lanes[lane_index]
+                if lane.is_connector:
+                    out.add((a.index, lane_index))
+                between += lane.length
+                if between < SERIES_JOINT_LENGTH:
+                    stack.extend((s, between) for s in lane.successors)
+        return out
 
     # ------------------------------------------------------------------ queries
     def in_conflict(self, a: int, b: int) -> bool:

@@ -7,7 +7,14 @@ import pytest
 
 from data_engine.sim.road_network import Signal
 from data_engine.sim.towns import load_town
-from data_engine.sim.traffic import Traffic, TrafficConfig, chain_passable, idm_acceleration, keep_clear, movement_free
+from data_engine.sim.traffic import (
+    Traffic,
+    TrafficConfig,
+    chain_passable,
+    idm_acceleration,
+    keep_clear,
+    movement_free,
+)
 
 CFG = TrafficConfig()
 
@@ -74,16 +81,18 @@ def test_a_vehicle_is_not_blocked_by_its_own_reservations():
 
 def test_town03_junction_1469_car_on_its_held_connector_may_take_the_merging_next_one():
     """Town03 seed 384264051 (20 vehicles, route town03_00): a car standing on :1654_3_0, which it holds,
-    waited for :1736_4_1, which merges with :1654_3_0, i.e. for itself; the ego yielded to it for 1535 steps."""
+    waited for :1736_4_1, which 'merged' with :1654_3_0, i.e. for itself; the ego yielded to it for 1535 steps.
+    The two are one path (:1654_3_0 -> :9.14_0_1 -> :1736_4_1 through lanes of 0.1 m), so they no longer
+    conflict at all (network series rule); a holder of one never blocks a car wanting the other."""
     net = load_town("town03")
     ids = {ln.lane_id: ln.index for ln in net.lanes}
     held_conn, next_conn = ids[":1654_3_0"], ids[":1736_4_1"]
-    assert held_conn in net.conflicts[next_conn]
+    assert not net.in_conflict(held_conn, next_conn)
     traffic = Traffic(net, TrafficConfig(num_vehicles=2), 0.05)
     traffic.held[0] = [held_conn]
     traffic._held_count[held_conn] = 1
     assert traffic._can_enter(0, next_conn)
-    assert not traffic._can_enter(1, next_conn)  # another car still yields to it
+    assert traffic._can_enter(1, next_conn)  # the car behind follows it on the same path
 
 
 def test_a_chain_is_entered_only_if_every_later_signal_is_passable():
@@ -226,3 +235,17 @@ def test_a_chain_cut_by_the_row_end_is_completed_before_it_is_granted():
     after = entries[k + 1][0]
     assert net.lanes[after].length >= 4.6 + 6.0 or not net.lanes[entries[k + 2][0]].is_connector, \
         [net.lanes[c].lane_id for c in held]
+
+
+def test_connectors_in_series_do_not_conflict_but_merges_still_do():
+    """Town03's roundabout ring is connectors joined by lanes of 0.1-3 m; their touching ends made consecutive
+    ring connectors 'conflict', so a car passing one blocked everyone wanting the next, its followers too."""
+    net = load_town("town03")
+    ids = {ln.lane_id: ln.index for ln in net.lanes}
+    for a, b in [(":1205_1_0", ":35.11_0_0"), (":1205_1_0", ":1082_5_0"), (":1654_1_0", ":1736_4_0"),
+                 (":1082_5_0", ":37.36_0_0"), (":1082_5_0", ":1469_3_0")]:
+        assert not net.in_conflict(ids[a], ids[b]) and not net.in_conflict(ids[b], ids[a]), (a, b)
+    # The ring still yields to its entries (merges) and crossing movements still conflict.
+    assert net.in_conflict(ids[":1469_5_0"], ids[":1469_6_0"])
+    assert net.in_conflict(ids[":1082_5_0"], ids[":1082_0_0"])
+    assert sum(len(v) for v in net.conflicts.values()) // 2 == 310  # 407 before, 97 of them in series
