@@ -23,7 +23,9 @@ uses the sensors the checkpoint's training data was recorded with, see :func:`se
 
 Episodes: a random route between two drivable lanes (the world's planner), or ``options["route"]``.
 Reaching the destination gives +100 and plans a new route from there (not terminal) unless
-``replan_at_destination=False``, which ends the episode with ``ROUTE_COMPLETED`` (evaluation).
+``replan_at_destination=False``, which ends the episode with ``ROUTE_COMPLETED`` (evaluation). A
+destination with no route onwards (a dead end) ends a replanning episode with ``ROUTE_COMPLETED`` as a
+truncation (``truncated=True``: the car could have gone on, so the value bootstraps).
 Collisions, red-light / stop-sign violations, off-road / off-lane and ``no_progress_steps``
 control steps without progress (the world's counter, which does not count while a stopping
 constraint legitimately holds the car) terminate; ``max_episode_steps`` truncates (``TIME_CAP``).
@@ -341,14 +343,17 @@ class DrivingEnv(gym.Env):
         terms = self._reward(aff, act, termination, destinations)
         self._prev_angle = aff.relative_angle
         self._prev_action = act.astype(np.float32)
+        truncated = False
         if destinations and termination is None:
+            self._routes_completed += destinations
             if cfg.replan_at_destination and self._replan():
-                self._routes_completed += destinations
                 aff = world.affordances()
             else:
-                self._routes_completed += destinations
                 termination = Termination.ROUTE_COMPLETED
-        truncated = False
+                # A dead end while replanning (no route onwards) ends the episode but is no MDP terminal: the
+                # car could have driven on, so SAC bootstraps (red team R9: terminated, the +100 was worth
+                # less than staying alive, ~140-180 at gamma 0.99, and 4 % of town03 routes end so).
+                truncated = cfg.replan_at_destination
         if termination is None and self._steps >= cfg.max_episode_steps:
             termination = Termination.TIME_CAP
             truncated = True

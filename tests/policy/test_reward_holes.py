@@ -223,3 +223,21 @@ def test_env_does_not_cap_v_des_for_a_junction_yield() -> None:
     free = speed_reward(cfg, world.ego.speed, world.desired_speed(), vmax)
     capped = speed_reward(cfg, world.ego.speed, desired_speed(cfg, world.desired_speed(), c.distance), vmax)
     assert info["reward_speed"] == pytest.approx(free) and abs(free - capped) > 0.05  # capped: the old value
+
+
+def test_a_dead_end_destination_truncates_a_replanning_episode() -> None:
+    """Red team R9: with replanning (training) a destination with no route onwards terminated the episode, so
+    the +100 was worth less than staying alive; now it truncates (bootstrap). Without replanning it terminates."""
+    for replan, terminal in ((True, False), (False, True)):
+        env = DrivingEnv(EnvConfig(town="town03", num_vehicles=0, pedestrians=False, replan_at_destination=replan))
+        route = env.world.planner.build_route([env.world.network.lane_by_id["6_1"]])  # a dead end (town03)
+        env.reset(seed=0, options={"route": route})
+        world = env.world
+        world.place_ego(route.length - 9.0 - world.ego.cfg.length / 2, speed=4.0)
+        for _ in range(60):
+            _, _, terminated, truncated, info = env.step(np.array([0.0, 0.2], dtype=np.float32))
+            if terminated or truncated:
+                break
+        assert info["termination"] == Termination.ROUTE_COMPLETED and info["reward_event"] == 100.0
+        assert (terminated, truncated) == (terminal, not terminal), replan
+        assert info["routes_completed"] == 1
