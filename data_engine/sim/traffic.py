@@ -31,6 +31,10 @@ _SHADOW_SPAN = np.arange(-2, 3)
 ROW_CAPACITY = 768
 ROW_BACK = 12  # waypoints kept behind a vehicle when its row is rebuilt
 LOOKAHEAD = 48  # waypoints scanned for a leader (~48 m)
+CLEAR_ACCEL = 2.0  # m/s^2: how fast a car entering a movement is assumed to clear it (gentler than max_accel)
+CLEAR_SPEED = 8.0  # m/s: ... and at most this fast
+LEAVE_MIN_SPEED = 4.0  # m/s: a holder slower than this may stop inside its movement (never counted as leaving)
+CLEAR_MARGIN = 2.0  # s: it must be out this long before a far holder of a conflicting movement can arrive
 AXLE_FRACTION = 0.3  # axles at +-30 % of the body length from its centre (wheelbase ~60 %)
 EGO_ID_OFFSET = 0  # occupant ids: [0, N) vehicles, N ego, N+1.. pedestrians, then static
 
@@ -118,6 +122,33 @@ def chain_passable(signals: np.ndarray, chain: list[int]) -> bool:
     """Connectors after the first of a chain entered together must all show a passable signal
     (none, green, minor green, off): the vehicle cannot stop between them."""
     return len(chain) == 1 or all(signals[c] in _PASSABLE for c in chain[1:])
+
+
+def clears_before(cfg: TrafficConfig, clear_distance: float, speed: float, holder_distance: float,
+                  holder_max_speed: float) -> bool:
+    """Whether a car ``clear_distance`` m from having cleared a movement (its front past the end plus its
+    length) clears it, accelerating gently (CLEAR_ACCEL, at most CLEAR_SPEED) from ``speed``, CLEAR_MARGIN s
+    before a car that holds a conflicting movement ``holder_distance`` m ahead of its front can get there at
+    ``holder_max_speed``. A holder inside its movement (distance <= 0) is never passed."""
+    if holder_distance <= 0.0:
+        return False
+    v = min(max(speed, 0.0), CLEAR_SPEED)
+    ramp = (CLEAR_SPEED ** 2 - v * v) / (2.0 * CLEAR_ACCEL)  # metres until CLEAR_SPEED
+    if clear_distance <= ramp:
+        t_clear = (-v + math.sqrt(v * v + 2.0 * CLEAR_ACCEL * max(clear_distance, 0.0))) / CLEAR_ACCEL
+    else:
+        t_clear = (CLEAR_SPEED - v) / CLEAR_ACCEL + (clear_distance - ramp) / CLEAR_SPEED
+    return holder_distance / max(holder_max_speed, 1.0) > t_clear + CLEAR_MARGIN
+
+
+def leaves_before(holder_left: float, holder_speed: float, distance: float, max_speed: float) -> bool:
+    """Whether a holder of a conflicting movement, ``holder_left`` m from having left it (rear past its end)
+    and moving at ``holder_speed`` (at least LEAVE_MIN_SPEED; it is assumed to slow to half of it), is out
+    CLEAR_MARGIN s before a car ``distance`` m from the movement's entry can get there at ``max_speed``."""
+    if holder_speed < LEAVE_MIN_SPEED:
+        return False
+    t_left = max(holder_left, 0.0) / (0.5 * holder_speed)
+    return max(distance, 0.0) / max(max_speed, 1.0) > t_left + CLEAR_MARGIN
 
 
 def keep_clear(cfg: TrafficConfig, length: float, clear_from: float, obstacle: float, obstacle_speed: float,
@@ -212,6 +243,9 @@ class Traffic:
         self._conn_stop = np.array([ln.stop_sign for ln in network.lanes], dtype=bool)
         self._signal = np.zeros(len(network.lanes), dtype=np.int8)
         self._time_to_red: Callable[[int], float] | None = None
+        self._holders: dict[int, list[tuple[int, int]]] | None = None  # see _holder_index
+        self._holders_version = -1
+        self._v_max = float(network.lane_speed.max(initial=1.0))  # no background car is faster (v0 <= limit)
         self._lit = [ln.tl_id is not None for ln in network.lanes]  # connectors with a traffic light
         self.ego_claim = -1  # connector the ego is on or about to enter
         self.ego_state = (0.0, 0.0, 0.0, 0.0)  # x, y, yaw, speed of the ego
@@ -410,6 +444,7 @@ class Traffic:
         n = self.n
         self._held_count.fill(0)
         self._res_version = 0
+        self._holders = None
         self._denied_version.fill(-1)
         self._seen_ego_claim = -1
         self._any_lateral = False
@@ -688,7 +723,7 @@ class Traffic:
                     not any(self._pending_conflict(h) for h in self.held[i]):
                 free = in_time = False
             else:
-                free = all(self._can_enter(i, c) for c in chain)
+                free = all(self._can_enter(i, c, start) for c, start in zip(chain, self.chain_starts[i], strict=True))
                 in_time = free and self._keep_clear(i) and \
                     self._chain_in_time(i, chain, self.chain_starts[i])
             if in_time:
@@ -717,8 +752,54 @@ class Traffic:
         """Whether a background vehicle currently holds (reserves or occupies) any of ``connectors``."""
         return bool(self._held_count[connectors].any())
 
-    def _can_enter(self, i: int, c: int) -> bool:
-        return movement_free(self.net.conflicts.get(c), self._held_count, self.ego_claim, self.held[i])
+    def _can_enter(self, i: int, c: int, start: float | None = None) -> bool:
+        """Whether vehicle i may take connector ``c`` (starting at row metres ``start``, a member of its chain).
+
+        No conflicting connector may be held by another vehicle (:func:`movement_free`) unless every such holder
+        is still so far up its chain that it cannot get there before vehicle i has cleared ``c``
+        (:func:`clears_before`). A chain through the Town03 roundabout reserves ring connectors up to a lap
+        ahead; counted as held from the grant on, they kept entering cars waiting at every entry the holder
+        would pass in the next 10-15 s (town03_01, 40 and 60 vehicles: queues back to the ego's junction).
+        """
+        conflicts = self.net.conflicts.get(c)
+        if movement_free(conflicts, self._held_count, self.ego_claim, self.held[i]):
+            return True
+        if start is None or (self.ego_claim >= 0 and bool(np.any(conflicts == self.ego_claim))):
+            return False
+        holders = self._holder_index()
+        own = self.held[i]
+        front = float(self.s[i] + self.length[i] / 2)
+        clear_distance = start + float(self.net.lane_length[c]) + float(self.length[i]) - front
+        merge_distance = start + float(self.net.lane_length[c]) + 1.0 - front
+        for cc in conflicts[self._held_count[conflicts] > 0]:
+            # Merging into the same lane, vehicle i is in the holder's view (its row) once its front is on it.
+            merge = self._conn_exit[cc] == self._conn_exit[c]
+            need = merge_distance if merge else clear_distance
+            for j, k in holders.get(int(cc), ()):
+                if j == i and int(cc) in own:
+                    continue
+                entry = self.held_end[j][k] - 0.5 - float(self.net.lane_length[cc])  # (row metres shift on extension)
+                ahead = entry - float(self.s[j] + self.length[j] / 2)
+                v_max = max(float(self.speed[j]), self._v_max * float(self.speed_factor[j]))
+                if clears_before(self.cfg, need, float(self.speed[i]), ahead, v_max):
+                    continue
+                # ... or the holder, moving, is out before vehicle i can get there.
+                holder_left = ahead + float(self.net.lane_length[cc]) + float(self.length[j])
+                v_i = max(float(self.speed[i]), self._v_max * float(self.speed_factor[i]))
+                if not leaves_before(holder_left, float(self.speed[j]), start - front, v_i):
+                    return False
+        return True
+
+    def _holder_index(self) -> dict[int, list[tuple[int, int]]]:
+        """connector -> [(holding vehicle, index in its held lists)], rebuilt when reservations change."""
+        if self._holders is None or self._holders_version != self._res_version:
+            index: dict[int, list[tuple[int, int]]] = {}
+            for j in range(self.n):
+                for k, c in enumerate(self.held[j]):
+                    index.setdefault(c, []).append((j, k))
+            self._holders = index
+            self._holders_version = self._res_version
+        return self._holders
 
     def _pending_conflict(self, c: int) -> bool:
         """Whether a connector crossing or merging with ``c`` is wanted by a starved earlier request."""

@@ -11,8 +11,10 @@ from data_engine.sim.traffic import (
     Traffic,
     TrafficConfig,
     chain_passable,
+    clears_before,
     idm_acceleration,
     keep_clear,
+    leaves_before,
     movement_free,
 )
 
@@ -249,3 +251,44 @@ def test_connectors_in_series_do_not_conflict_but_merges_still_do():
     assert net.in_conflict(ids[":1469_5_0"], ids[":1469_6_0"])
     assert net.in_conflict(ids[":1082_5_0"], ids[":1082_0_0"])
     assert sum(len(v) for v in net.conflicts.values()) // 2 == 310  # 407 before, 97 of them in series
+
+
+def test_clear_and_leave_time_windows():
+    # From rest, 25 m to clear at <= 2 m/s^2 and 8 m/s takes 5.1 s: a holder 100 m up its chain at 13.9 m/s
+    # (7.2 s) is passed, one 80 m up (5.8 s, inside the 2 s margin) is not, nor one inside its movement.
+    assert clears_before(CFG, 25.0, 0.0, 100.0, 13.9)
+    assert not clears_before(CFG, 25.0, 0.0, 80.0, 13.9)
+    assert not clears_before(CFG, 1.0, 8.0, 0.0, 13.9)
+    # A holder 10 m from having left, at 10 m/s (assumed to slow to 5), is out in 2 s: a car 60 m from the
+    # entry at 13.9 m/s (4.3 s) may go, one 40 m away (2.9 s) may not; a slow holder never counts as leaving.
+    assert leaves_before(10.0, 10.0, 60.0, 13.9)
+    assert not leaves_before(10.0, 10.0, 40.0, 13.9)
+    assert not leaves_before(1.0, 3.0, 500.0, 13.9)
+
+
+def test_a_far_holder_of_a_ring_connector_does_not_stop_a_car_entering_the_roundabout():
+    """Town03 seed 1, 60 vehicles: a car held a lap of the roundabout (14 connectors) from its entry on, and the
+    car at the :1736_0_1 entry waited for it while it drove the 100 m to :1736_4_0 (town03_01, 40 and 60
+    vehicles: the queues reached the ego's junction)."""
+    net = load_town("town03")
+    ids = {ln.lane_id: ln.index for ln in net.lanes}
+    entry, ring = net.lanes[ids[":1736_0_1"]], ids[":1736_4_0"]
+    assert net.in_conflict(entry.index, ring)
+    traffic = Traffic(net, TrafficConfig(num_vehicles=2), 0.05)
+    traffic.length[:], traffic.width[:], traffic.speed_factor[:] = 4.6, 1.85, 1.0
+    traffic._assign_row(0, [entry.from_lane, entry.index, entry.to_lane])
+    start = float(net.lanes[entry.from_lane].length)
+    traffic.s[0] = start - 1.0 - 2.3  # at the line, standing
+    traffic.held[1], traffic._held_count[ring] = [ring], 1
+    traffic.speed[1] = 12.0
+
+    def may_enter(holder_ahead: float) -> bool:
+        traffic.s[1] = 500.0
+        traffic.held_end[1] = [500.0 + 2.3 + holder_ahead + float(net.lane_length[ring]) + 0.5]
+        traffic._holders = None
+        return traffic._can_enter(0, entry.index, start)
+
+    assert may_enter(150.0)  # 10.8 s away at 13.9 m/s: the entering car clears the 31.7 m turn in 6.7 s
+    assert not may_enter(30.0)  # ~2 s away: it waits
+    traffic.ego_claim = ring
+    assert not may_enter(150.0)  # the ego's claim is never overridden
