@@ -481,28 +481,28 @@ class Traffic:
         self._compute_poses()
 
     # ------------------------------------------------------------------ poses
-    def _row_points(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Positions at fractional row indices ``pos`` (one per vehicle) and the first waypoint's id."""
-        base = np.maximum(np.minimum(pos.astype(np.int64), self.row_len - 2), 0)
-        frac = np.clip(pos - base, 0.0, 1.0)
-        g0 = self.row[self._arange, base]
-        p0 = self.net.wp_xy[g0]
-        p1 = self.net.wp_xy[self.row[self._arange, base + 1]]
-        return p0 + (p1 - p0) * frac[:, None], g0
-
     def _compute_poses(self) -> None:
         net = self.net
-        p, g0 = self._row_points(self.pos)
-        # The body is oriented along the chord between its axles (the path points AXLE_FRACTION of the length
-        # ahead and behind; waypoints are ~1 m apart), as a real car's is. The heading of the centre waypoint
-        # swung a 7.5 m truck's rear ~1.4 m out of its lane as its centre entered a turn: Town03 connector
-        # :1820_3_0 hit the ego passing on the adjacent :1820_6_0 (town03_01, 20 vehicles, seed 1114197458).
+        base = np.minimum(self.pos.astype(np.int64), self.row_len - 2)
+        base = np.maximum(base, 0)
+        frac = self.pos - base
+        g0 = self.row[self._arange, base]
+        g1 = self.row[self._arange, base + 1]
+        p0 = net.wp_xy[g0]
+        p1 = net.wp_xy[g1]
+        p = p0 + (p1 - p0) * frac[:, None]
+        # The body is oriented along the chord between its axles (the row waypoints about AXLE_FRACTION of the
+        # length ahead and behind; they are ~1 m apart), as a real car's is. The heading of the centre waypoint
+        # jumps at SUMO shape kinks: a 7.5 m truck entering Town03's right turn :1820_3_0 turned 174 -> 157 deg
+        # at once and swung its rear into the ego on the adjacent :1820_6_0 (town03_01, 20 vehicles).
         axle = AXLE_FRACTION * self.length
-        ahead, _ = self._row_points(np.minimum(self.pos + axle, (self.row_len - 1).astype(float)))
-        behind, _ = self._row_points(np.maximum(self.pos - axle, 0.0))
-        chord = ahead - behind
-        heading = np.where((chord * chord).sum(axis=1) > 0.25, np.arctan2(chord[:, 1], chord[:, 0]),
-                           net.wp_heading[g0])
+        ahead = self.row[self._arange, np.minimum((self.pos + axle).astype(np.int64) + 1, self.row_len - 1)]
+        behind = self.row[self._arange, np.maximum((self.pos - axle).astype(np.int64), 0)]
+        chord = net.wp_xy[ahead] - net.wp_xy[behind]
+        heading = np.arctan2(chord[:, 1], chord[:, 0])
+        degenerate = ahead == behind
+        if degenerate.any():
+            heading[degenerate] = net.wp_heading[g0[degenerate]]
         if self._any_lateral:
             c, s = np.cos(heading), np.sin(heading)
             self.x = p[:, 0] - s * self.lat
