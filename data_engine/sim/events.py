@@ -116,6 +116,7 @@ class _PendingLight:
     speed: float  # m/s at the crossing
     odometer: float  # world odometer at the crossing
     step: int
+    route: int | None = None  # the route's (not red) movement out of the lane, if it has one
 
 
 class EventDetector:
@@ -258,7 +259,8 @@ class EventDetector:
         red (what the affordance shows): fires now. Otherwise every connector out of ``lane`` is a
         candidate (the car may not take its route's movement, or the route does not leave this
         lane: the car is not where its route is): all red fires now, none red never fires, and a
-        mix waits until the car is on one of them (:meth:`_resolve_pending`; red if it is red).
+        mix waits until the car is on one of them (:meth:`_resolve_pending`; red if it is red;
+        with a green route movement, only once the car has left the route's corridor).
         """
         world = self.world
         net = world.network
@@ -271,14 +273,28 @@ class EventDetector:
         elif not red:
             return
         elif len(red) < len(candidates):
-            self._pending = _PendingLight(line, codes, world.ego.speed, world.odometer, world.step_count)
+            self._pending = _PendingLight(line, codes, world.ego.speed, world.odometer, world.step_count,
+                                          route_conn if route_conn in codes else None)
             return
         events.append(Event(EventKind.RED_LIGHT, world.step_count, world.ego.speed,
                             f"light:{net.lanes[red[0]].tl_id}"))
 
     def _resolve_pending(self, events: list[Event]) -> None:
-        """Decide a pending crossing once the front is PENDING_DECIDE_DISTANCE past the line (or on
-        one candidate connector only, or after PENDING_TIMEOUT steps): the nearest candidate wins."""
+        """Decide a pending crossing.
+
+        With a (not red) route movement: the car drives it -- no violation -- as long as its centre
+        stays within half the connector's width of the route's incoming lane + connector, until
+        the centre reaches the connector's end (or PENDING_TIMEOUT steps). Connectors sharing
+        their first metres are within a few decimetres of each other there, so which one is
+        nearest to the bumper says nothing about the movement while the car tracks its route
+        with an ordinary error (red team R2: 0.5 m off the centre of a green right turn, a fast
+        car's bumper was nearer the red straight connector 6 m past the line). Once the centre
+        has left that corridor, the nearest candidate by the front bumper decides.
+
+        Without one (the route does not leave this lane): once the front is PENDING_DECIDE_DISTANCE
+        past the line (or on one candidate connector only, or after PENDING_TIMEOUT steps), the
+        nearest candidate wins.
+        """
         world = self.world
         net = world.network
         pending = self._pending
@@ -288,12 +304,22 @@ class EventDetector:
         if (front[0] - lx) * dx + (front[1] - ly) * dy < 0.0:  # backed out behind the line: never entered
             self._pending = None
             return
+        timeout = world.step_count - pending.step >= PENDING_TIMEOUT
+        if pending.route is not None:
+            route = net.lanes[pending.route]
+            ex, ey = world.ego.x, world.ego.y
+            on_conn = net.project_to_lane(pending.route, ex, ey)
+            offset = min(on_conn.distance, net.project_to_lane(int(self.lines.lane[pending.line]), ex, ey).distance)
+            if offset <= route.width / 2.0:  # still in the route's corridor
+                if timeout or on_conn.s >= route.length - 0.5:
+                    self._pending = None  # drove the route's movement, which was not red
+                return
         dist = sorted((net.project_to_lane(c, float(front[0]), float(front[1])).distance, c) for c in pending.codes)
-        travelled = world.odometer - pending.odometer
-        separated = len(dist) > 1 and dist[0][0] < 0.5 and dist[1][0] > 1.5
-        if not (separated or travelled >= PENDING_DECIDE_DISTANCE or
-                world.step_count - pending.step >= PENDING_TIMEOUT):
-            return
+        if pending.route is None:
+            travelled = world.odometer - pending.odometer
+            separated = len(dist) > 1 and dist[0][0] < 0.5 and dist[1][0] > 1.5
+            if not (separated or travelled >= PENDING_DECIDE_DISTANCE or timeout):
+                return
         self._pending = None
         conn = dist[0][1]
         if pending.codes[conn] == Signal.RED:
