@@ -73,6 +73,11 @@ class WorldConfig(DictConfig):
     # m of route progress that reset the no-progress counter: with the env's 50-step limit a car must
     # average >= 0.5 m/s whenever nothing holds it (creeping at 0.1 m/s for ever is "no progress").
     no_progress_min_advance: float = 2.5
+    # m: a stopping constraint suspends the no-progress counter only while the car stands within this of
+    # where it must stand. Farther back nothing holds it: SAC learnt to park 14-28 m before a stop sign until
+    # the time cap (red team R1). The expert stands 3-4 m short (p95), CAL's rule agent 2-5 m; the reward's
+    # I_free uses the same 6 m (policy.reward.RewardConfig.hold_distance).
+    no_progress_hold_distance: float = 6.0
 
     def __post_init__(self) -> None:
         if not 0.0 < self.dt <= 0.2:
@@ -85,6 +90,8 @@ class WorldConfig(DictConfig):
                 raise ValueError(f"WorldConfig.{name} must be >= 0, got {getattr(self, name)}")
         if not self.no_progress_min_advance > 0:
             raise ValueError(f"WorldConfig.no_progress_min_advance must be > 0 m, got {self.no_progress_min_advance}")
+        if not self.no_progress_hold_distance >= 0:
+            raise ValueError(f"WorldConfig.no_progress_hold_distance must be >= 0 m, got {self.no_progress_hold_distance}")
         if self.max_pedestrians < 0:
             raise ValueError(f"WorldConfig.max_pedestrians must be >= 0, got {self.max_pedestrians}")
 
@@ -344,8 +351,10 @@ class World:
         if progress >= self._progress_anchor + self.config.no_progress_min_advance:
             self._progress_anchor = progress
             self._no_progress = 0
-        elif self.stopping_constraint() is None:
-            self._no_progress += 1
+        else:
+            constraint = self.stopping_constraint()
+            if constraint is None or constraint.distance > self.config.no_progress_hold_distance:
+                self._no_progress += 1
 
     # ------------------------------------------------------------------ ego bookkeeping
     @property
@@ -412,7 +421,8 @@ class World:
         ``WorldConfig.no_progress_min_advance`` defaults to 2.5 m: with the env's limit of 50 steps
         a car that nothing holds must average 0.5 m/s, so creeping (0.1-0.4 m/s) ends the episode
         like standing does. Not counted while :meth:`stopping_constraint` holds the car (red light, stop sign,
-        pedestrian, a queue, a junction yield); reset by ``reset``, ``set_route`` and ``place_ego``.
+        pedestrian, a queue, a junction yield) *and* the car stands within ``no_progress_hold_distance`` (6 m)
+        of where it must stand: parking farther back counts; reset by ``reset``, ``set_route`` and ``place_ego``.
 
         Counting needs the oracle at every stalled control step, so a world only counts once this
         property has been read (it then counts for the rest of its life): users that never ask

@@ -128,22 +128,38 @@ def test_no_progress_counts_control_steps_and_pauses_at_a_red_light():
     assert 3 <= world.no_progress_steps <= 5
 
 
-def test_no_progress_pauses_in_a_queue_behind_a_stopped_vehicle():
+def _queue_world(ego_s: float):
     world, _ = _world(light=False, vehicles=1)
-    route = world.route
-    lane = route.lanes[0]
+    lane = world.route.lanes[0]
     tr = world.traffic
     tr._release_all(0)
     tr._place(0, lane, 30.0, np.random.default_rng(0))  # a background car standing 30 m along the lane
     tr._compute_poses()
     x, y, heading = world.network.lane_point(lane, 36.5)
     world.add_parked_vehicle(x, y, heading)  # ... held there by a car parked in front of it
-    world.place_ego(5.0)
+    world.place_ego(ego_s)
+    return world
+
+
+def test_no_progress_pauses_in_a_queue_behind_a_stopped_vehicle():
+    world = _queue_world(22.0)  # about 3 m behind the standing car (vehicle_distance)
     assert world.no_progress_steps == 0
     for _ in range(60 * world.config.control_interval):
         world.step(HOLD)
     c = world.stopping_constraint()
     assert c is not None and c.kind == ConstraintKind.VEHICLE
     assert c.distance == pytest.approx(world.affordances().vehicle_distance)
+    assert c.distance <= world.config.no_progress_hold_distance
     assert world.lead_vehicle_speed() < 1.0
     assert world.no_progress_steps == 0
+
+
+def test_no_progress_counts_when_parked_far_behind_what_holds_the_car():
+    """Red team R1: standing 20 m behind a stopped queue (or 14-28 m before a stop sign) is not being held."""
+    world = _queue_world(5.0)
+    assert world.no_progress_steps == 0
+    for _ in range(60 * world.config.control_interval):
+        world.step(HOLD)
+    c = world.stopping_constraint()
+    assert c is not None and c.kind == ConstraintKind.VEHICLE and c.distance > 15.0
+    assert world.no_progress_steps == 60
