@@ -100,6 +100,8 @@ class WorldConfig(DictConfig):
         return round(1.0 / (self.dt * self.control_hz))
 
 
+EGO_MARK_REACH = 1.35  # m beyond the ego's sides a waypoint counts as covered (half a 2.4 m truck + margin)
+
 
 class RouteFrame(NamedTuple):
     """The ego centre in the frame of the extended route (see ``World.extended_route``)."""
@@ -458,12 +460,17 @@ class World:
         net = self.network
         c, s = math.cos(ego.yaw), math.sin(ego.yaw)
         half = ego.cfg.length / 2.0
-        # One hash lookup around the centre, then keep waypoints within 1.8 m of the body's axis.
-        gids = net.nearby_waypoints(ego.x, ego.y, min(half + 1.8, 4.0))
+        # One hash lookup around the centre, then keep the waypoints a background car's centre line could not
+        # pass without touching the body: within EGO_MARK_REACH of its sides (half the width of a wide
+        # background car). 1.8 m from the axis missed a lane the ego straddled mid lane change (its axis
+        # 2.2 m from the lane's centre line, its body well into it): a car coming off junction 576 drove into
+        # its side unseen (red team R6, town03 seed 3).
+        reach = ego.cfg.width / 2.0 + EGO_MARK_REACH
+        gids = net.nearby_waypoints(ego.x, ego.y, min(half + reach, 4.0))
         rel = net.wp_xy[gids] - (ego.x, ego.y)
         along = np.clip(rel[:, 0] * c + rel[:, 1] * s, -half, half)
         off = rel - along[:, None] * (c, s)
-        marks = gids[(off * off).sum(axis=1) <= 1.8 * 1.8]
+        marks = gids[(off * off).sum(axis=1) <= reach * reach]
         # Only lanes roughly aligned with the ego, or crossing it inside junctions.
         claim = -1
         route = self._track

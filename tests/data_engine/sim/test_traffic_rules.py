@@ -293,3 +293,28 @@ def test_a_far_holder_of_a_ring_connector_does_not_stop_a_car_entering_the_round
     assert not may_enter(30.0)  # ~2 s away: it waits
     traffic.ego_claim = ring
     assert not may_enter(150.0)  # the ego's claim is never overridden
+
+
+def test_the_ego_marks_a_lane_its_body_straddles():
+    """Red team R6 (town03 seed 3): mid lane change the ego's axis was 2.2 m from the target lane's centre line
+    and its body well into the lane, but only waypoints within 1.8 m of the axis were marked: a car coming off
+    junction 576 on that lane did not see it and hit its side."""
+    from tests.data_engine.sim.helpers import quiet_world
+
+    world = quiet_world("town03")
+    world.reset(0)
+    net = world.network
+    lane = next(ln for ln in net.lanes if ln.left is not None and ln.length > 60.0 and ln.kind == ln.kind.DRIVING
+                and net.lanes[ln.left].kind == ln.kind.DRIVING)
+    neighbour = net.lanes[lane.left]
+    x, y, yaw = net.lane_point(lane.index, 30.0)
+    gap = math.hypot(*(np.array(net.lane_point(neighbour.index, 30.0)[:2]) - (x, y)))
+
+    def marked_on_neighbour(towards: float) -> bool:
+        world.ego.x, world.ego.y, world.ego.yaw = x - math.sin(yaw) * towards, y + math.cos(yaw) * towards, yaw
+        marks, _ = world._ego_marks()
+        return bool(np.any(net.wp_lane[marks] == neighbour.index))
+
+    assert 3.0 < gap < 4.0
+    assert marked_on_neighbour(gap - 2.2)  # its axis 2.2 m from the neighbour's centre line: body 1.25 m in
+    assert not marked_on_neighbour(0.5)  # an ordinary tracking error: the neighbour's cars pass freely
