@@ -617,7 +617,7 @@ class Traffic:
         entered = (front_lane != self._front_lane) & (self._front_lane >= 0)
         self.red_light_crossings += int(np.count_nonzero(entered & (self._signal[front_lane] == Signal.RED)))
         self._front_lane = front_lane
-        line_gap = self._junction_gaps(half)
+        line_gap = np.minimum(self._junction_gaps(half), self._ego_yield_gaps(half))
         # A virtual line: stop ~1 m before it (the IDM min gap is for vehicles).
         gap_line = line_gap + cfg.min_gap - 1.0
         use_line = gap_line < gap
@@ -642,6 +642,30 @@ class Traffic:
         for i in np.nonzero(at_end | stuck)[0]:
             self._respawn(int(i), rng)
         self._lane_changes(rng, occ, has_leader, gap, leader_speed)
+
+    def _ego_yield_gaps(self, half: np.ndarray) -> np.ndarray:
+        """Gap to the entry of a held, not yet entered connector that conflicts with the ego's claim, for cars
+        that can still stop comfortably before it; inf for the rest.
+
+        A reservation is granted only while the ego claims no conflicting movement, but the ego may enter one
+        anyway (a learning policy ignores the yield): a car granted its movement 48 m earlier drove on and hit
+        it (red team R4, town03 seeds 6, 24). Like CARLA's traffic manager, a car that can still stop waits
+        at its line until the ego's claim has moved on; one that cannot goes (the reservation stays).
+        """
+        out = np.full(self.n, np.inf)
+        claim = self.ego_claim
+        conflicts = self.net.conflicts.get(claim) if claim >= 0 else None
+        if conflicts is None or not self._held_count[conflicts].any():
+            return out
+        holders = self._holder_index()
+        lengths = self.net.lane_length
+        for cc in conflicts[self._held_count[conflicts] > 0]:
+            for j, k in holders.get(int(cc), ()):
+                entry = self.held_end[j][k] - 0.5 - float(lengths[cc])
+                ahead = entry - float(self.s[j] + half[j])
+                if ahead >= float(self.speed[j]) ** 2 / (2.0 * self.cfg.comfort_decel) + 1.0:
+                    out[j] = min(out[j], ahead)
+        return out
 
     def _junction_gaps(self, half: np.ndarray) -> np.ndarray:
         """Gap to the next connector entry when entering is not (yet) allowed, else inf."""

@@ -318,3 +318,30 @@ def test_the_ego_marks_a_lane_its_body_straddles():
     assert 3.0 < gap < 4.0
     assert marked_on_neighbour(gap - 2.2)  # its axis 2.2 m from the neighbour's centre line: body 1.25 m in
     assert not marked_on_neighbour(0.5)  # an ordinary tracking error: the neighbour's cars pass freely
+
+
+def test_a_car_that_can_still_stop_waits_at_a_held_connector_the_ego_claims_a_crossing_of():
+    """Red team R4 (town03 seeds 6, 24): a car granted its movement long before drove on while the ego entered
+    a conflicting one; like CARLA's traffic manager it now stops at its line if it still can."""
+    net = load_town("town03")
+    ids = {ln.lane_id: ln.index for ln in net.lanes}
+    conn = net.lanes[ids[":1736_0_1"]]
+    ego_conn = ids[":1736_4_0"]
+    assert net.in_conflict(conn.index, ego_conn)
+    traffic = Traffic(net, TrafficConfig(num_vehicles=1), 0.05)
+    traffic.length[:], traffic.width[:] = 4.6, 1.85
+    traffic._assign_row(0, [conn.from_lane, conn.index, conn.to_lane])
+    entry = float(net.lanes[conn.from_lane].length)
+    traffic.held[0], traffic.held_end[0] = [conn.index], [entry + conn.length + 0.5]
+    traffic._held_count[conn.index] = 1
+    traffic._res_version += 1
+    half = traffic.length / 2
+
+    def line_gap(front_to_entry: float, speed: float, claim: int) -> float:
+        traffic.s[0], traffic.speed[0], traffic.ego_claim = entry - front_to_entry - 2.3, speed, claim
+        return float(traffic._ego_yield_gaps(half)[0])
+
+    assert line_gap(20.0, 8.0, ego_conn) == pytest.approx(20.0)  # needs 9.1 m + 1 to stop: it waits
+    assert line_gap(6.0, 8.0, ego_conn) == math.inf  # too late to stop: it goes (the ego must yield)
+    assert line_gap(20.0, 8.0, -1) == math.inf  # no claim
+    assert line_gap(20.0, 8.0, ids[":1736_2_0"]) == math.inf  # a claim that does not conflict
