@@ -22,6 +22,8 @@ from data_engine.sim.props import PropKind
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 
 if TYPE_CHECKING:
+    from data_engine.sim.pedestrians import Pedestrian
+    from data_engine.sim.vehicle import EgoVehicle
     from data_engine.sim.world import RouteFrame as RouteFrameLike
     from data_engine.sim.world import World
 
@@ -119,6 +121,27 @@ class _PendingLight:
     route: int | None = None  # the route's (not red) movement out of the lane, if it has one
 
 
+def _pedestrian_closing_speed(ego: EgoVehicle, ped: Pedestrian, lx: float, ly: float) -> float:
+    """m/s at which the car body and the walker approach along the contact normal (>= 0).
+
+    The normal is the car side the walker is at (``lx``, ``ly``: its position in the car frame,
+    the side it is furthest out of): a walker touching a standing car's flank has closing speed
+    = its own walking speed toward it (0 if it stood), a car driving along a walker 0 (a graze).
+    """
+    cfg = ego.cfg
+    if abs(lx) - cfg.length / 2 > abs(ly) - cfg.width / 2:
+        nx, ny = math.copysign(1.0, lx), 0.0  # front / rear
+    else:
+        nx, ny = 0.0, math.copysign(1.0, ly)  # left / right side
+    c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+    moving = ped.walking and ped.blocked == 0.0
+    pvx = ped.speed * math.cos(ped.heading) if moving else 0.0
+    pvy = ped.speed * math.sin(ped.heading) if moving else 0.0
+    rel_x = ego.speed - (c * pvx + s * pvy)  # car velocity relative to the walker, car frame
+    rel_y = -(-s * pvx + c * pvy)
+    return max(0.0, rel_x * nx + rel_y * ny)
+
+
 class EventDetector:
     """Per-step event detection over a :class:`World` (collisions, stop lines, surface)."""
 
@@ -175,7 +198,8 @@ class EventDetector:
                 key = ("pedestrian", ped.ped_id)
                 contacts.add(key)
                 if key not in self.contacts:
-                    events.append(Event(EventKind.COLLISION_PEDESTRIAN, step, ego.speed, f"pedestrian:{ped.ped_id}"))
+                    closing = _pedestrian_closing_speed(ego, ped, lx, ly)
+                    events.append(Event(EventKind.COLLISION_PEDESTRIAN, step, closing, f"pedestrian:{ped.ped_id}"))
         static = world.all_static()
         if len(static):
             near, radius = world.static_near_ego()

@@ -74,6 +74,21 @@ def _touches(box: tuple[float, float, float, float, float], x: float, y: float, 
     return abs(c * dx + s * dy) <= length / 2 + margin and abs(-s * dx + c * dy) <= width / 2 + margin
 
 
+def box_distance(box: tuple[float, float, float, float, float], x: float, y: float) -> float:
+    """Signed distance from (x, y) to the box's outline: > 0 outside, < 0 inside (minus the depth)."""
+    bx, by, yaw, length, width = box
+    dx, dy = x - bx, y - by
+    c, s = math.cos(yaw), math.sin(yaw)
+    ex = abs(c * dx + s * dy) - length / 2
+    ey = abs(-s * dx + c * dy) - width / 2
+    if ex <= 0.0 and ey <= 0.0:
+        return max(ex, ey)
+    return math.hypot(max(ex, 0.0), max(ey, 0.0))
+
+
+BLOCK_MARGIN = PEDESTRIAN_RADIUS + 0.2  # m between a walker's centre and a car body it stops short of
+
+
 class Pedestrians:
     def __init__(self, network: RoadNetwork, max_pedestrians: int) -> None:
         self.network = network
@@ -98,10 +113,14 @@ class Pedestrians:
         """Advance every walker by ``dt``.
 
         ``blocker`` = (x, y, yaw, length, width) of a car body (the ego) walkers do not walk into:
-        one whose next position would touch it (radius + 0.2 m) stands still this step, as a person
-        waits for a car standing across the crossing instead of walking into its side; after
-        ``TURN_BACK_AFTER`` seconds blocked it walks back to the curb it came from (so neither the
-        walker nor a car that waits for walkers waits for ever).
+        one whose next position would touch it (``BLOCK_MARGIN``: radius + 0.2 m) stands still this
+        step, as a person waits for a car standing across the crossing instead of walking into its
+        side; after ``TURN_BACK_AFTER`` seconds blocked it walks back to the curb it came from (so
+        neither the walker nor a car that waits for walkers waits for ever). A walker already
+        within the margin (the car pulled up or drove past close to it) makes only moves that do
+        not bring it closer to the body -- away or along it -- and stands otherwise: a car standing
+        beside a walker is never walked into (red team R5: walkers 0.05-0.15 m outside the body
+        walked into a standing ego's side, a collision charged to the car).
         """
         keep = []
         for ped in self.active:
@@ -111,8 +130,9 @@ class Pedestrians:
                 d = min(ped.speed * dt, ped.remaining)
                 nx = ped.x + d * math.cos(ped.heading)
                 ny = ped.y + d * math.sin(ped.heading)
-                if blocker is None or not _touches(blocker, nx, ny, PEDESTRIAN_RADIUS + 0.2) or \
-                        _touches(blocker, ped.x, ped.y, PEDESTRIAN_RADIUS + 0.2):
+                if blocker is None or not _touches(blocker, nx, ny, BLOCK_MARGIN) or (
+                        _touches(blocker, ped.x, ped.y, BLOCK_MARGIN)
+                        and box_distance(blocker, nx, ny) >= box_distance(blocker, ped.x, ped.y)):
                     ped.x, ped.y = nx, ny
                     ped.remaining -= d
                     ped.walked += d

@@ -1,0 +1,86 @@
+"""Walkers beside a car body (red team R5)."""
+
+import math
+
+import pytest
+
+from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS, TURN_BACK_AFTER, box_distance
+from data_engine.sim.vehicle import EgoControl
+from data_engine.sim.world import EventKind
+from tests.data_engine.sim.helpers import find_connector, quiet_world, route_through
+
+HOLD = EgoControl(0.0, -1.0)
+
+
+@pytest.fixture(scope="module")
+def world():
+    return quiet_world("procedural:3")
+
+
+def _reset(world, route_s=20.0, speed=0.0, min_from_length=40.0):
+    net = world.network
+    world.reset(0, route=route_through(net, find_connector(net, light=False, min_from_length=min_from_length)))
+    world.place_ego(route_s, speed=speed)
+    return world.ego
+
+
+def _body(ego):
+    return (ego.x, ego.y, ego.yaw, ego.cfg.length, ego.cfg.width)
+
+
+def _beside(ego, gap, along=-0.5):
+    """A point ``gap`` m outside the collision box (walker centre) beside the car's right side."""
+    c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+    right = ego.cfg.width / 2 + PEDESTRIAN_RADIUS + gap
+    return ego.x + c * along + s * right, ego.y + s * along - c * right
+
+
+@pytest.mark.parametrize("gap", [0.05, 0.15])
+def test_a_walker_beside_a_standing_car_does_not_walk_into_it(world, gap):
+    """Old: a walker already inside the 0.2 m blocker margin walked on into the body: collision_pedestrian
+    after 0 / 2 steps with the ego at 0 m/s (red team ped_side.py)."""
+    ego = _reset(world)
+    px, py = _beside(ego, gap)
+    ped = world.pedestrians.spawn(px, py, ego.yaw + math.pi / 2, 1.3, 6.0)  # walking left, into the car
+    ped.walked = 2.0  # 2 m into its crossing when the car pulled up beside it
+    start = box_distance(_body(ego), ped.x, ped.y)
+    kinds, closest = [], start
+    for _ in range(int(3.0 * TURN_BACK_AFTER / world.dt)):
+        kinds.extend(e.kind for e in world.step(HOLD).events)
+        closest = min(closest, box_distance(_body(ego), ped.x, ped.y))
+    assert EventKind.COLLISION_PEDESTRIAN not in kinds
+    assert closest >= start - 1e-9  # never a step closer to the body
+    # It stood, turned back after TURN_BACK_AFTER and walked away from the car.
+    assert box_distance(_body(ego), ped.x, ped.y) > start + 1.0
+
+
+def test_a_walker_inside_the_margin_still_walks_along_or_away(world):
+    ego = _reset(world)
+    px, py = _beside(ego, 0.1)
+    along = world.pedestrians.spawn(px, py, ego.yaw, 1.3, 8.0)  # along the car's side
+    away = world.pedestrians.spawn(*_beside(ego, 0.1, along=1.0), ego.yaw - math.pi / 2, 1.3, 8.0)
+    for _ in range(10):
+        world.step(HOLD)
+    assert along.walked == pytest.approx(1.3 * 10 * world.dt)
+    assert away.walked == pytest.approx(1.3 * 10 * world.dt)
+
+
+def test_pedestrian_impact_speed_is_the_closing_speed(world):
+    """A car driving into a standing walker: its speed. A walker touching the flank of a car driving
+    past it: no closing speed (old: the ego's speed, so a graze read as a 6 m/s impact)."""
+    ego = _reset(world, speed=4.0)
+    c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+    ahead = ego.cfg.length / 2 + PEDESTRIAN_RADIUS + 1.0
+    world.pedestrians.spawn(ego.x + c * ahead, ego.y + s * ahead, ego.yaw + math.pi / 2, 1.3, 8.0, wait=10.0)
+    hits = []
+    for _ in range(40):
+        hits.extend(e for e in world.step(EgoControl(0.0, 0.0)).events if e.kind == EventKind.COLLISION_PEDESTRIAN)
+        if hits:
+            break
+    assert len(hits) == 1 and hits[0].impact_speed == pytest.approx(ego.speed, abs=0.05) and ego.speed > 3.5
+
+    ego = _reset(world, speed=6.0)
+    world.pedestrians.spawn(*_beside(ego, -0.1), ego.yaw + math.pi / 2, 1.3, 8.0)  # overlapping the right side
+    hits = [e for e in world.step(EgoControl(0.0, 0.0)).events if e.kind == EventKind.COLLISION_PEDESTRIAN]
+    assert len(hits) == 1 and hits[0].impact_speed == pytest.approx(0.0, abs=1e-6)
+
