@@ -11,6 +11,14 @@ from data_engine.sim.road_network import LaneKind, RoadNetwork
 
 PEDESTRIAN_RADIUS = 0.3
 TURN_BACK_AFTER = 1.5  # s a walker stands blocked by a car before walking back to its curb
+CURB_OFFSET = 1.2  # m: crossings start this far outside the road edge (plan_crossing)
+# A walker still at the curb does not step off in front of a car that could no longer stop for it
+# (red team R4): conflict point closer ahead of the car's front than its stopping distance at a
+# firm EGO_STOP_DECEL plus STEP_OFF_MARGIN. A car slower than CAR_STANDING_SPEED can always stop.
+EGO_STOP_DECEL = 3.5  # m/s^2
+STEP_OFF_MARGIN = 2.0  # m
+CAR_STANDING_SPEED = 0.5  # m/s
+MAX_CAR_SPEED = 50.0  # m/s: a faster blocker displacement is a teleport, not driving
 
 
 @dataclass
@@ -25,10 +33,11 @@ class Pedestrian:
     ego_triggered: bool
     walked: float = 0.0  # metres walked on the crossing so far
     blocked: float = 0.0  # seconds standing in front of a car body across the path
+    holding: bool = False  # waiting at the curb for a car that could not stop any more (this step)
 
     @property
     def walking(self) -> bool:
-        return self.wait <= 0.0
+        return self.wait <= 0.0 and not self.holding
 
 
 def road_cross_section(network: RoadNetwork, x: float, y: float, heading: float,
@@ -53,7 +62,7 @@ def road_cross_section(network: RoadNetwork, x: float, y: float, heading: float,
 
 
 def plan_crossing(network: RoadNetwork, x: float, y: float, heading: float, from_right: bool,
-                  curb_offset: float = 1.2) -> tuple[float, float, float, float] | None:
+                  curb_offset: float = CURB_OFFSET) -> tuple[float, float, float, float] | None:
     """Start point, walking heading and distance for a crossing through (x, y) across the road."""
     section = road_cross_section(network, x, y, heading)
     if section is None:
@@ -89,16 +98,48 @@ def box_distance(box: tuple[float, float, float, float, float], x: float, y: flo
 BLOCK_MARGIN = PEDESTRIAN_RADIUS + 0.2  # m between a walker's centre and a car body it stops short of
 
 
+def car_cannot_stop_for(ped: Pedestrian, car: tuple[float, float, float, float, float], car_speed: float) -> bool:
+    """Would a walker still at the curb step off in front of ``car`` (x, y, yaw, length, width) driving at
+    ``car_speed`` closer than the car's stopping distance? The conflict point is where the walker's
+    remaining path crosses the car's axis ahead of its front (crossings run across the lane)."""
+    if ped.walked >= CURB_OFFSET or car_speed < CAR_STANDING_SPEED:
+        return False
+    cx, cy, yaw, length, _ = car
+    c, s = math.cos(yaw), math.sin(yaw)
+    fx, fy = cx + c * length / 2, cy + s * length / 2  # front bumper centre
+    hx, hy = math.cos(ped.heading), math.sin(ped.heading)
+    denom = c * hy - s * hx  # cross(car axis, walker heading); 0: walking along the car
+    if abs(denom) < 1e-6:
+        return False
+    rx, ry = ped.x - fx, ped.y - fy
+    ahead = (rx * hy - ry * hx) / denom  # along the car's axis from the front to the conflict point
+    along = (rx * s - ry * c) / denom  # along the walker's path to it
+    if ahead < 0.0 or along < 0.0 or along > ped.remaining:
+        return False
+    return ahead < car_speed * car_speed / (2.0 * EGO_STOP_DECEL) + STEP_OFF_MARGIN
+
+
 class Pedestrians:
     def __init__(self, network: RoadNetwork, max_pedestrians: int) -> None:
         self.network = network
         self.max_pedestrians = max_pedestrians
         self.active: list[Pedestrian] = []
         self._next_id = 0
+        self._last_blocker: tuple[float, float] | None = None
 
     def reset(self) -> None:
         self.active = []
         self._next_id = 0
+        self._last_blocker = None
+
+    def _blocker_speed(self, dt: float, blocker: tuple[float, float, float, float, float] | None) -> float:
+        """The blocker's speed from its displacement since the last step (0 at the first step or a teleport)."""
+        last = self._last_blocker
+        self._last_blocker = None if blocker is None else (blocker[0], blocker[1])
+        if blocker is None or last is None:
+            return 0.0
+        speed = math.hypot(blocker[0] - last[0], blocker[1] - last[1]) / dt
+        return speed if speed <= MAX_CAR_SPEED else 0.0
 
     def spawn(self, x: float, y: float, heading: float, speed: float, distance: float, wait: float = 0.0,
               ego_triggered: bool = False) -> Pedestrian | None:
@@ -109,7 +150,8 @@ class Pedestrians:
         self.active.append(ped)
         return ped
 
-    def step(self, dt: float, blocker: tuple[float, float, float, float, float] | None = None) -> None:
+    def step(self, dt: float, blocker: tuple[float, float, float, float, float] | None = None,
+             blocker_speed: float | None = None) -> None:
         """Advance every walker by ``dt``.
 
         ``blocker`` = (x, y, yaw, length, width) of a car body (the ego) walkers do not walk into:
@@ -120,12 +162,21 @@ class Pedestrians:
         within the margin (the car pulled up or drove past close to it) makes only moves that do
         not bring it closer to the body -- away or along it -- and stands otherwise: a car standing
         beside a walker is never walked into (red team R5: walkers 0.05-0.15 m outside the body
-        walked into a standing ego's side, a collision charged to the car).
+        walked into a standing ego's side, a collision charged to the car). A walker still at the
+        curb waits while the blocker, driving at ``blocker_speed`` m/s (None: from its displacement
+        since the last step), could not stop before its path any more (:func:`car_cannot_stop_for`),
+        and crosses once the car has passed or slowed.
         """
+        estimated = self._blocker_speed(dt, blocker)
+        if blocker_speed is None:
+            blocker_speed = estimated
         keep = []
         for ped in self.active:
+            ped.holding = False
             if ped.wait > 0.0:
                 ped.wait -= dt
+            elif blocker is not None and car_cannot_stop_for(ped, blocker, blocker_speed):
+                ped.holding = True  # waits at the curb for the car to pass
             else:
                 d = min(ped.speed * dt, ped.remaining)
                 nx = ped.x + d * math.cos(ped.heading)

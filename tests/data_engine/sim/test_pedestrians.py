@@ -1,13 +1,13 @@
-"""Walkers beside a car body (red team R5)."""
+"""Walkers beside a car body and at the curb in front of a car that cannot stop (red team R4 / R5)."""
 
 import math
 
 import pytest
 
-from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS, TURN_BACK_AFTER, box_distance
+from data_engine.sim.pedestrians import CURB_OFFSET, PEDESTRIAN_RADIUS, TURN_BACK_AFTER, box_distance
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import EventKind
-from tests.data_engine.sim.helpers import find_connector, quiet_world, route_through
+from tests.data_engine.sim.helpers import find_connector, follow_control, quiet_world, route_through
 
 HOLD = EgoControl(0.0, -1.0)
 
@@ -84,3 +84,52 @@ def test_pedestrian_impact_speed_is_the_closing_speed(world):
     hits = [e for e in world.step(EgoControl(0.0, 0.0)).events if e.kind == EventKind.COLLISION_PEDESTRIAN]
     assert len(hits) == 1 and hits[0].impact_speed == pytest.approx(0.0, abs=1e-6)
 
+
+def _crossing_run(world, ahead, speed, steps=60):
+    ego = _reset(world, route_s=5.0, speed=speed, min_from_length=60.0)
+    assert world.spawn_crossing_ahead(ahead, from_right=True, speed=1.4, wait=0.0)
+    ped = world.pedestrians.active[-1]
+    line_s = world.route_frame().s + ego.cfg.length / 2 + ahead  # where the walker's path crosses the route
+    kinds, walked_before_pass = [], 0.0
+    for _ in range(steps):
+        kinds.extend(e.kind for e in world.step(follow_control(world, speed)).events)
+        if world.route_frame().s + ego.cfg.length / 2 < line_s:  # the front has not reached the path yet
+            walked_before_pass = ped.walked
+    return ped, kinds, walked_before_pass
+
+
+def test_a_curb_walker_does_not_step_off_in_front_of_a_car_that_cannot_stop(world):
+    """At 10 m/s the car needs 10^2/(2*3.5) + 2 = 16.3 m; the crossing is 14 m ahead. Old: the walker
+    stepped off at once and was 2 m out, on the road, when the car got there (red team R4, seed 18)."""
+    ped, kinds, walked_before_pass = _crossing_run(world, 14.0, 10.0)
+    assert walked_before_pass < CURB_OFFSET  # still on the curb while the car came by
+    assert EventKind.COLLISION_PEDESTRIAN not in kinds
+    assert ped.walked > CURB_OFFSET + 1.0 or ped not in world.pedestrians.active  # crossed behind the car
+
+
+def test_a_curb_walker_crosses_when_the_car_can_still_stop(world):
+    ped, _, _ = _crossing_run(world, 30.0, 10.0, steps=20)  # 30 m > 16.3 m
+    assert ped.walked == pytest.approx(1.4 * 20 * world.dt)
+    ped, _, _ = _crossing_run(world, 1.5, 0.0, steps=20)  # a standing car can always stop
+    assert ped.walked == pytest.approx(1.4 * 20 * world.dt)
+
+
+def test_the_step_off_rule_is_the_cars_stopping_distance():
+    """Unit level: a walker at the curb 1 m outside the car's lane, its path crossing the car's axis
+    ``ahead`` m before the front; it waits iff ahead < v^2 / 7 + 2 and the car moves."""
+    from data_engine.sim.pedestrians import Pedestrians
+
+    peds = Pedestrians(network=None, max_pedestrians=4)  # stepping needs no network
+    car = (0.0, 0.0, 0.0, 4.0, 2.0)  # front at x = 2, heading +x
+
+    def walked_after_step(ahead, speed, x_offset=0.0):
+        peds.reset()
+        ped = peds.spawn(2.0 + ahead + x_offset, -3.0, math.pi / 2, 1.4, 8.0)  # walking +y, across the car's axis
+        peds.step(0.1, blocker=car, blocker_speed=speed)
+        return ped.walked, ped.walking
+
+    need = 10.0 ** 2 / 7.0 + 2.0  # 16.29 m at 10 m/s
+    assert walked_after_step(need - 0.5, 10.0) == (0.0, False)  # waits, and stands (snapshot speed 0)
+    assert walked_after_step(need + 0.5, 10.0)[0] == pytest.approx(0.14)
+    assert walked_after_step(1.0, 0.3)[0] == pytest.approx(0.14)  # a standing car can always stop
+    assert walked_after_step(-3.0, 10.0)[0] == pytest.approx(0.14)  # behind the front: the car is passing
