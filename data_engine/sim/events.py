@@ -177,7 +177,9 @@ class EventDetector:
         step = world.step_count
         ego_r = math.hypot(cfg.length, cfg.width) / 2.0
         contacts: set[tuple[str, int]] = set()
-        ego_vel = np.array([math.cos(ego.yaw), math.sin(ego.yaw)]) * ego.speed
+        # Plain floats (math.hypot): no BLAS call on the step's float path (R3: nothing here may depend on
+        # memory alignment or thread settings; np.dot of 1-D arrays, for one, does on this CPU).
+        ego_vx, ego_vy = math.cos(ego.yaw) * ego.speed, math.sin(ego.yaw) * ego.speed
         tr = world.traffic
         if tr.n:
             near = np.nonzero((tr.x - ego.x) ** 2 + (tr.y - ego.y) ** 2 < (4.0 + ego_r) ** 2)[0]
@@ -187,9 +189,9 @@ class EventDetector:
                 for i in near[hit]:
                     contacts.add(("vehicle", int(i)))
                     if ("vehicle", int(i)) not in self.contacts:
-                        other_vel = np.array([math.cos(tr.yaw[i]), math.sin(tr.yaw[i])]) * tr.speed[i]
-                        events.append(Event(EventKind.COLLISION_VEHICLE, step,
-                                            float(np.linalg.norm(ego_vel - other_vel)), f"vehicle:{int(i)}"))
+                        yaw_i, speed_i = float(tr.yaw[i]), float(tr.speed[i])
+                        relative = math.hypot(ego_vx - math.cos(yaw_i) * speed_i, ego_vy - math.sin(yaw_i) * speed_i)
+                        events.append(Event(EventKind.COLLISION_VEHICLE, step, relative, f"vehicle:{int(i)}"))
         for ped in world.pedestrians.active:
             dx, dy = ped.x - ego.x, ped.y - ego.y
             lx = math.cos(ego.yaw) * dx + math.sin(ego.yaw) * dy
