@@ -312,13 +312,22 @@ def _callback_class():
 
 
 # ---------------------------------------------------------------------- training
-def _versions() -> dict[str, str]:
+def _versions(backend: str) -> dict[str, str]:
+    """The code that trains: mta-rl's version + git SHA (``-dirty`` for local edits) and the libraries."""
     import gymnasium
     import stable_baselines3
     import torch
 
-    return {"stable_baselines3": stable_baselines3.__version__, "gymnasium": gymnasium.__version__,
-            "torch": torch.__version__, "numpy": np.__version__}
+    from data_engine.version import code_version
+
+    out = {"mtarl": code_version(), "stable_baselines3": stable_baselines3.__version__,
+           "gymnasium": gymnasium.__version__, "torch": torch.__version__, "numpy": np.__version__}
+    if backend == "sbx":
+        import jax
+        import sbx
+
+        out |= {"sbx": sbx.__version__, "jax": jax.__version__}
+    return out
 
 
 def _truncate_progress(path: Path, max_timesteps: int) -> None:
@@ -430,8 +439,13 @@ def train(cfg: TrainConfig, resume: bool = False) -> Path:
                     train_freq=1, gradient_steps=cfg.workers, ent_coef=cfg.ent_coef,
                     policy_kwargs={"net_arch": list(cfg.net_arch)}, seed=cfg.seed, device=device, verbose=0)
         done, episodes = 0, 0
-    write_json(out / "config.json", {"config": cfg.to_dict(), "versions": _versions(),
-                                     "resumed_at": done if resume else None})
+    versions = _versions(cfg.backend)
+    saved = {"config": cfg.to_dict(), "versions": versions, "resumed_at": done if resume else None, "resumes": []}
+    if resume:  # keep the versions the run started with; each resume adds the code it continued with
+        previous = json.loads((out / "config.json").read_text())
+        saved["versions"] = previous.get("versions", versions)
+        saved["resumes"] = [*previous.get("resumes", []), {"at_step": done, "versions": versions}]
+    write_json(out / "config.json", saved)
     model.set_logger(configure(str(out / "tb"), ["tensorboard"]))
     callback = _callback_class()(cfg, out, episodes, time.time())
     try:

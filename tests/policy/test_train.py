@@ -90,6 +90,11 @@ def test_checkpoint_resume_continues_the_run(tmp_path) -> None:
     assert isinstance(saved_rng["numpy"], tuple) and saved_rng["torch"].numel() > 0
     saved = json.loads((out / "config.json").read_text())
     assert saved["resumed_at"] == 400 and saved["config"]["steps"] == 600
+    from data_engine.version import code_version
+
+    assert saved["versions"]["mtarl"] == code_version()  # the code the run started with ...
+    assert [r["at_step"] for r in saved["resumes"]] == [400]  # ... and each resume's
+    assert saved["resumes"][0]["versions"]["stable_baselines3"] == saved["versions"]["stable_baselines3"]
 
 
 def _cli(*args: str) -> int:
