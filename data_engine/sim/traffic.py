@@ -54,7 +54,7 @@ class TrafficConfig(DictConfig):
     decision_interval: int = 2  # sim steps between IDM / junction decisions
     lane_change_interval: float = 1.0  # s between lane-change considerations per vehicle
     lane_change_duration: float = 2.5  # s to move across one lane
-    stuck_respawn_time: float = 60.0  # s standing still before a far-away respawn
+    stuck_respawn_time: float = 40.0  # s standing still (not in a queue at a red light) before a far respawn
     respawn_min_ego_distance: float = 60.0
     spawn_min_gap: float = 12.0
     # s a car may wait at a junction line for conflicting reservations before later conflicting requests
@@ -151,6 +151,20 @@ def leaves_before(holder_left: float, holder_speed: float, distance: float, max_
     return max(distance, 0.0) / max(max_speed, 1.0) > t_left + CLEAR_MARGIN
 
 
+def red_queue(at_red_line: np.ndarray, leader: np.ndarray, n: int, depth: int = 64) -> np.ndarray:
+    """Vehicles held by a red light: those stopping for a red line (``at_red_line``) and, through their
+    vehicle leaders (``leader``: index in [0, n), else none), every car queued behind one."""
+    held = at_red_line.copy()
+    follows = (leader >= 0) & (leader < n)
+    lead = np.where(follows, leader, 0)
+    for _ in range(depth):
+        grown = held | (follows & held[lead])
+        if np.array_equal(grown, held):
+            break
+        held = grown
+    return held
+
+
 def keep_clear(cfg: TrafficConfig, length: float, clear_from: float, obstacle: float, obstacle_speed: float,
                next_line: float) -> bool:
     """The keep-clear rule ("don't block the box"): enter a junction movement only if the car can stop with
@@ -208,6 +222,8 @@ class Traffic:
         self.chain: list[list[int]] = [[] for _ in range(n)]  # connectors to reserve with the next one
         self.chain_starts: list[list[float]] = [[] for _ in range(n)]  # row metres where each chain member starts
         self.dead_end = np.zeros(n, dtype=bool)  # the row ends where the road ends
+        self._at_red = np.zeros(n, dtype=bool)  # approaching a line whose light is red / yellow (this tick)
+        self._later_red = np.zeros(n, dtype=bool)  # denied its chain for a later light (until asked again)
         self.chain_truncated = np.zeros(n, dtype=bool)  # the next chain runs past the row's end (extend first)
         self.truncated_chain_extensions = 0
         self.request_time = np.full(n, np.inf)
@@ -322,6 +338,7 @@ class Traffic:
         self.chain[i] = []
         self.chain_starts[i] = []
         self.chain_truncated[i] = False
+        self._later_red[i] = False
         for k, (ln, _, start_s) in enumerate(self.row_lanes[i]):
             if self.net.lanes[ln].is_connector and start_s + lengths[ln] > front - 1e-6 and \
                     not self._occurrence_held(i, ln, start_s):
@@ -633,7 +650,11 @@ class Traffic:
 
         # ---------------- bookkeeping: rows, respawns, lane changes
         interval = cfg.decision_interval * self.dt
-        self.stopped_time = np.where(self.speed < 0.1, self.stopped_time + interval, 0.0)
+        # Standing in a queue held by a red light is waiting, not being stuck: it does not count towards a
+        # respawn (queues at Town03's 41-46 s red phases reached 60 s and were respawned; the gridlocks that
+        # really stuck cars, chains cut by the row end, boxes blocked, roundabout laps, are fixed).
+        waiting = red_queue((self._at_red | self._later_red) & use_line, np.where(use_line, -1, leader), n)
+        self.stopped_time = np.where(self.speed < 0.1, self.stopped_time + np.where(waiting, 0.0, interval), 0.0)
         need_extend = np.nonzero((self.row_len - self.pos < 260) & ~self.dead_end)[0]
         for i in need_extend:
             self._extend_row(int(i), rng)
@@ -691,9 +712,12 @@ class Traffic:
         dist = np.where(has, self.next_conn_s - self.s - half, np.inf)  # front to stop line
         approach = has & (dist < np.maximum(12.0, self.speed ** 2 / (2 * cfg.comfort_decel) + 8.0))
         if not approach.any():
+            self._at_red.fill(False)
             return out
         idx = np.nonzero(approach)[0]
         sig = self._signal[conn[idx]]
+        self._at_red.fill(False)
+        self._at_red[idx[(sig == Signal.RED) | (sig == Signal.YELLOW)]] = True
         stop_needed_dist = self.speed[idx] ** 2 / (2 * cfg.comfort_decel)
         can_stop = dist[idx] >= stop_needed_dist - 0.5
         green = (sig == Signal.NONE) | (sig == Signal.GREEN) | (sig == Signal.GREEN_MINOR) | (sig == Signal.OFF)
@@ -741,15 +765,19 @@ class Traffic:
                 pending_touched.extend(chain)
                 continue
             if not chain_passable(self._signal, chain):
+                self._later_red[i] = True  # a later light of its chain is red: waiting for it
                 continue
+            self._later_red[i] = False
             # Held back by an earlier starved request (checked first: it is cheaper than the conflicts)?
             if pending_touched and any(self._pending_conflict(c) for c in chain) and \
                     not any(self._pending_conflict(h) for h in self.held[i]):
                 free = in_time = False
             else:
                 free = all(self._can_enter(i, c, start) for c, start in zip(chain, self.chain_starts[i], strict=True))
-                in_time = free and self._keep_clear(i) and \
-                    self._chain_in_time(i, chain, self.chain_starts[i])
+                in_time = free and self._keep_clear(i)
+                if in_time and not self._chain_in_time(i, chain, self.chain_starts[i]):
+                    in_time = False
+                    self._later_red[i] = True
             if in_time:
                 for c, start in zip(chain, self.chain_starts[i], strict=True):
                     self.held[i].append(c)

@@ -16,6 +16,7 @@ from data_engine.sim.traffic import (
     keep_clear,
     leaves_before,
     movement_free,
+    red_queue,
 )
 
 CFG = TrafficConfig()
@@ -345,3 +346,13 @@ def test_a_car_that_can_still_stop_waits_at_a_held_connector_the_ego_claims_a_cr
     assert line_gap(6.0, 8.0, ego_conn) == math.inf  # too late to stop: it goes (the ego must yield)
     assert line_gap(20.0, 8.0, -1) == math.inf  # no claim
     assert line_gap(20.0, 8.0, ids[":1736_2_0"]) == math.inf  # a claim that does not conflict
+
+
+def test_a_queue_held_by_a_red_light_is_waiting_not_stuck():
+    # 0 stands at a red line; 1 follows 0, 2 follows 1; 3 follows 4, which stands at a green line in a jam;
+    # 5 follows the ego (id n = 6).
+    at_red = np.array([True, False, False, False, False, False])
+    leader = np.array([-1, 0, 1, 4, -1, 6])
+    assert red_queue(at_red, leader, 6).tolist() == [True, True, True, False, False, False]
+    assert not red_queue(np.zeros(6, dtype=bool), leader, 6).any()
+    assert TrafficConfig().stuck_respawn_time == 40.0  # was 60 s, which the red-light queues reached
