@@ -33,6 +33,12 @@ WITH_ANGLE = math.radians(60.0)  # ... and one closer than this runs with it
 # the four corners, 0.2 W from the axis, so a probe crosses a lane edge once 30 % of the car's
 # width is past it (a car parallel to the lane), at the front or the rear of the body.
 OFF_LANE_PROBES: tuple[tuple[float, float], ...] = ((0.4, 0.2), (0.4, -0.2), (-0.4, 0.2), (-0.4, -0.2))
+# Inside a junction (the route lane under the car is a connector) the probes sit on the car's axis: half
+# the car's width must be past its own connector's edge. A junction has no lane markings, a turning car's
+# body sweeps wider than its connector's nominal width, and the reverse movement's connector lies right
+# beside the own one, so the lane probes fired at 0.5-0.6 m off-centre with a 25 deg heading error (red
+# team R7); CARLA's leaderboard does not count lane invasion inside junctions at all.
+JUNCTION_OFF_LANE_PROBES: tuple[tuple[float, float], ...] = ((0.4, 0.0), (-0.4, 0.0))
 PROBE_CURVE_MARGIN = 0.25  # m: the shortcut's allowance for the route bending under the body
 
 
@@ -384,8 +390,10 @@ class EventDetector:
         off) and on none that runs with it (less than 60 deg off); parking and bidirectional
         surfaces count for neither. See ``OFF_LANE_PROBES`` for where the probes sit. Inside a
         junction (the route lane under the car is a connector) only the movement's own connector
-        counts as running with the car, so cutting across the oncoming movements is seen although
-        crossing connectors of other movements overlap everywhere there.
+        counts as running with the car (unless driven the wrong way), so cutting across the
+        oncoming movements is seen although crossing connectors of other movements overlap
+        everywhere there, and the probes sit on the car's axis (``JUNCTION_OFF_LANE_PROBES``: half
+        the car's width past the own connector's edge).
         Nothing here depends on the route except a shortcut: when the probes all lie on the
         (extended) route's lane and the car heads within 60 deg of it, neither can fire.
         """
@@ -394,28 +402,30 @@ class EventDetector:
         net = world.network
         frame = world.route_frame()
         route_lane = net.lanes[int(world.extended_route.lane[world.track_index])]
+        probes = JUNCTION_OFF_LANE_PROBES if route_lane.is_connector else OFF_LANE_PROBES
         off_road = False
         off_lane = False
-        if not self._footprint_on_route_lane(frame, route_lane.width / 2.0):
+        if not self._footprint_on_route_lane(frame, route_lane.width / 2.0, probes):
             under = net.surface_lanes_at(ego.x, ego.y, margin=0.25)
             if not np.any(net.lane_kind[under] != LaneKind.PARKING):  # parking lanes / shoulders are not road
                 off_road = not self.in_junction_area(ego.x, ego.y)
             else:
-                off_lane = self._in_oncoming_lane(route_lane.index if route_lane.is_connector else None)
+                off_lane = self._in_oncoming_lane(route_lane.index if route_lane.is_connector else None, probes)
         if off_road and not self.off_road:
             events.append(Event(EventKind.OFF_ROAD, world.step_count, ego.speed))
         if off_lane and not self.off_lane:
             events.append(Event(EventKind.OFF_LANE, world.step_count, ego.speed))
         self.off_road, self.off_lane = off_road, off_lane
 
-    def _probe_points(self) -> np.ndarray:
+    def _probe_points(self, probes: tuple[tuple[float, float], ...] = OFF_LANE_PROBES) -> np.ndarray:
         ego = self.world.ego
         c, s = math.cos(ego.yaw), math.sin(ego.yaw)
         length, width = ego.cfg.length, ego.cfg.width
         return np.array([(ego.x + c * a * length - s * b * width, ego.y + s * a * length + c * b * width)
-                         for a, b in OFF_LANE_PROBES])
+                         for a, b in probes])
 
-    def _footprint_on_route_lane(self, frame: RouteFrameLike, half_width: float) -> bool:
+    def _footprint_on_route_lane(self, frame: RouteFrameLike, half_width: float,
+                                 probes: tuple[tuple[float, float], ...] = OFF_LANE_PROBES) -> bool:
         ego = self.world.ego
         rel = math.remainder(ego.yaw - frame.heading, 2.0 * math.pi)
         if frame.distance > half_width or abs(rel) >= WITH_ANGLE:
@@ -423,11 +433,12 @@ class EventDetector:
         sin_rel, cos_rel = math.sin(rel), math.cos(rel)
         limit = half_width - PROBE_CURVE_MARGIN
         length, width = ego.cfg.length, ego.cfg.width
-        return all(abs(frame.lateral + a * length * sin_rel + b * width * cos_rel) <= limit for a, b in OFF_LANE_PROBES)
+        return all(abs(frame.lateral + a * length * sin_rel + b * width * cos_rel) <= limit for a, b in probes)
 
-    def _in_oncoming_lane(self, own_connector: int | None) -> bool:
+    def _in_oncoming_lane(self, own_connector: int | None,
+                          probes: tuple[tuple[float, float], ...] = OFF_LANE_PROBES) -> bool:
         net = self.world.network
-        points = self._probe_points()
+        points = self._probe_points(probes)
         owner, lanes, headings = net.surface_segments_at(points)
         if len(lanes) == 0:
             return False
@@ -437,7 +448,8 @@ class EventDetector:
         against = lanes_ok & (diff > ONCOMING_ANGLE)
         along = lanes_ok & (diff < WITH_ANGLE)
         if own_connector is not None:
-            along = (along & (kinds != LaneKind.CONNECTOR)) | (lanes == own_connector)
+            # The own connector counts as "with" unless the car drives it the wrong way.
+            along = (along & (kinds != LaneKind.CONNECTOR)) | ((lanes == own_connector) & (diff <= ONCOMING_ANGLE))
         n = len(points)
         against_at = np.bincount(owner, weights=against, minlength=n) > 0
         along_at = np.bincount(owner, weights=along, minlength=n) > 0
