@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from data_engine.sim.geometry import oriented_boxes_overlap, point_in_polygon, wrap_angle
+from data_engine.sim.oracle import STOP_SPEED
 from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS
 from data_engine.sim.props import PropKind
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
@@ -111,6 +112,9 @@ class StopLines:
                    arr[:, 6].astype(bool))
 
 
+STOP_SIGN_WINDOW = 10.0  # m: a stop counts for a stop line when the car stood with its front at most this far before it
+STOP_LINE_PAST = 0.5  # m: ... or at most this far past it (a front that just touched the line)
+STOP_LATERAL_MARGIN = 1.0  # m beyond the lane's half width: the stand point must be on the line's approach
 PENDING_DECIDE_DISTANCE = 6.0  # m past a stop line by which the movement entered is decided
 PENDING_TIMEOUT = 200  # simulation steps (10 s) after which a pending crossing is decided anyway
 
@@ -154,6 +158,7 @@ class EventDetector:
     def __init__(self, world: World) -> None:
         self.world = world
         self.lines = StopLines.build(world.network)
+        self._line_of_lane = {int(lane): k for k, lane in enumerate(self.lines.lane)}
         self._pair_index: tuple[np.ndarray, np.ndarray] | None = None
         self.reset()
 
@@ -166,14 +171,42 @@ class EventDetector:
         self.off_road = False
         self.off_lane = False
         self._pending: _PendingLight | None = None
+        self._stop_front: tuple[float, float] | None = None
+        self._stop_used_by: int | None = None
 
     def teleported(self) -> None:
-        """The ego was placed somewhere else: forget contacts, the previous bumper position and a
-        crossing still being judged."""
+        """The ego was placed somewhere else: forget contacts, the previous bumper position, the last
+        stand point and a crossing still being judged."""
         self.prev_front = np.array(self.world.ego.front)
         self._line_near_key = None
         self.contacts = set()
         self._pending = None
+        self._stop_front = None
+        self._stop_used_by = None
+
+    def stop_counts(self, lane: int) -> bool:
+        """Whether the ego's last stand-still is the stop ``lane``'s stop sign asks for: the one rule
+        for both the violation (:meth:`stop_lines`) and the observation (the oracle's ``stop_sign`` flag
+        and STOP_SIGN constraint).
+
+        It counts when the car stood (speed < STOP_SPEED) with its front between STOP_SIGN_WINDOW
+        before the line and STOP_LINE_PAST past it, measured along the line's travel direction, on
+        its approach (within the lane's half width + STOP_LATERAL_MARGIN of the line's centre), and
+        that stand has not been spent on crossing another stop-sign line since. A place, not a
+        distance driven: the old event measured the odometer since the stop (> 10 m fired) while
+        the observation measured route s, so a stop 9.8 m short followed by a slight weave (10.02 m
+        driven) was "done" in the observation and a violation in the event (red team R8).
+        """
+        k = self._line_of_lane.get(int(lane))
+        if k is None or self._stop_front is None or self._stop_used_by not in (None, k):
+            return False
+        lx, ly = self.lines.xy[k]
+        dx, dy = self.lines.direction[k]
+        ox, oy = self._stop_front[0] - lx, self._stop_front[1] - ly
+        along = ox * dx + oy * dy
+        across = -ox * dy + oy * dx
+        return -STOP_SIGN_WINDOW <= along <= STOP_LINE_PAST and abs(across) <= self.lines.half_width[k] + \
+            STOP_LATERAL_MARGIN
 
     # ------------------------------------------------------------------ collisions
     def collisions(self, events: list[Event], prev_speed: float) -> None:
@@ -253,6 +286,9 @@ class EventDetector:
         front = world.ego.front
         prev = self.prev_front
         self.prev_front = front
+        if world.ego.speed < STOP_SPEED:  # the stand point stop_counts judges (world.step moved the car already)
+            self._stop_front = (float(front[0]), float(front[1]))
+            self._stop_used_by = None
         if len(lines) == 0:
             return
         key = self._line_near_key
@@ -277,9 +313,12 @@ class EventDetector:
                 continue
             if lines.light[k]:
                 self._judge_light(events, k, lane)
-            if lines.stop[k] and world.odometer - world.last_stop_odometer > 10.0:
-                events.append(Event(EventKind.STOP_SIGN, world.step_count, world.ego.speed,
-                                    f"stop:{world.network.lanes[lane].lane_id}"))
+            if lines.stop[k]:
+                if not self.stop_counts(lane):
+                    events.append(Event(EventKind.STOP_SIGN, world.step_count, world.ego.speed,
+                                        f"stop:{world.network.lanes[lane].lane_id}"))
+                elif self._stop_front is not None:
+                    self._stop_used_by = k  # spent: the next stop sign needs a stop of its own
 
         if self._pending is not None:
             self._resolve_pending(events)
