@@ -18,6 +18,11 @@ CURB_OFFSET = 1.2  # m: crossings start this far outside the road edge (plan_cro
 EGO_STOP_DECEL = 3.5  # m/s^2
 STEP_OFF_MARGIN = 2.0  # m
 CAR_STANDING_SPEED = 0.5  # m/s
+# ... and a walker already on the road (it crossed other lanes first) does not step into the car's path
+# corridor then either: it waits at the corridor's edge (red team R10: walkers 4-8 m into their crossing
+# entered the corridor 0.5-1.8 m ahead of a 5 m/s bumper, first seen inside the braking distance). The
+# corridor is the observation's (oracle.PEDESTRIAN_CORRIDOR 1.8 m + the walker's radius from the axis).
+PATH_HALF_WIDTH = 1.8 + 0.3  # m: oracle.PEDESTRIAN_CORRIDOR + PEDESTRIAN_RADIUS (a test keeps them equal)
 MAX_CAR_SPEED = 50.0  # m/s: a faster blocker displacement is a teleport, not driving
 
 
@@ -98,11 +103,10 @@ def box_distance(box: tuple[float, float, float, float, float], x: float, y: flo
 BLOCK_MARGIN = PEDESTRIAN_RADIUS + 0.2  # m between a walker's centre and a car body it stops short of
 
 
-def car_cannot_stop_for(ped: Pedestrian, car: tuple[float, float, float, float, float], car_speed: float) -> bool:
-    """Would a walker still at the curb step off in front of ``car`` (x, y, yaw, length, width) driving at
-    ``car_speed`` closer than the car's stopping distance? The conflict point is where the walker's
-    remaining path crosses the car's axis ahead of its front (crossings run across the lane)."""
-    if ped.walked >= CURB_OFFSET or car_speed < CAR_STANDING_SPEED:
+def _too_close_to_stop(ped: Pedestrian, car: tuple[float, float, float, float, float], car_speed: float) -> bool:
+    """Does the walker's remaining path cross ``car``'s axis ahead of its front, closer than the car's stopping
+    distance at EGO_STOP_DECEL plus STEP_OFF_MARGIN (crossings run across the lane)?"""
+    if car_speed < CAR_STANDING_SPEED:
         return False
     cx, cy, yaw, length, _ = car
     c, s = math.cos(yaw), math.sin(yaw)
@@ -117,6 +121,27 @@ def car_cannot_stop_for(ped: Pedestrian, car: tuple[float, float, float, float, 
     if ahead < 0.0 or along < 0.0 or along > ped.remaining:
         return False
     return ahead < car_speed * car_speed / (2.0 * EGO_STOP_DECEL) + STEP_OFF_MARGIN
+
+
+def car_cannot_stop_for(ped: Pedestrian, car: tuple[float, float, float, float, float], car_speed: float) -> bool:
+    """Would a walker still at the curb step off in front of ``car`` (x, y, yaw, length, width) driving at
+    ``car_speed`` closer than the car's stopping distance?"""
+    return ped.walked < CURB_OFFSET and _too_close_to_stop(ped, car, car_speed)
+
+
+def steps_into_path_of(ped: Pedestrian, car: tuple[float, float, float, float, float], car_speed: float,
+                       step: float) -> bool:
+    """Would the walker's next ``step`` metres take it from outside ``car``'s path corridor (PATH_HALF_WIDTH
+    from the car's axis) into it while the car could no longer stop before its path? The axis stands in for
+    the car's route: ego-triggered crossings start on lanes, not in junctions, a few car lengths ahead."""
+    cx, cy, yaw = car[0], car[1], car[2]
+    c, s = math.cos(yaw), math.sin(yaw)
+    lateral = -s * (ped.x - cx) + c * (ped.y - cy)
+    nx, ny = ped.x + step * math.cos(ped.heading), ped.y + step * math.sin(ped.heading)
+    lateral_next = -s * (nx - cx) + c * (ny - cy)
+    if abs(lateral) <= PATH_HALF_WIDTH or (abs(lateral_next) > PATH_HALF_WIDTH and lateral * lateral_next > 0.0):
+        return False  # already inside, or still outside on the same side after the step
+    return _too_close_to_stop(ped, car, car_speed)
 
 
 class Pedestrians:
@@ -165,7 +190,9 @@ class Pedestrians:
         walked into a standing ego's side, a collision charged to the car). A walker still at the
         curb waits while the blocker, driving at ``blocker_speed`` m/s (None: from its displacement
         since the last step), could not stop before its path any more (:func:`car_cannot_stop_for`),
-        and crosses once the car has passed or slowed.
+        and crosses once the car has passed or slowed; a walker already on the road waits the same way
+        at the edge of the car's path corridor (:func:`steps_into_path_of`). Neither waits for a car
+        slower than CAR_STANDING_SPEED (a car that waits for it), so neither deadlocks.
         """
         estimated = self._blocker_speed(dt, blocker)
         if blocker_speed is None:
@@ -175,8 +202,9 @@ class Pedestrians:
             ped.holding = False
             if ped.wait > 0.0:
                 ped.wait -= dt
-            elif blocker is not None and car_cannot_stop_for(ped, blocker, blocker_speed):
-                ped.holding = True  # waits at the curb for the car to pass
+            elif blocker is not None and (car_cannot_stop_for(ped, blocker, blocker_speed) or steps_into_path_of(
+                    ped, blocker, blocker_speed, min(ped.speed * dt, ped.remaining))):
+                ped.holding = True  # waits at the curb / the corridor's edge for the car to pass
             else:
                 d = min(ped.speed * dt, ped.remaining)
                 nx = ped.x + d * math.cos(ped.heading)

@@ -133,3 +133,74 @@ def test_the_step_off_rule_is_the_cars_stopping_distance():
     assert walked_after_step(need + 0.5, 10.0)[0] == pytest.approx(0.14)
     assert walked_after_step(1.0, 0.3)[0] == pytest.approx(0.14)  # a standing car can always stop
     assert walked_after_step(-3.0, 10.0)[0] == pytest.approx(0.14)  # behind the front: the car is passing
+
+
+def test_the_path_corridor_is_the_observations():
+    from data_engine.sim.oracle import PEDESTRIAN_CORRIDOR
+    from data_engine.sim.pedestrians import PATH_HALF_WIDTH
+
+    assert PATH_HALF_WIDTH == pytest.approx(PEDESTRIAN_CORRIDOR + PEDESTRIAN_RADIUS)
+
+
+def test_a_walker_on_the_road_waits_at_the_edge_of_the_cars_path_unit():
+    """A walker 5 m into its crossing (past the curb rule) does not step into the car's corridor while the car
+    could not stop before its path (v^2 / 7 + 2 m); inside the corridor, walking away, far from the edge, or
+    with the car standing / able to stop it walks on."""
+    from data_engine.sim.pedestrians import PATH_HALF_WIDTH, Pedestrians
+
+    peds = Pedestrians(network=None, max_pedestrians=4)
+    car = (0.0, 0.0, 0.0, 4.0, 2.0)  # front at x = 2, heading +x
+    need = 5.0 ** 2 / 7.0 + 2.0  # 5.57 m at 5 m/s
+
+    def walked_after_step(ahead, speed, lateral=-(PATH_HALF_WIDTH + 0.05), heading=math.pi / 2):
+        peds.reset()
+        ped = peds.spawn(2.0 + ahead, lateral, heading, 1.4, 8.0)
+        ped.walked = 5.0
+        peds.step(0.1, blocker=car, blocker_speed=speed)
+        return ped.walked - 5.0, ped.walking
+
+    assert walked_after_step(need - 0.5, 5.0) == (0.0, False)  # waits at the edge, standing
+    assert walked_after_step(1.0, 5.0, lateral=PATH_HALF_WIDTH + 0.05, heading=-math.pi / 2) == (0.0, False)
+    assert walked_after_step(need + 0.5, 5.0)[0] == pytest.approx(0.14)  # the car can still stop
+    assert walked_after_step(1.0, 0.3)[0] == pytest.approx(0.14)  # a standing car can always stop
+    assert walked_after_step(-1.0, 5.0)[0] == pytest.approx(0.14)  # beside the car: the blocker margin rules
+    assert walked_after_step(1.0, 5.0, lateral=-1.5)[0] == pytest.approx(0.14)  # already in the path: go on
+    assert walked_after_step(1.0, 5.0, heading=-math.pi / 2)[0] == pytest.approx(0.14)  # walking away
+    assert walked_after_step(1.0, 5.0, lateral=-(PATH_HALF_WIDTH + 0.5))[0] == pytest.approx(0.14)  # to the edge
+
+
+def _mid_road_walker(world, speed, ahead, lateral=-3.0):
+    """Ego at ``speed``; a walker 5 m into a crossing from the right, ``lateral`` m right of the route,
+    its path crossing the route ``ahead`` m before the front."""
+    ego = _reset(world, route_s=5.0, speed=speed, min_from_length=60.0)
+    x, y, heading = world.route.point_at(world.route_frame().s + ego.cfg.length / 2 + ahead)
+    ped = world.pedestrians.spawn(x + math.sin(heading) * -lateral, y - math.cos(heading) * -lateral,
+                                  heading + math.pi / 2, 1.4, 8.0)
+    ped.walked = 5.0
+    return ped
+
+
+def test_a_mid_road_walker_does_not_step_in_front_of_a_car_that_cannot_stop(world):
+    """Red team R10: walkers 4-8 m into their crossing walked into the corridor 0.5-1.8 m ahead of a 5 m/s
+    bumper, first seen by the observation inside the braking distance. Old: here collision_pedestrian."""
+    ped = _mid_road_walker(world, 5.0, 4.0)
+    kinds, first_seen, standing = [], None, 0
+    for _ in range(80):
+        kinds.extend(e.kind for e in world.step(follow_control(world, 5.0)).events)
+        seen = world.affordances().pedestrian_distance
+        if first_seen is None and seen < 29.9:
+            first_seen = seen
+        standing += not ped.walking
+    assert EventKind.COLLISION_PEDESTRIAN not in kinds
+    assert standing > 0  # it waited at the edge ...
+    assert ped.walked > 5.0 + 3.0 or ped not in world.pedestrians.active  # ... and crossed once the car passed
+    assert first_seen is None  # never inside the observed corridor ahead of the car
+
+
+def test_a_mid_road_walker_waits_only_while_the_car_cannot_stop(world):
+    """The car brakes to a stand short of the walker's path: the walker crosses in front of it (no deadlock)."""
+    ped = _mid_road_walker(world, 5.0, 9.0)
+    for _ in range(120):
+        world.step(HOLD)
+    assert world.ego.speed == 0.0
+    assert ped.walked > 5.0 + 3.0  # crossed the car's path while it stood
