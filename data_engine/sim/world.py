@@ -91,7 +91,8 @@ class WorldConfig(DictConfig):
         if not self.no_progress_min_advance > 0:
             raise ValueError(f"WorldConfig.no_progress_min_advance must be > 0 m, got {self.no_progress_min_advance}")
         if not self.no_progress_hold_distance >= 0:
-            raise ValueError(f"WorldConfig.no_progress_hold_distance must be >= 0 m, got {self.no_progress_hold_distance}")
+            raise ValueError("WorldConfig.no_progress_hold_distance must be >= 0 m, "
+                             f"got {self.no_progress_hold_distance}")
         if self.max_pedestrians < 0:
             raise ValueError(f"WorldConfig.max_pedestrians must be >= 0, got {self.max_pedestrians}")
 
@@ -100,6 +101,8 @@ class WorldConfig(DictConfig):
         return round(1.0 / (self.dt * self.control_hz))
 
 
+EGO_SWEEP_TIME = 1.0  # s of the ego's route ahead marked for background traffic near junctions
+EGO_SWEEP_STRIDE = 2  # route waypoints (1 m apart) between the points of the sweep
 EGO_MARK_REACH = 1.35  # m beyond the ego's sides a waypoint counts as covered (half a 2.4 m truck + margin)
 
 
@@ -476,6 +479,7 @@ class World:
         route = self._track
         if route is not None:
             idx = self._route_index
+            marks = self._swept_marks(marks, route, idx, half, reach)
             lane_now = int(route.lane[idx])
             if net.lanes[lane_now].is_connector:
                 claim = lane_now
@@ -498,6 +502,31 @@ class World:
                         # the far claim would only hold up cross traffic (the near one stays as before).
                         claim = -1
         return marks, claim
+
+    def _swept_marks(self, marks: np.ndarray, route: Route, idx: int, half: float, reach: float) -> np.ndarray:
+        """Inside and near junctions, also the waypoints of the ego's next EGO_SWEEP_TIME s along its route.
+
+        Background cars see the ego's marks on their own path only; a car crossing the junction saw an ego
+        that did not yield only once its body was on that path, ~0.3 s before they met (red team R4, rule
+        agent, town03 seed 3: :1820_2_0 vs the ego on :1820_7_0 at 13 m/s relative). Like CARLA's traffic
+        manager they now brake for where the ego is about to be. An ego stopping before the junction sweeps
+        little (its speed falls), so a yielding ego holds up nobody.
+        """
+        ego = self.ego
+        sweep = ego.speed * EGO_SWEEP_TIME
+        if sweep < 1.0:
+            return marks
+        net = self.network
+        s_front = self.route_frame().s + half
+        lo, hi = route.index_at(s_front), route.index_at(s_front + sweep) + 1
+        if not any(net.lanes[int(ln)].is_connector for ln in route.lane[lo:hi]):
+            return marks
+        extra = [marks]
+        for k in range(lo, hi, EGO_SWEEP_STRIDE):
+            x, y = route.xy[k]
+            gids = net.nearby_waypoints(float(x), float(y), reach)
+            extra.append(gids[((net.wp_xy[gids] - (x, y)) ** 2).sum(axis=1) <= reach * reach])
+        return np.concatenate(extra)
 
     def _will_stop_at(self, connector: int, gap: float) -> bool:
         """Whether the ego, ``gap`` m before ``connector``, is to stop there: a red light, a yellow

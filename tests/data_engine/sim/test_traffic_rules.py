@@ -356,3 +356,23 @@ def test_a_queue_held_by_a_red_light_is_waiting_not_stuck():
     assert red_queue(at_red, leader, 6).tolist() == [True, True, True, False, False, False]
     assert not red_queue(np.zeros(6, dtype=bool), leader, 6).any()
     assert TrafficConfig().stuck_respawn_time == 40.0  # was 60 s, which the red-light queues reached
+
+
+def test_near_a_junction_the_ego_marks_where_it_is_about_to_be():
+    """Red team R4 follow-up (rule agent, town03 seeds 1, 3): a car inside a junction saw an ego that did not yield
+    only once the ego's body was on its path, ~0.3 s before the fronts met at 13 m/s. Near junctions the ego's
+    next second along its route is marked too; standing still it marks only its body."""
+    from tests.data_engine.sim.helpers import find_connector, quiet_world, route_through
+
+    world = quiet_world("town03")
+    world.reset(0)
+    net = world.network
+    conn = find_connector(net, light=False, stop=False)
+    world.set_route(route_through(net, conn))
+    entry = float(world.route.lane_entry_s[list(world.route.lanes).index(conn)])
+    world.place_ego(entry - 6.0 - world.ego.cfg.length / 2, speed=10.0)  # front 6 m before the entry
+    marks, _ = world._ego_marks()
+    assert np.any(net.wp_lane[marks] == conn)  # 10 m swept: the first metres of the connector
+    world.ego.speed = 0.0
+    marks, _ = world._ego_marks()
+    assert not np.any(net.wp_lane[marks] == conn)
