@@ -65,12 +65,11 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
+    from data_engine.config_cli import config_from_args
     from perception.demo import PerceptionDemoConfig, run_perception_demo
 
     try:
-        summary = run_perception_demo(PerceptionDemoConfig(out=args.out, train_episodes=args.train_episodes,
-                                                           test_episodes=args.test_episodes, steps=args.steps,
-                                                           workers=args.workers, seed=args.seed))
+        summary = run_perception_demo(config_from_args(PerceptionDemoConfig, args, base=PerceptionDemoConfig(args.out)))
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -138,6 +137,7 @@ def _image_size(text: str) -> tuple[int, int]:
 def build_parser() -> argparse.ArgumentParser:
     from data_engine.config_cli import add_config_arguments
     from perception.config import TrainConfig
+    from perception.demo import PerceptionDemoConfig
 
     parser = argparse.ArgumentParser(prog="mtarl-perception", description="mta-rl perception")
     parser.add_argument("-v", "--verbose", action="store_true")
@@ -182,11 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("demo", help="make demo: generate, train the cpu preset on town03 for a few minutes, "
                                     "benchmark zero-shot on town01")
     p.add_argument("--out", default="out/demo/perception")
-    p.add_argument("--train-episodes", type=int, default=12)
-    p.add_argument("--test-episodes", type=int, default=4)
-    p.add_argument("--steps", type=int, default=240)
-    p.add_argument("--workers", type=int, default=2)
-    p.add_argument("--seed", type=int, default=0)
+    add_config_arguments(p, PerceptionDemoConfig, exclude=("out",))  # one option per PerceptionDemoConfig field
     p.set_defaults(func=_cmd_demo)
     return parser
 

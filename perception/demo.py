@@ -14,11 +14,13 @@ import shutil
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from data_engine.config_io import DictConfig
+
 logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
-class PerceptionDemoConfig:
+class PerceptionDemoConfig(DictConfig):  # to_dict / from_dict; the demo CLI options come from its fields
     out: str
     train_episodes: int = 12
     test_episodes: int = 4

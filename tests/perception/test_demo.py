@@ -24,14 +24,30 @@ def test_demo_config_rejects_bad_sizes(tmp_path):
         PerceptionDemoConfig(out=str(tmp_path), steps=0)
 
 
+SUMMARY = {"train_frames": 10, "steps": 2, "train_seconds": 1.0, "checkpoint": "run/best.pt",
+           "report": "report/report.md", "iou": {"red_light": 12.5, "stop_sign": 0.0, "hazard_stop": None},
+           "positives": {"red_light": 4, "stop_sign": 0, "hazard_stop": 0}}
+
+
+def test_demo_cli_options_are_the_config_fields_and_the_config_reloads(monkeypatch):
+    import perception.demo as demo_module
+    from perception.cli import main
+
+    seen = []
+    monkeypatch.setattr(demo_module, "run_perception_demo", lambda config: seen.append(config) or SUMMARY)
+    assert main(["demo", "--out", "o", "--steps", "5", "--frames-per-episode", "9", "--batch-size", "2", "--tiny"]) == 0
+    assert main(["demo"]) == 0
+    assert seen == [PerceptionDemoConfig(out="o", steps=5, frames_per_episode=9, batch_size=2, tiny=True),
+                    PerceptionDemoConfig(out="out/demo/perception")]
+    assert PerceptionDemoConfig.from_dict(json.loads(json.dumps(seen[0].to_dict()))) == seen[0]
+    assert main(["demo", "--steps", "0"]) == 2  # the config's own check, reported as a usage error
+
+
 def test_demo_cli_prints_no_positives_instead_of_a_zero(monkeypatch, capsys):
     import perception.demo as demo_module
     from perception.cli import main
 
-    summary = {"train_frames": 10, "steps": 2, "train_seconds": 1.0, "checkpoint": "run/best.pt",
-               "report": "report/report.md", "iou": {"red_light": 12.5, "stop_sign": 0.0, "hazard_stop": None},
-               "positives": {"red_light": 4, "stop_sign": 0, "hazard_stop": 0}}
-    monkeypatch.setattr(demo_module, "run_perception_demo", lambda config: summary)
+    monkeypatch.setattr(demo_module, "run_perception_demo", lambda config: SUMMARY)
     assert main(["demo", "--out", "unused"]) == 0
     out = capsys.readouterr().out
     assert "red_light 12.5" in out and "stop_sign n/a (no positives)" in out and "report/report.md" in out
