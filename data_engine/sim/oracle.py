@@ -223,8 +223,10 @@ class Oracle:
                 red_light = int(world.signals.state[lane_index] in (Signal.RED, Signal.YELLOW))
             if lane.stop_sign and stop_distance >= D:
                 stop_distance = dist
-                completed = entry - 10.0 <= world.last_stop_route_s <= entry + 0.5
-                stop_sign = int(not completed)
+                # The violation's rule (events.stop_counts: where the car last stood, in world
+                # coordinates), not route s: the two disagreed after a weave (red team R8), and a
+                # replan at a stop-line destination reset route s, so the flag asked for the stop again (R11).
+                stop_sign = int(not world.events.stop_counts(lane.from_lane))
         hazard_range = braking_distance(ego.speed)
         hazard_stop = int(min(vehicle_distance, pedestrian_distance) <= hazard_range and
                           min(vehicle_distance, pedestrian_distance) < D)

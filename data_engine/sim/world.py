@@ -244,7 +244,6 @@ class World:
         self._frame_cache = None
         self._odometer = 0.0
         self._last_stop_odometer = -1e9
-        self._last_stop_route_s = -1e9
         self.events.reset()
         self._destination_done = False
         self._version += 1
@@ -279,7 +278,6 @@ class World:
         self._destination_done = False
         self._route_index = 0
         self._frame_cache = None
-        self._last_stop_route_s = -1e9  # route coordinates changed
         self._update_route_index(window=len(self._track.xy))
         self._version += 1
         self._reset_progress()
@@ -318,7 +316,6 @@ class World:
         self.traffic.step(self.rng_traffic, ped_marks, ego_marks, ego.speed)
         if ego.speed < STOP_SPEED:
             self._last_stop_odometer = self._odometer
-            self._last_stop_route_s = self.route_frame().s + ego.cfg.length / 2.0
         events: list[Event] = []
         detector = self.events
         detector.collisions(events, prev_speed)
@@ -371,11 +368,6 @@ class World:
     def last_stop_odometer(self) -> float:
         """Odometer reading when the ego last stood still (speed < ``oracle.STOP_SPEED`` = 0.1 m/s); -1e9 if never."""
         return self._last_stop_odometer
-
-    @property
-    def last_stop_route_s(self) -> float:
-        """Route s of the ego front when it last stood still (< ``STOP_SPEED``) on the current route; -1e9 if never."""
-        return self._last_stop_route_s
 
     @property
     def extended_route(self) -> Route:

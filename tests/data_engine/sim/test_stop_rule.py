@@ -94,3 +94,21 @@ def test_a_stop_is_spent_on_the_line_it_was_made_for(scene):
     assert others and not any(world.events.stop_counts(k) for k in others)  # only this line's window
     world.place_ego(world.route_frame().s + 10.0, speed=3.0)  # a teleport forgets the stand point
     assert not world.events.stop_counts(lane)
+
+
+def test_a_stop_made_before_a_replan_still_counts_on_the_new_route(scene):
+    """Red team R11: a route ending at a stop line (the destination) is replanned while the car stands there;
+    the old flag compared route s with the stand's route s, which set_route reset, so the new route's
+    observation asked for the stop again (stop_sign 1) while the event rule counted it (no violation)."""
+    world, conn = scene
+    net = world.network
+    _stand(world, conn, 2.0)
+    lane = net.lanes[conn].from_lane
+    assert world.affordances().stop_sign == 0
+    world.set_route(route_through(net, conn))  # same movement, a new route object: route s restarts
+    assert world.events.stop_counts(lane)
+    assert world.affordances().stop_sign == 0
+    constraint = world.stopping_constraint()
+    assert constraint is None or constraint.kind != "stop_sign"
+    kinds, flags, _ = _drive_to_line(world, float(world.route.lane_entry_s[1]), 0.0)
+    assert set(flags) == {0} and EventKind.STOP_SIGN not in kinds
