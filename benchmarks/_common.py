@@ -55,8 +55,10 @@ def run_header() -> dict[str, Any]:
                         "python": platform.python_version()}}
 
 
-# Load average when the script module was imported: the "before" of the run (the header adds the "after").
+# Load average and HEAD when the script module was imported: the "before" of the run (the header adds the
+# "after"). Others commit to this checkout while a benchmark runs: the SHA of the code measured is the one at start.
 LOAD_AT_START = load_average()
+GIT_SHA_AT_START = git_sha()
 
 
 def write_result(path: str | Path, payload: dict[str, Any], *, benchmark: str, reference: str) -> Path:
@@ -71,6 +73,8 @@ def write_result(path: str | Path, payload: dict[str, Any], *, benchmark: str, r
     header = run_header()
     header["load_average_at_start_1_5_15min"] = LOAD_AT_START
     header["load_average_at_end_1_5_15min"] = header.pop("load_average_1_5_15min")
+    if header["git_sha"] != GIT_SHA_AT_START:
+        header["git_sha_at_end"], header["git_sha"] = header["git_sha"], GIT_SHA_AT_START
     record = {**header, "benchmark": benchmark, "reference": reference, **payload}
     tmp = out.with_name(out.name + ".partial")
     tmp.write_text(json.dumps(record, indent=2) + "\n")

@@ -109,8 +109,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--batch", type=int, default=16)
     parser.add_argument("--steps", type=int, default=10)
     parser.add_argument("--presets", nargs="+", default=["cpu", "paper"])
+    # One thread by default: on a shared CPU, torch's OpenMP threads spin-wait for each other and a 2-thread
+    # run collapses (measured here at load ~10: 1.0 vs 9.1 samples/s for the plain backbones). Both sides use
+    # the same setting, so the ratio stays fair; 0 keeps torch's default.
+    parser.add_argument("--threads", type=int, default=1, help="torch threads for both sides (0: torch's default)")
     parser.add_argument("--out", default=str(Path(__file__).resolve().parent / "results" / "perception_speed.json"))
     args = parser.parse_args(argv)
+    if args.threads > 0:
+        torch.set_num_threads(args.threads)
     torch.manual_seed(0)
     results = {}
     for preset in args.presets:

@@ -135,6 +135,11 @@ def table(header: list[str], rows: list[list[str]], align: str | None = None) ->
 # ---------------------------------------------------------------------------------------------- sections
 
 
+def around(highway: Payload) -> str:
+    runs = highway.get("sim_steps_per_s_before_and_after_ours")
+    return f"; runs before / after ours: {' / '.join(num(v) for v in runs)}" if runs and len(runs) > 1 else ""
+
+
 def world_speed(results: Path) -> list[str]:
     name = "world_speed.json"
     p = load(results, name)
@@ -154,7 +159,7 @@ def world_speed(results: Path) -> list[str]:
         rows.append(
             [
                 f"highway-env {highway['env']} ({highway['vehicles_mean']} vehicles on average)",
-                f"{num(ref)} ({num(highway['sim_steps_per_s_with_resets'])} counting resets)",
+                f"{num(ref)} ({num(highway['sim_steps_per_s_with_resets'])} counting resets{around(highway)})",
                 "1.0x",
                 src,
             ]
@@ -632,6 +637,38 @@ def termination_table(dirs: list[Path]) -> list[str]:
     return table(["agent", "episodes", *kinds, "episode wall time", "control steps/s per worker", "source"], rows)
 
 
+PERCEPTION_RUN = "cpu-transfuser"
+PERCEPTION_TESTS = ("town01", "town02", "town03-test", "procedural7-test")
+ABLATION_VARIANTS = ("transfuser", "latent", "geometric", "image_only")
+
+
+def _perception_sources(files: list[Path], pattern: str) -> list[str]:
+    missing = [f for f in files if not f.is_file()]
+    if missing:
+        raise MissingResult(", ".join(str(f.relative_to(ROOT)) for f in missing))
+    shas = {sha_of(json.loads(f.read_text())) for f in files}
+    sha = ", ".join(sorted(shas)) if shas != {"unknown"} else "git SHA not recorded in these reports"
+    return [f"Source: `{pattern}` ({len(files)} files; {sha}), through `benchmarks/perception_tables.py`."]
+
+
+def perception_accuracy(results: Path) -> list[str]:
+    from perception_tables import main_table
+
+    reports = ROOT / "reports"
+    files = [reports / f"{PERCEPTION_RUN}-{t}" / "metrics.json" for t in PERCEPTION_TESTS]
+    sources = _perception_sources(files, f"reports/{PERCEPTION_RUN}-{{test}}/metrics.json")
+    return [main_table(reports, PERCEPTION_RUN, list(PERCEPTION_TESTS)), "", *sources]
+
+
+def perception_ablation(results: Path) -> list[str]:
+    from perception_tables import ablation_table
+
+    reports = ROOT / "reports"
+    files = [reports / f"ablation-{v}-{t}" / "metrics.json" for t in PERCEPTION_TESTS for v in ABLATION_VARIANTS]
+    sources = _perception_sources(files, "reports/ablation-{variant}-{test}/metrics.json")
+    return [ablation_table(reports, list(PERCEPTION_TESTS)), "", *sources]
+
+
 @dataclass(frozen=True)
 class Section:
     render: Callable[[Path], list[str]]
@@ -650,6 +687,8 @@ SECTIONS: dict[str, Section] = {
     "policy_speed": Section(policy_speed, "benchmarks/policy_speed.py"),
     "eval_speed": Section(eval_speed, "benchmarks/eval_speed.py"),
     "driving": Section(driving, "mtarl-eval (see the Driving section)"),
+    "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
+    "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),
 }
 
 

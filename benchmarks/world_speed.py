@@ -115,13 +115,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=HERE / "results" / "world_speed.json")
     args = parser.parse_args(argv)
 
+    # highway-env is measured before and after ours and its better run counts, so a load change during
+    # the run does not favour our side.
+    highway_runs = [measure_highway(args.steps, args.repeats)]
     ours = []
     for vehicles in args.vehicles:
         runs = [measure_world_speed(town=args.town, vehicles=vehicles, steps=args.steps, seed=0)
                 for _ in range(args.repeats)]
         ours.append(max(runs, key=lambda r: r["steps_per_s"]))
         print(f"ours: {args.town} {vehicles} vehicles: {ours[-1]['steps_per_s']} steps/s", flush=True)
-    highway = measure_highway(args.steps, args.repeats)
+    highway_runs.append(measure_highway(args.steps, args.repeats))
+    measured = [h for h in highway_runs if h]
+    highway = max(measured, key=lambda h: h["sim_steps_per_s"]) if measured else None
+    if highway:
+        highway["sim_steps_per_s_before_and_after_ours"] = [h["sim_steps_per_s"] for h in measured]
     ref = highway["sim_steps_per_s"] if highway else None
 
     rows = [(f"mta-rl {args.town} {r['vehicles']} vehicles", r["steps_per_s"]) for r in ours]

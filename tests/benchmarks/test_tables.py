@@ -30,7 +30,8 @@ FAKES: dict[str, dict] = {
     "world_speed.json": {"town": "town03", "steps": 10, "repeats": 1,
                          "ours": [{"vehicles": 0, "steps_per_s": 9000.0}, {"vehicles": 60, "steps_per_s": 3500.0}],
                          "highway_env": {"env": "intersection-v0", "sim_steps_per_s": 500.0,
-                                         "sim_steps_per_s_with_resets": 420.0, "vehicles_mean": 8.1}},
+                                         "sim_steps_per_s_with_resets": 420.0, "vehicles_mean": 8.1,
+                                         "sim_steps_per_s_before_and_after_ours": [480.0, 500.0]}},
     "sensor_speed.json": {"town": "town03", "vehicles": 60, "camera_culling_speedup": 1.5,
                           "modes": {k: {"frames_per_s": fps, "sensor_ms_per_frame": ms} for k, fps, ms in
                                     (("cameras", 18.0, 50.0), ("cameras_no_culling", 12.0, 80.0),
@@ -92,7 +93,7 @@ def test_world_speed_rows_name_file_and_sha_and_ratios(results: Path) -> None:
     text = tables.render_section("world_speed", results)
     assert "| mta-rl town03, 60 vehicles | 3,500.0 | 7.0x | `world_speed.json` @ abc1234 |" in text
     assert "| mta-rl town03, 0 vehicles | 9,000.0 | 18.0x |" in text
-    assert "500.0 (420.0 counting resets)" in text
+    assert "500.0 (420.0 counting resets; runs before / after ours: 480.0 / 500.0)" in text
     assert "Target >= 3,000 sim steps/s with 60 vehicles: **met** (3,500.0)" in text
     assert "Target >= 10x highway-env with 60 vehicles: **missed** (7.0x)" in text
     # Header: relative command, load before / after, the reference.
@@ -183,7 +184,8 @@ def test_write_result_records_header_reference_and_load(tmp_path: Path) -> None:
     assert payload["benchmark"] == "x" and payload["reference"] == "plain thing, same run"
     assert payload["figures"] == {"a": 1.5}
     assert len(payload["load_average_at_start_1_5_15min"]) == 3 and len(payload["load_average_at_end_1_5_15min"]) == 3
-    assert payload["git_sha"] == _common.git_sha() and payload["machine"]["cpu_count"] >= 1
+    assert payload["git_sha"] == _common.GIT_SHA_AT_START and payload["machine"]["cpu_count"] >= 1
+    assert "git_sha_at_end" not in payload or payload["git_sha_at_end"] != payload["git_sha"]
     assert not list((tmp_path / "r").glob("*.partial"))
     with pytest.raises(ValueError, match="reference must name"):
         _common.write_result(tmp_path / "y.json", {}, benchmark="y", reference=" ")
@@ -196,3 +198,23 @@ def test_benchmarks_md_is_generated_from_the_committed_results() -> None:
     names = [m.group("name") for m in tables.MARKER.finditer(text)]
     assert sorted(names) == sorted(tables.SECTIONS)
     assert tables.rewrite(text, tables.RESULTS) == text
+
+
+def test_termination_table_counts_episode_ends(tmp_path: Path) -> None:
+    run = tmp_path / "rule-ground_truth"
+    run.mkdir()
+    episodes = [{"agent": "rule", "termination": t, "wall_seconds": 2.0, "steps": 500}
+                for t in ("route_completed", "route_completed", "red_light_violation")]
+    (run / "eval_info.json").write_text(json.dumps({"per_episode": episodes, "provenance": {"git_sha": SHA}}))
+    lines = tables.termination_table([run])
+    assert lines[0] == ("| agent | episodes | route_completed | red_light_violation | episode wall time | "
+                        "control steps/s per worker | source |")
+    assert lines[2] == "| rule | 3 | 2 | 1 | 6 s | 250 | `rule-ground_truth/eval_info.json` @ abc1234 |"
+
+
+def test_write_result_keeps_the_sha_measured_when_head_moves(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(_common, "GIT_SHA_AT_START", "a" * 40)
+    monkeypatch.setattr(_common, "git_sha", lambda: "b" * 40)  # someone committed during the run
+    payload = json.loads(_common.write_result(tmp_path / "x.json", {}, benchmark="x", reference="r").read_text())
+    assert payload["git_sha"] == "a" * 40 and payload["git_sha_at_end"] == "b" * 40
+    assert tables.sha_of(payload).startswith("aaaaaaa")
