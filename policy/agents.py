@@ -279,14 +279,21 @@ def _is_sbx_checkpoint(path: Path) -> bool:
     return "sbx" in str(data.get("policy_class", {}).get("__module__", ""))
 
 
-def load_agent(spec: str, env: DrivingEnv) -> Agent:
-    """``"expert" | "rule" | "random" | "sac:PATH"`` -> an agent for ``env``."""
+def load_agent(spec: str, env: DrivingEnv | None = None) -> Agent:
+    """``"expert" | "rule" | "random" | "sac:PATH"`` -> an agent (for ``env``, where given).
+
+    Only the expert needs ``env`` (it drives on the world's privileged state); without one the rule
+    agent assumes the env's default 10 Hz control step and the random agent seed 0 (``reset`` reseeds it).
+    """
     if spec == "expert":
+        if env is None:
+            raise ValueError("load_agent('expert') needs the DrivingEnv it drives (privileged world state)")
         return ExpertAgent(env)
     if spec == "rule":
-        return RuleBasedAgent(CALConfig(dt=env.world.config.control_interval * env.world.dt))
+        dt = CALConfig().dt if env is None else env.world.config.control_interval * env.world.dt
+        return RuleBasedAgent(CALConfig(dt=dt))
     if spec == "random":
-        return RandomAgent(env.config.seed)
+        return RandomAgent(0 if env is None else env.config.seed)
     if spec.startswith("sac:"):
         return SACAgent(spec.removeprefix("sac:"))
     raise ValueError(f"unknown agent {spec!r}: expected 'expert', 'rule', 'random' or 'sac:PATH'")

@@ -151,6 +151,14 @@ def test_load_agent_specs(tmp_path) -> None:
     action = agent.act(obs, info)
     expected, _ = model.predict(obs, deterministic=True)
     assert action.shape == (2,) and np.allclose(action, expected)
+    # The contract's one-argument form: only the expert needs the env.
+    without_env = load_agent(f"sac:{tmp_path / 'sac.zip'}")
+    assert np.allclose(without_env.act(obs, info), expected)
+    rule = load_agent("rule")
+    assert isinstance(rule, RuleBasedAgent) and rule.config.dt == pytest.approx(0.1)
+    assert isinstance(load_agent("random"), RandomAgent)
+    with pytest.raises(ValueError, match="needs the DrivingEnv"):
+        load_agent("expert")
 
 
 def test_cal_config_validation() -> None:
