@@ -8,7 +8,8 @@
 #   2. main    the cpu-preset TransFuser on the split's train subset for as long as validation improves
 #              (--patience, --resume), benchmarked on the held-out test subset (paper-comparable Table I:
 #              REPORTS/perception-main-heldout) and on every zero-shot town (REPORTS/perception-main-<town>).
-#              Its predictions.parquet is what the policy's error model is fitted from.
+#              Its predictions.parquet is what the policy's error model is fitted from:
+#              REPORTS/perception-main-heldout/error_model.json (mtarl-policy fit-error-model).
 #   3. ablation the four variants at an equal BUDGET of steps (Table III), seeds 0 and 1 for the two
 #              leading variants (LEADING), compared on the held-out test subset.
 #   4. ab      equal-budget A/B of the image input for distant lights: the cpu default (64x352 composite)
@@ -78,6 +79,10 @@ compare() {  # compare OUT REPORT...
 if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
   train perception-main --variant transfuser --epochs "$MAIN_EPOCHS" --patience "$PATIENCE"
   bench perception-main
+  # The policy's noisy observations: the error model fitted from the held-out predictions, written into the
+  # report (a few KB, committed with it) so the SAC main run does not need the checkpoint, which is never committed.
+  [ -f "$REPORTS/perception-main-heldout/error_model.json" ] || "$BIN/mtarl-policy" fit-error-model \
+    --predictions "$REPORTS/perception-main-heldout" --out "$REPORTS/perception-main-heldout/error_model.json"
 fi
 
 # --- 3. equal-budget ablation (Table III) ----------------------------------------------------------------
