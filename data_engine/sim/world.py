@@ -104,6 +104,9 @@ class WorldConfig(DictConfig):
 EGO_SWEEP_TIME = 1.0  # s of the ego's route ahead marked for background traffic near junctions
 EGO_SWEEP_STRIDE = 2  # route waypoints (1 m apart) between the points of the sweep
 EGO_MARK_REACH = 1.35  # m beyond the ego's sides a waypoint counts as covered (half a 2.4 m truck + margin)
+# A route waypoint whose heading is this far from the tracked waypoint's belongs to another pass of a route
+# that doubles back on itself (see World._update_route_index), not to where the car is.
+TRACK_PASS_ANGLE = math.radians(120.0)
 
 
 class RouteFrame(NamedTuple):
@@ -528,11 +531,24 @@ class World:
         return self.network.lanes[connector].stop_sign or state == Signal.RED or (state == Signal.YELLOW and can_stop)
 
     def _update_route_index(self, window: int = 25) -> None:
+        """Track the nearest route waypoint in ``-3 .. +window`` of the current one, on the same pass.
+
+        Waypoints whose heading turns more than ``TRACK_PASS_ANGLE`` from the tracked waypoint's are
+        skipped: they belong to a stretch where the route doubles back. Town03's net does that at the
+        split node 38.12: ``:1469_1_1`` south-west, then 7.7 m *north* on ``-38_1`` + ``:38.12_0_1``,
+        then south again on ``-12_1`` + ``:1469_6_1``, the passes within a metre of each other. The
+        plain nearest waypoint snapped a car 0.4-1.0 m right of ``:1469_1_1`` onto the northbound pass
+        (relative angle 163 deg, its connector driven "the wrong way": a false off-lane, town03_00).
+        The filter reads the route alone (not the car's yaw), and the tracked waypoint itself is always
+        a candidate, so a car driving the route the wrong way is still tracked where it is.
+        """
         route = self._track
-        lo = max(self._route_index - 3, 0)
-        hi = min(self._route_index + window, len(route.xy))
+        i = self._route_index
+        lo = max(i - 3, 0)
+        hi = min(i + window, len(route.xy))
         d2 = ((route.xy[lo:hi] - (self.ego.x, self.ego.y)) ** 2).sum(axis=1)
-        self._route_index = lo + int(np.argmin(d2))
+        turn = np.abs(np.remainder(route.heading[lo:hi] - route.heading[i] + math.pi, 2.0 * math.pi) - math.pi)
+        self._route_index = lo + int(np.argmin(np.where(turn > TRACK_PASS_ANGLE, np.inf, d2)))
         self._frame_cache = None
 
     def route_frame(self) -> RouteFrame:
