@@ -64,7 +64,8 @@ def test_report_and_compare_of_evaluation_dirs(tmp_path):
     report = write_report(a).read_text()
     assert "## 60 background vehicles" in report and "## Definitions" in report
     assert "`abc1234`" in report and "(paper, quoted, not run)" in report
-    assert (a / "plots" / "metrics.png").is_file()
+    png = (a / "plots" / "metrics.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5_000  # a drawn figure, not an empty file
     text = compare([a, b], tmp_path / "cmp").read_text()
     rows = [line for line in text.splitlines() if line.startswith("| Town 1 |")]
     assert len(rows) == 4  # two agents + the paper's two Table VII rows

@@ -61,11 +61,14 @@ def test_pedestrian_crossing_ahead_walks_across_the_road():
     ped = world.pedestrians.active[0]
     start = (ped.x, ped.y)
     total = ped.remaining
+    farthest = 0.0
     for _ in range(round((total / 1.5 + 1.0) / world.dt)):
         world.step(EgoControl(0.0, -1.0))
+        for walker in world.pedestrians.active:
+            farthest = max(farthest, math.hypot(walker.x - start[0], walker.y - start[1]))
     assert not world.pedestrians.active  # reached the far curb and left
     assert total > 6.0  # crossed at least the two lanes
-    assert math.hypot(*start) > 0
+    assert farthest > total - 0.5  # walked its whole path across, not back to where it started
 
 
 def test_demo_writes_png_and_summary(tmp_path):
@@ -74,4 +77,20 @@ def test_demo_writes_png_and_summary(tmp_path):
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
     on_disk = json.loads((tmp_path / "summary.json").read_text())
     assert on_disk["background"]["vehicles"] == 10 == summary["background"]["vehicles"]
-    assert (tmp_path / "config.json").exists()
+    expected = WorldConfig(town="procedural:2", traffic=TrafficConfig(num_vehicles=10))
+    assert WorldConfig.from_dict(json.loads((tmp_path / "config.json").read_text())) == expected  # reloadable
+    assert summary["config"] == expected.to_dict()
+
+
+def test_render_takes_plain_data_and_does_not_import_the_world():
+    """No render <-> world import cycle (not even for type checking): render_topdown draws a network,
+    props, a snapshot and a route."""
+    import ast
+    from pathlib import Path
+
+    import data_engine.sim.render as render
+
+    tree = ast.parse(Path(render.__file__).read_text())
+    modules = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+    modules |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+    assert "data_engine.sim.world" not in modules

@@ -64,6 +64,24 @@ def test_light_past_the_route_end_is_in_the_affordances():
     assert EventKind.RED_LIGHT in _kinds(world, 40, 6.0)
 
 
+def test_stop_sign_past_the_route_end_is_in_the_affordances_and_the_constraint():
+    world = quiet_world("procedural:3")
+    net = world.network
+    conn = find_connector(net, stop=True)
+    approach = net.lanes[conn].from_lane
+    # The route ends 20 m before the stop line; the ego drives 6 m before the line, past the end.
+    route = world.planner.build_route([approach], goal_s=net.lanes[approach].length - 20.0)
+    world.reset(0, route=route)
+    world.place_ego(route.length + 14.0 - world.ego.cfg.length / 2, speed=3.0)
+    aff = world.affordances()
+    assert aff.stop_sign_distance == pytest.approx(6.0, abs=0.1)
+    assert aff.stop_sign == 1
+    c = world.stopping_constraint()
+    assert c is not None and c.kind == "stop_sign" and c.distance == pytest.approx(6.0, abs=0.1)
+    # Driving through without stopping is the violation the affordances announced.
+    assert EventKind.STOP_SIGN in _kinds(world, 40, 6.0)
+
+
 def test_off_road_is_seen_past_the_route_end():
     world = quiet_world("procedural:3")
     net = world.network
