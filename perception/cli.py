@@ -86,11 +86,11 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_split(args: argparse.Namespace) -> int:
+    from data_engine.config_cli import config_from_args
     from perception.split import SplitConfig, make_split, write_split
 
     try:
-        manifest = make_split(args.data, SplitConfig(val_fraction=args.val_fraction, test_fraction=args.test_fraction,
-                                                     zero_shot_towns=tuple(args.zero_shot_towns)))
+        manifest = make_split(args.data, config_from_args(SplitConfig, args))
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -138,6 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
     from data_engine.config_cli import add_config_arguments
     from perception.config import TrainConfig
     from perception.demo import PerceptionDemoConfig
+    from perception.split import SplitConfig
 
     parser = argparse.ArgumentParser(prog="mtarl-perception", description="mta-rl perception")
     parser.add_argument("-v", "--verbose", action="store_true")
@@ -167,10 +168,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("split", help="write the train/val/test split manifest (by episode, stratified by town)")
     p.add_argument("--data", nargs="+", required=True, help="generation directories and/or shard roots")
     p.add_argument("--out", required=True, help="split manifest to write (JSON)")
-    p.add_argument("--val-fraction", type=float, default=0.1)
-    p.add_argument("--test-fraction", type=float, default=0.1)
-    p.add_argument("--zero-shot-towns", nargs="*", default=[],
-                   help="towns held out whole (subset zero_shot), never trained on")
+    add_config_arguments(p, SplitConfig)  # one option per SplitConfig field
     p.set_defaults(func=_cmd_split)
     p = sub.add_parser("plan", help="the generations of a data plan (perception/plans/*.json): print or --run them")
     p.add_argument("plan", help="plan file, e.g. perception/plans/paper.json")

@@ -31,6 +31,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from data_engine.config_cli import option
 from data_engine.config_io import config_from_dict
 from perception.data import SPLIT_SALT, find_shards, scene_hash
 from perception.episodes import EpisodeInfo, data_fingerprint, shard_episodes
@@ -46,10 +47,11 @@ HASH_RULE = ("u = int.from_bytes(sha256('mtarl-split/1|' + scene_key)[:8], 'big'
 
 @dataclass(frozen=True)
 class SplitConfig:
-    val_fraction: float = 0.1
-    test_fraction: float = 0.1
-    zero_shot_towns: tuple[str, ...] = ()
-    salt: str = SPLIT_SALT
+    val_fraction: float = option(0.1, "fraction of each town's episodes in the validation subset")
+    test_fraction: float = option(0.1, "fraction of each town's episodes in the held-out test subset")
+    zero_shot_towns: tuple[str, ...] = option((), "towns held out whole (subset zero_shot), never trained on")
+    # The documented hash salt: changing it reshuffles every split, so it is not a command-line option.
+    salt: str = option(SPLIT_SALT, "salt of the episode hash that assigns subsets", cli=None)
 
     def __post_init__(self) -> None:
         for name in ("val_fraction", "test_fraction"):

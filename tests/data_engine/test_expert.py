@@ -73,8 +73,9 @@ def test_expert_is_safe_and_completes_routes_procedural():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("town", "vehicles"), [("procedural", 60), ("town01", 20), ("town01", 60), ("town02", 20),
-                                                 ("town02", 60), ("town03", 20), ("town03", 60)])
+@pytest.mark.parametrize(("town", "vehicles"), [("procedural", 60), ("town01", 20), ("town01", 40), ("town01", 60),
+                                                 ("town02", 20), ("town02", 40), ("town02", 60), ("town03", 20),
+                                                 ("town03", 40), ("town03", 60)])
 def test_expert_is_safe_and_completes_routes(town: str, vehicles: int):
     _check(town, vehicles)
 

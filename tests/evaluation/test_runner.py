@@ -111,7 +111,8 @@ def test_shards_merge_to_the_full_grid(routes, first_run, tmp_path):
     merged = merge([a, b], tmp_path / "merged")
     assert merged["provenance"]["complete"]
     assert without_wall(rows(tmp_path / "merged")) == without_wall(rows(out))
-    assert (tmp_path / "merged" / "report.md").is_file()
+    report = (tmp_path / "merged" / "report.md").read_text()
+    assert "## 3 background vehicles" in report and "## Provenance" in report  # the merged grid's own report
 
 
 def test_cli_run_writes_the_report(routes, tmp_path, capsys):

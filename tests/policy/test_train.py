@@ -235,7 +235,12 @@ def test_demo_trains_and_compares_agents(tmp_path, capsys) -> None:
                                                episode_steps=40))
     assert set(summary["agents"]) == {"sac", "rule", "expert", "random"}
     assert json.loads((tmp_path / "policy_demo.json").read_text())["seeds"] == summary["seeds"]
-    assert (tmp_path / "sac" / "final.zip").is_file() and (tmp_path / "sac" / "reward_curve.png").is_file()
+    from policy.agents import load_agent
+
+    final = load_agent(f"sac:{tmp_path / 'sac' / 'final.zip'}")  # a loadable model (SB3 or SBX) ...
+    assert final.model.num_timesteps == 300  # ... that trained the demo's steps
+    png = (tmp_path / "sac" / "reward_curve.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5_000  # a drawn figure, not an empty file
     assert summary["agents"]["expert"]["mean_distance_m"] > summary["agents"]["random"]["mean_distance_m"]
 
 
