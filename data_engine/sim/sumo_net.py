@@ -9,14 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from data_engine.sim.road_network import (
-    Junction,
-    Lane,
-    LaneKind,
-    RoadNetwork,
-    TrafficLightProgram,
-    link_neighbours,
-)
+from data_engine.sim.road_network import Junction, Lane, LaneKind, RoadNetwork, TrafficLightProgram, link_neighbours
 
 logger = logging.getLogger(__name__)
 
