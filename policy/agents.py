@@ -5,12 +5,14 @@
 bound); :class:`RuleBasedAgent` and :class:`SACAgent` act on the observation vector, so they drive on
 whichever affordances the env observes (predicted, noisy or true). The rule agent also reads
 ``info["command"]``, the route planner's next manoeuvre (navigation, not perception; CAL's
-controller gets the same high-level command).
+controller gets the same high-level command), and ``info["route_curvature"]``, where that route bends
+ahead (navigation too: the planned route on the map; see ``CALConfig``).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
@@ -19,7 +21,7 @@ import numpy as np
 
 from data_engine.config_io import DictConfig
 from data_engine.sim.planner import RoadOption
-from policy.env import decode_observation
+from policy.env import CURVATURE_OFFSETS, decode_observation
 
 if TYPE_CHECKING:
     from policy.env import DrivingEnv
@@ -96,6 +98,15 @@ class CALConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
       (5 of 8 procedural-town episodes ended off-lane; with k = 3: none, peak offset 0.4-0.8 m).
       Our steer sign is + left, CAL/CARLA's + right, and our lateral distance is + left, so
       steer = -(theta + atan2(k e, v)) / 35 deg.
+    - curves outside junctions (CARLA 0.8's CAL drove its 30 km/h everywhere; our cruise is 43 km/h): the
+      limit is also the speed that keeps the lateral acceleration at ``curve_lateral_accel`` on the route
+      curvature ahead (``info["route_curvature"]``, navigation like the command: samples 0-30 m ahead),
+      reachable by braking at ``curve_decel`` from where the car is: ``min_i sqrt(a_lat / |kappa_i| +
+      2 b d_i)``; while it limits, the turn margin (+2 km/h) applies, so the over-limit brake acts. Town01
+      and Town02's corner curves (9.2 m radius, lane-follow roads) were entered at 44-46 km/h (17 m/s^2 of
+      lateral acceleration): the car drifted 0.9-1.1 m outward and its outer front corner crossed into the
+      oncoming lane (off_lane on town01_02 9/9, town01_03 7/9, town02_00 8/9, town02_01 4/9 episodes).
+      3 m/s^2 is 19 km/h on those curves, about CAL's 16 km/h turn limit on our ~10 m-radius junction turns.
     """
 
     speed_limit_kmh: float = 43.2
@@ -118,11 +129,17 @@ class CALConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
     stanley_damping: tuple[float, float, float] = (0.1, 0.05, 0.075)
     stanley_lambda: float = 0.1
     max_steer_deg: float = 35.0
+    curve_lateral_accel: float = 3.0  # m/s^2 on the route's curves ahead (info["route_curvature"])
+    curve_decel: float = 2.0  # m/s^2 assumed to reach a curve's speed (the over-limit brake gives 2-3.4)
+    # 1/m: the ego's tightest turn (wheelbase 2.9 m at 35 deg: radius 4.1 m); a route kink sharper than this is
+    # an artifact of the net (town03's 7.7 m double-back at node 38.12 reads 1.1-1.3), read as this tight
+    curve_max_curvature: float = 0.24
     dt: float = 0.1
 
     def __post_init__(self) -> None:
         for name in ("speed_limit_kmh", "turn_limit_kmh", "follow_c", "follow_max_distance", "max_throttle",
-                     "max_brake_decel", "max_steer_deg", "dt", "red_brake_gain"):
+                     "max_brake_decel", "max_steer_deg", "dt", "red_brake_gain", "curve_lateral_accel",
+                     "curve_decel", "curve_max_curvature"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"CALConfig.{name} must be > 0, got {getattr(self, name)!r}")
         for name in ("cruise_pid", "follow_pid", "stanley_k", "stanley_damping"):
@@ -179,12 +196,29 @@ class RuleBasedAgent:
         cfg = self.config
         return 1.0 if v_kmh <= cfg.red_full_brake_below_kmh else min(cfg.red_brake_gain * v_kmh / 30.0, 1.0)
 
-    def longitudinal(self, obs: dict[str, float], command: int) -> tuple[float, float, str]:
-        """(throttle, brake, state) from decoded observations (physical units)."""
+    def curve_limit_kmh(self, curvature: Sequence[float] | None) -> float:
+        """km/h that keeps ``curve_lateral_accel`` on every route curve ahead, braking at ``curve_decel`` to
+        it (``curvature``: info["route_curvature"], 1/m at env.CURVATURE_OFFSETS m ahead); inf without one."""
+        if not curvature:
+            return math.inf
+        cfg = self.config
+        v2 = math.inf
+        for d, kappa in zip(CURVATURE_OFFSETS, curvature, strict=False):
+            if abs(kappa) > 1e-3:
+                kappa = min(abs(kappa), cfg.curve_max_curvature)
+                v2 = min(v2, cfg.curve_lateral_accel / kappa + 2.0 * cfg.curve_decel * d)
+        return math.sqrt(v2) * 3.6
+
+    def longitudinal(self, obs: dict[str, float], command: int,
+                     curvature: Sequence[float] | None = None) -> tuple[float, float, str]:
+        """(throttle, brake, state) from decoded observations (physical units) and the route curvature ahead."""
         cfg = self.config
         v_kmh = obs["speed"] * 3.6
-        turning = command in (int(RoadOption.LEFT), int(RoadOption.RIGHT))
-        limit = cfg.turn_limit_kmh if turning else cfg.speed_limit_kmh
+        turn_command = command in (int(RoadOption.LEFT), int(RoadOption.RIGHT))
+        limit = cfg.turn_limit_kmh if turn_command else cfg.speed_limit_kmh
+        curve = self.curve_limit_kmh(curvature)
+        turning = turn_command or curve < limit  # a limiting curve ahead is driven like a turn (its margin)
+        limit = min(limit, curve)
         reach = self._stopping_law_distance(v_kmh) + cfg.stop_margin + obs["speed"] * cfg.dt
         if obs["hazard_stop"] > 0.5:
             self.cruise.reset()
@@ -230,7 +264,7 @@ class RuleBasedAgent:
     def act(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         obs = decode_observation(observation)
         command = int(info.get("command", int(RoadOption.LANEFOLLOW)))
-        throttle, brake, self.state = self.longitudinal(obs, command)
+        throttle, brake, self.state = self.longitudinal(obs, command, info.get("route_curvature"))
         steer = self.lateral(obs, command)
         return _action(steer, throttle if brake <= 0.0 else -brake)
 

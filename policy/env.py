@@ -90,6 +90,31 @@ _TERMINAL_KINDS = frozenset(kind for kind, _ in TERMINAL_EVENTS)
 _TERM_KEYS = tuple(f"reward_{name}" for name in TERM_NAMES)
 _ZERO_TERMS = dict.fromkeys(_TERM_KEYS, 0.0)
 
+# info["route_curvature"]: the planned route's curvature (1/m, + left) over CURVATURE_WINDOW m starting at
+# each of these distances ahead of the ego's projection on it. Navigation (the route on the map, like
+# info["command"]), not perception and not in the observation: CAL's controller gets the planner's command;
+# ours also reads where the route bends outside junctions (Town01/02's 9 m-radius corner curves are
+# lane-follow roads, RuleBasedAgent).
+CURVATURE_OFFSETS = tuple(3.0 * k for k in range(11))  # m: 0, 3, ..., 30 (the affordance horizon D)
+CURVATURE_WINDOW = 5.0  # m of route each sample is measured over (two 2.5 m chords)
+
+
+def route_curvature(world: World) -> list[float]:
+    """Signed curvature (1/m, + left) of the extended route over ``CURVATURE_WINDOW`` m from each of
+    ``CURVATURE_OFFSETS`` m ahead of the ego's projection: the turn between two consecutive chords of half
+    the window / the chord length. Chords of the interpolated route (not its waypoint headings), so a
+    single flipped waypoint (a 0.5 m kink of the net) does not read as a hairpin; 0 where the route ends."""
+    route = world.extended_route
+    half = CURVATURE_WINDOW / 2.0
+    s = world.route_frame().s + np.asarray(CURVATURE_OFFSETS)[:, None] + np.array([0.0, half, CURVATURE_WINDOW])
+    x = np.interp(s, route.s, route.xy[:, 0])
+    y = np.interp(s, route.s, route.xy[:, 1])
+    dx, dy = np.diff(x, axis=1), np.diff(y, axis=1)
+    h = np.arctan2(dy, dx)
+    turn = np.remainder(h[:, 1] - h[:, 0] + math.pi, 2.0 * math.pi) - math.pi
+    ok = np.hypot(dx, dy).min(axis=1) > 0.5 * half
+    return np.where(ok, turn / half, 0.0).tolist()
+
 
 @dataclass(frozen=True)
 class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_from_dict)
@@ -464,6 +489,7 @@ class DrivingEnv(gym.Env):
             "observed_affordances": dict(zip(AFFORDANCE_NAMES, observed.tolist(), strict=True)),
             "command": int(aff.command),
             "speed_limit": float(aff.speed_limit),
+            "route_curvature": route_curvature(world),
             "speed_mps": float(ego.speed),
             "position": (float(ego.x), float(ego.y)),
             "yaw": float(ego.yaw),
