@@ -79,9 +79,23 @@ def command_of(payload: Payload) -> str:
     words = shlex.split(str(payload.get("command", "")))
     if words and words[0].endswith("python"):
         words[0] = ".venv/bin/python" if "/.venv/" in words[0] else "python"
-    prefix = str(ROOT) + "/"
-    words = [w.replace(prefix, "") if w.startswith(prefix) or "=" + prefix in w else w for w in words]
-    return " ".join(shlex.quote(w) for w in words)
+    return " ".join(shlex.quote(_checkout_relative(w)) for w in words)
+
+
+def _checkout_relative(word: str) -> str:
+    """An absolute path inside *a* checkout of this repository -> relative to its root (``--out=PATH`` too).
+
+    The checkout a result was written in (e.g. /work/main) need not be the one rendering the tables (a CI
+    clone), so the root is found from the tree's layout: the shortest tail of the path whose folder exists here.
+    """
+    key, sep, path = word.rpartition("=") if "=/" in word else ("", "", word)
+    if not path.startswith("/"):
+        return word
+    parts = Path(path).parts[1:]
+    for i in range(len(parts) - 1):
+        if (ROOT / Path(*parts[i:])).parent.is_dir():
+            return key + sep + str(Path(*parts[i:]))
+    return word
 
 
 def load_text(payload: Payload) -> str:

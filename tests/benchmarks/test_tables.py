@@ -218,3 +218,12 @@ def test_write_result_keeps_the_sha_measured_when_head_moves(tmp_path: Path, mon
     payload = json.loads(_common.write_result(tmp_path / "x.json", {}, benchmark="x", reference="r").read_text())
     assert payload["git_sha"] == "a" * 40 and payload["git_sha_at_end"] == "b" * 40
     assert tables.sha_of(payload).startswith("aaaaaaa")
+
+
+def test_commands_are_relative_to_the_checkout_they_were_recorded_in() -> None:
+    """A result written in /work/main renders the same in a CI clone elsewhere (the generated-file test failed)."""
+    payload = {"command": "/elsewhere/clone/.venv/bin/python benchmarks/policy_speed.py --out "
+                          "/elsewhere/clone/benchmarks/results/x.json --log=/elsewhere/clone/benchmarks/results/y.log "
+                          "--tmp /tmp/scratch/z.json"}
+    assert tables.command_of(payload) == (".venv/bin/python benchmarks/policy_speed.py --out benchmarks/results/x.json "
+                                          "--log=benchmarks/results/y.log --tmp /tmp/scratch/z.json")
