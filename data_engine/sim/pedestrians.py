@@ -130,10 +130,24 @@ def car_cannot_stop_for(ped: Pedestrian, car: tuple[float, float, float, float, 
 
 
 def steps_into_path_of(ped: Pedestrian, car: tuple[float, float, float, float, float], car_speed: float,
-                       step: float) -> bool:
-    """Would the walker's next ``step`` metres take it from outside ``car``'s path corridor (PATH_HALF_WIDTH
-    from the car's axis) into it while the car could no longer stop before its path? The axis stands in for
-    the car's route: ego-triggered crossings start on lanes, not in junctions, a few car lengths ahead."""
+                       step: float, path: CarPath | None = None) -> bool:
+    """Would the walker's next ``step`` metres take it from outside the car's path corridor (PATH_HALF_WIDTH
+    from the path) into it while the car could no longer stop before that point?
+
+    ``path`` is the car's route ahead (:class:`CarPath`), the line the observation's corridor follows; without
+    one the car's axis stands in for it, which is wrong in curves (red team, rule agent town03_07/40/1: a walker
+    1.0 m off the axis but 3.3 m off the bending route walked on, entered the observed corridor 4.2 m ahead of
+    a 12 m/s bumper and was hit).
+    """
+    if path is not None:
+        here, ahead = path.locate(ped.x, ped.y)
+        nx, ny = ped.x + step * math.cos(ped.heading), ped.y + step * math.sin(ped.heading)
+        there, _ = path.locate(nx, ny)
+        if here is None or there is None or abs(here) <= PATH_HALF_WIDTH or (
+                abs(there) > PATH_HALF_WIDTH and here * there > 0.0):
+            return False
+        return car_speed >= CAR_STANDING_SPEED and 0.0 < ahead < car_speed * car_speed / (
+            2.0 * EGO_STOP_DECEL) + STEP_OFF_MARGIN
     cx, cy, yaw = car[0], car[1], car[2]
     c, s = math.cos(yaw), math.sin(yaw)
     lateral = -s * (ped.x - cx) + c * (ped.y - cy)
@@ -142,6 +156,30 @@ def steps_into_path_of(ped: Pedestrian, car: tuple[float, float, float, float, f
     if abs(lateral) <= PATH_HALF_WIDTH or (abs(lateral_next) > PATH_HALF_WIDTH and lateral * lateral_next > 0.0):
         return False  # already inside, or still outside on the same side after the step
     return _too_close_to_stop(ped, car, car_speed)
+
+
+@dataclass(frozen=True)
+class CarPath:
+    """The car's route ahead of its front: waypoints (about 1 m apart), their headings, and their distance
+    along the route from the front (negative behind it)."""
+
+    xy: np.ndarray  # (W, 2)
+    heading: np.ndarray  # (W,)
+    ahead: np.ndarray  # (W,) m along the route from the car's front
+
+    def locate(self, x: float, y: float) -> tuple[float | None, float]:
+        """(signed lateral offset from the path, distance along it ahead of the front) of a point; lateral
+        None where the point is not beside the path (nearest waypoint farther than the corridor + 1.5 m, the
+        observation's rule, or beyond the path's ends)."""
+        d2 = (self.xy[:, 0] - x) ** 2 + (self.xy[:, 1] - y) ** 2
+        k = int(np.argmin(d2))
+        h = float(self.heading[k])
+        dx, dy = x - float(self.xy[k, 0]), y - float(self.xy[k, 1])
+        along = math.cos(h) * dx + math.sin(h) * dy
+        lateral = -math.sin(h) * dx + math.cos(h) * dy
+        beside = d2[k] <= (PATH_HALF_WIDTH + 1.5) ** 2 and not (
+            (k == 0 and along < 0.0) or (k == len(self.xy) - 1 and along > 0.0))
+        return (lateral if beside else None), float(self.ahead[k]) + along
 
 
 class Pedestrians:
@@ -176,7 +214,7 @@ class Pedestrians:
         return ped
 
     def step(self, dt: float, blocker: tuple[float, float, float, float, float] | None = None,
-             blocker_speed: float | None = None) -> None:
+             blocker_speed: float | None = None, path: CarPath | None = None) -> None:
         """Advance every walker by ``dt``.
 
         ``blocker`` = (x, y, yaw, length, width) of a car body (the ego) walkers do not walk into:
@@ -191,7 +229,8 @@ class Pedestrians:
         curb waits while the blocker, driving at ``blocker_speed`` m/s (None: from its displacement
         since the last step), could not stop before its path any more (:func:`car_cannot_stop_for`),
         and crosses once the car has passed or slowed; a walker already on the road waits the same way
-        at the edge of the car's path corridor (:func:`steps_into_path_of`). Neither waits for a car
+        at the edge of the car's path corridor (:func:`steps_into_path_of`; ``path``: the car's route ahead,
+        else its axis). Neither waits for a car
         slower than CAR_STANDING_SPEED (a car that waits for it), so neither deadlocks.
         """
         estimated = self._blocker_speed(dt, blocker)
@@ -203,7 +242,7 @@ class Pedestrians:
             if ped.wait > 0.0:
                 ped.wait -= dt
             elif blocker is not None and (car_cannot_stop_for(ped, blocker, blocker_speed) or steps_into_path_of(
-                    ped, blocker, blocker_speed, min(ped.speed * dt, ped.remaining))):
+                    ped, blocker, blocker_speed, min(ped.speed * dt, ped.remaining), path)):
                 ped.holding = True  # waits at the curb / the corridor's edge for the car to pass
             else:
                 d = min(ped.speed * dt, ped.remaining)

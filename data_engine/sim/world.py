@@ -28,7 +28,7 @@ from data_engine.sim.oracle import (
     Oracle,
     StoppingConstraint,
 )
-from data_engine.sim.pedestrians import Pedestrians, plan_crossing
+from data_engine.sim.pedestrians import CarPath, Pedestrians, plan_crossing
 from data_engine.sim.planner import Route, RoutePlanner
 from data_engine.sim.props import PropKind, PropsConfig, StaticProps, generate_props
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
@@ -101,6 +101,7 @@ class WorldConfig(DictConfig):
         return round(1.0 / (self.dt * self.control_hz))
 
 
+PATH_AHEAD = 40.0  # m of the ego's route walkers look at (beyond a 50 km/h stopping distance + margin)
 EGO_SWEEP_TIME = 1.0  # s of the ego's route ahead marked for background traffic near junctions
 EGO_SWEEP_STRIDE = 2  # route waypoints (1 m apart) between the points of the sweep
 EGO_MARK_REACH = 1.35  # m beyond the ego's sides a waypoint counts as covered (half a 2.4 m truck + margin)
@@ -302,7 +303,8 @@ class World:
         self.time = self.step_count * self.dt
         self.signals.step(self.time)
         self._maybe_spawn_pedestrians()
-        self.pedestrians.step(self.dt, blocker=(ego.x, ego.y, ego.yaw, ego.cfg.length, ego.cfg.width))
+        self.pedestrians.step(self.dt, blocker=(ego.x, ego.y, ego.yaw, ego.cfg.length, ego.cfg.width),
+                              path=self._path_ahead())
         self._frame_cache = None
         # Where the car is: the nearest waypoint within -3..+25 (a local search: SUMO connector shapes
         # can kink back, which a tighter window gets stuck on). What it earned: _advance_progress.
@@ -522,6 +524,19 @@ class World:
             gids = net.nearby_waypoints(float(x), float(y), reach)
             extra.append(gids[((net.wp_xy[gids] - (x, y)) ** 2).sum(axis=1) <= reach * reach])
         return np.concatenate(extra)
+
+    def _path_ahead(self) -> CarPath | None:
+        """The ego's route from 5 waypoints behind its tracked waypoint to PATH_AHEAD m ahead, for walkers
+        deciding whether to step into its path (the observation's corridor follows the route, not the axis).
+        Distances ahead count from the front, estimated from the tracked waypoint (one step old here)."""
+        route = self._track
+        if route is None or not self.pedestrians.active:
+            return None
+        i = self._route_index
+        lo = max(i - 5, 0)
+        hi = min(route.index_at(float(route.s[i]) + PATH_AHEAD) + 1, len(route.xy))
+        front_s = float(route.s[i]) + self.ego.cfg.length / 2.0
+        return CarPath(route.xy[lo:hi], route.heading[lo:hi], route.s[lo:hi] - front_s)
 
     def _will_stop_at(self, connector: int, gap: float) -> bool:
         """Whether the ego, ``gap`` m before ``connector``, is to stop there: a red light, a yellow

@@ -204,3 +204,37 @@ def test_a_mid_road_walker_waits_only_while_the_car_cannot_stop(world):
         world.step(HOLD)
     assert world.ego.speed == 0.0
     assert ped.walked > 5.0 + 3.0  # crossed the car's path while it stood
+
+
+def test_the_mid_road_rule_follows_the_cars_route_in_a_curve_unit():
+    """Rule agent, town03_07/40/1: in a bend a walker 1.0 m off the car's axis was 3.3 m off the route, outside the
+    observation's corridor; judged by the axis it was 'already in the path' and walked on, entered the observed
+    corridor 4.2 m ahead of a 12 m/s bumper and was hit. Judged by the route it waits at the corridor's edge."""
+    import numpy as np
+
+    from data_engine.sim.pedestrians import PATH_HALF_WIDTH, CarPath, Pedestrians
+
+    radius = 60.0  # a left bend starting at the car's front
+    arc = np.arange(-5.0, 41.0)
+    theta = arc / radius
+    xy = np.stack([radius * np.sin(theta) + 2.0, radius * (1.0 - np.cos(theta))], axis=1)
+    path = CarPath(xy=xy, heading=theta, ahead=arc)
+    car = (0.0, 0.0, 0.0, 4.0, 2.0)  # centre at the origin, front at x = 2, heading +x
+    k = 17  # 17 m ahead along the bend, where the route is 2.4 m left of the axis
+    h = theta[k]
+    normal = np.array([-np.sin(h), np.cos(h)])
+    start = xy[k] - (PATH_HALF_WIDTH + 0.05) * normal  # just outside the corridor, on the right of the route
+    peds = Pedestrians(network=None, max_pedestrians=4)
+
+    def walked(path_arg):
+        peds.reset()
+        ped = peds.spawn(float(start[0]), float(start[1]), float(h + math.pi / 2), 1.4, 8.0)  # towards the route
+        ped.walked = 3.0
+        peds.step(0.1, blocker=car, blocker_speed=12.0, path=path_arg)
+        return ped.walked - 3.0
+
+    assert abs(start[1]) < PATH_HALF_WIDTH  # inside the corridor by the car's axis (y = 0) ...
+    assert walked(None) == pytest.approx(0.14)  # ... so the axis rule let it walk on (the old behaviour)
+    assert walked(path) == 0.0  # the route rule holds it: 12 m/s needs 12^2 / 7 + 2 = 22.6 m, it is 17 m ahead
+    assert path.locate(*start)[0] == pytest.approx(-(PATH_HALF_WIDTH + 0.05))
+    assert path.locate(500.0, 0.0)[0] is None  # far from the path: not beside it
