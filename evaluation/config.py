@@ -56,6 +56,8 @@ class EvalConfig:
     repeats: int = option(3, "episodes per town x route x density")
     max_routes: int | None = option(None, "only the first N routes of each file (demo / smoke runs)")
     pedestrians: bool = option(True, "random pedestrian crossings")
+    # The paper's rule-aware shield on the agent's actions (policy.safety): the with / without ablation.
+    safety_wrapper: bool = option(False, "brake for observed red lights / stops / hazards (policy.safety)")
     seed: int = option(0, "base seed of the episode seed formula")
     # time cap = base + route length / min speed (truncation, counted apart)
     time_cap_base_s: float = option(60.0, "s; time cap = base + route length / min speed", cli="--time-cap-base")

@@ -28,11 +28,11 @@ COLUMNS: tuple[str, ...] = (
     "observation", "checkpoint_sha256", "perception_sha256", "route_sha256", "route_length_m", "truncated",
     "max_speed_kmh", "collision_actor", "collision_impact_kmh",
     *(f"n_{k}" for k in INFRACTION_KINDS),
-    "violations", "driving_score", "steps", "sim_seconds", "time_cap_steps", "git_sha",
+    "violations", "driving_score", "steps", "sim_seconds", "time_cap_steps", "safety_overrides", "git_sha",
     "wall_seconds", "wall_steps_per_s",
 )
 WALL_COLUMNS = tuple(c for c in COLUMNS if c.startswith("wall_"))
-INT_COLUMNS = frozenset({"density", "repeat", "seed", "steps", "time_cap_steps", "violations",
+INT_COLUMNS = frozenset({"density", "repeat", "seed", "steps", "time_cap_steps", "violations", "safety_overrides",
                          *(f"n_{k}" for k in INFRACTION_KINDS)})
 FLOAT_COLUMNS = frozenset({"distance_m", "route_completion", "avg_speed_kmh", "collision_speed_kmh",
                            "route_length_m", "max_speed_kmh", "collision_impact_kmh", "driving_score",

@@ -187,7 +187,7 @@ def make_env(config: EvalConfig, town: str, density: int, max_steps: int) -> Any
                                 observation=config.observation, perception_checkpoint=config.perception,
                                 error_model=config.error_model,
                                 max_episode_steps=max_steps, replan_at_destination=False,
-                                no_progress_steps=config.no_progress_steps))
+                                no_progress_steps=config.no_progress_steps, safety_wrapper=config.safety_wrapper))
 
 
 def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: EvalConfig,
@@ -205,7 +205,7 @@ def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: Eva
     counts: Counter[str] = Counter()
     speed_sum, speed_max = 0.0, 0.0
     collision: tuple[str, float, float] | None = None
-    steps = 0
+    steps = overrides = 0
     termination = "time_cap"
     truncated = True
     while steps < spec.cap_steps:
@@ -213,6 +213,7 @@ def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: Eva
         obs, _reward, terminated, env_truncated, info = env.step(action)
         steps += 1
         speed = float(info["speed_mps"])
+        overrides += bool(info.get("safety_override", False))
         speed_sum += speed
         speed_max = max(speed_max, speed)
         for event in info["events"]:
@@ -249,7 +250,8 @@ def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: Eva
         "collision_impact_kmh": collision[2] if collision else 0.0,
         **{f"n_{k}": int(counts[k]) for k in INFRACTION_KINDS},
         "steps": steps, "sim_seconds": round(steps * env.world.config.control_interval * env.world.dt, 6),
-        "time_cap_steps": spec.cap_steps, "git_sha": provenance.get("git_sha", ""),
+        "time_cap_steps": spec.cap_steps, "safety_overrides": overrides,  # control steps the shield changed
+        "git_sha": provenance.get("git_sha", ""),
         "wall_seconds": wall, "wall_steps_per_s": steps / wall if wall > 0 else 0.0,
     }
     record["violations"] = int(sum(counts[k] for k in INFRACTION_KINDS))

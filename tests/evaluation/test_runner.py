@@ -209,3 +209,32 @@ def test_noisy_observations_use_the_fitted_error_model(routes, first_run, tmp_pa
     assert [(r["distance_m"], r["steps"]) for r in table] != [(r["distance_m"], r["steps"]) for r in rows(clean)]
     saved = json.loads((noisy / "config.json").read_text())
     assert saved["observation"] == "noisy" and saved["error_model"] == str(model_path)
+
+
+class _FullThrottle:
+    """Drives straight at full throttle: the shield has something to do."""
+
+    def reset(self, seed: int) -> None:
+        pass
+
+    def act(self, observation, info):
+        import numpy as np
+
+        return np.array([0.0, 1.0], dtype=np.float32)
+
+
+@pytest.mark.parametrize("shield", [False, True])
+def test_the_safety_wrapper_ablation_runs_through_the_evaluation(routes, tmp_path, shield):
+    """--safety-wrapper builds the env with the shield; each record counts the control steps it changed."""
+    from evaluation.runner import build_grid, load_route_sets, make_env, resolve_route_files, run_episode
+
+    config = cfg(routes, tmp_path / "e", safety_wrapper=shield, repeats=1)
+    spec = build_grid(config, load_route_sets(resolve_route_files(config)))[0]
+    route_set = load_route_sets([spec.route_file])[0]
+    env = make_env(config, route_set.town, spec.density, spec.cap_steps)
+    assert env.config.safety_wrapper is shield
+    seen: list[bool] = []
+    record, _ = run_episode(env, _FullThrottle(), route_set.routes[spec.route_index], spec, config, {},
+                            on_frame=lambda info: seen.append(bool(info.get("safety_override", False))))
+    assert record["safety_overrides"] == sum(seen[1:])  # frames after reset, one per control step
+    assert (record["safety_overrides"] > 0) is shield
