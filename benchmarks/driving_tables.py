@@ -36,7 +36,9 @@ def driving_table(dirs: list[Path], density: int, source_column: bool = False) -
         config = json.loads((d / "config.json").read_text())
         sha = str(config.get("provenance", {}).get("git_sha", ""))[:7]
         src = f" | `{d.name}/eval_info.json` @ {sha or 'unknown'}" if source_column else ""
-        runs.append((f"{config['agent']} ({config['observation']}, {sha})", info["aggregated"], src))
+        # A SAC row is named by its directory (sac-ground_truth, sac_sparse-noisy ...): the agent field is a path.
+        name = d.name if str(config["agent"]).startswith("sac:") else config["agent"]
+        runs.append((f"{name} ({config['observation']}, {sha})", info["aggregated"], src))
     towns = sorted({t for _, agg, _ in runs for t in agg})
     extra = (" | source", "|---") if source_column else ("", "")
     lines = [f"| Town | agent | AS km/h | RC | TD m | CR | DPV m{extra[0]} |",

@@ -607,8 +607,11 @@ def driving(results: Path) -> list[str]:
     missing = [d for d in dirs if not (d / "eval_info.json").is_file()]
     if missing:
         raise MissingResult(", ".join(str(d.relative_to(ROOT)) + "/eval_info.json" for d in missing))
+    # Trained agents' grids where they exist (reports/driving/sac*-<observation>/), after the baselines.
+    dirs += sorted(d for d in (ROOT / "reports" / "driving").glob("sac*-*") if (d / "eval_info.json").is_file())
+    names = [str(d.relative_to(ROOT)) for d in dirs]
     lines = [
-        f"Generated from {', '.join(f'`{d}`' for d in DRIVING_DIRS)} (`eval_info.json` + `config.json`; "
+        f"Generated from {', '.join(f'`{d}`' for d in names)} (`eval_info.json` + `config.json`; "
         "mean ± std over the repeats, density 60):",
         "",
         driving_table(dirs, 60, source_column=True),
