@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import logging
 import sys
 from pathlib import Path
 
+from data_engine.logs import configure_cli_logging
 from data_engine.sim.sumo_net import NetworkLoadError
 
 
@@ -214,8 +214,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO, stream=sys.stderr,
-                        format="%(levelname)s %(name)s: %(message)s")
+    configure_cli_logging(args.verbose)
     try:
         return int(args.func(args))
     except NetworkLoadError as exc:

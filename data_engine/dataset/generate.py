@@ -39,6 +39,7 @@ from data_engine.dataset.columns import class_balance
 from data_engine.dataset.config import GenerateConfig, tiny_config
 from data_engine.dataset.episode import EpisodeRunner, frame_vectors, mcap_record
 from data_engine.dataset.files import staged_dir
+from data_engine.dataset.libav import quiet_libav
 from data_engine.dataset.mcap_log import EpisodeMcapWriter, SensorLayout
 from data_engine.dataset.plan import EpisodeSpec, ShardSpec, plan_shards
 from data_engine.dataset.schema import (
@@ -82,11 +83,12 @@ def write_shard(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner,
 def _record_episodes(config: GenerateConfig, shard: ShardSpec, runner: EpisodeRunner, root: Path,
                      position: int) -> tuple[list[dict], np.ndarray]:
     """Drive and record the shard's episodes into a new LeRobot root; returns the episode entries and affordances."""
-    import av
+    import datasets
     from lerobot.configs import RGBEncoderConfig
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    av.logging.set_level(av.logging.PANIC)  # libx264 prints per-file statistics otherwise
+    quiet_libav()  # libx264 / the mp4 muxer print per-file messages otherwise (LeRobot restores libav's logging)
+    datasets.disable_progress_bars()  # LeRobot's per-episode datasets.map bar ("Map: 100% ...") under our own
     out = Path(config.out)
     features = build_features(config.camera, config.lidar)
     dataset = LeRobotDataset.create(repo_id_for(shard.name), fps=config.fps, features=features, root=root,
