@@ -4,7 +4,8 @@
 #   1. data    the generations of perception/plans/paper.json (Town01-03, six procedural towns, all
 #              weathers, 20/40/60 vehicles, pedestrians; 74k pool frames + 4k zero-shot frames) and
 #              DATA/split.json (train / val / test by episode, stratified by town; zero_shot towns).
-#              ~80 min on 2 cores (16.8 frames/s measured), ~2.5 GB; each generation resumes.
+#              ~2.3 h on 2 cores (9.3 frames/s with 2 workers, benchmarks/results/datagen_speed.json), ~2.5 GB;
+#              each generation resumes.
 #   2. main    the cpu-preset TransFuser on the split's train subset for as long as validation improves
 #              (--patience, --resume), benchmarked on the held-out test subset (paper-comparable Table I:
 #              REPORTS/perception-main-heldout) and on every zero-shot town (REPORTS/perception-main-<town>).
