@@ -18,13 +18,14 @@ import numpy as np
 
 from data_engine.affordances import LOOKAHEAD_DISTANCE, Affordances
 from data_engine.config_io import DictConfig
-from data_engine.sim.events import Event, EventDetector, EventKind, StepResult, StopLines
+from data_engine.sim.events import STOP_SIGN_WINDOW, Event, EventDetector, EventKind, StepResult, StopLines
 from data_engine.sim.geometry import box_corners
 from data_engine.sim.oracle import (
     COMFORT_DECEL,
     PEDESTRIAN_CORRIDOR,
     STOP_SPEED,
     VEHICLE_CORRIDOR,
+    ConstraintKind,
     Oracle,
     StoppingConstraint,
 )
@@ -360,8 +361,17 @@ class World:
             self._no_progress = 0
         else:
             constraint = self.stopping_constraint()
-            if constraint is None or constraint.distance > self.config.no_progress_hold_distance:
+            if constraint is None or constraint.distance > self._hold_distance(constraint.kind):
                 self._no_progress += 1
+
+    def _hold_distance(self, kind: str) -> float:
+        """How far before a constraint a stalled car still counts as held by it: ``no_progress_hold_distance``,
+        and for a stop sign at least the window in which its stop counts (events.STOP_SIGN_WINDOW, 10 m): a
+        car creeping up to a stop sign 7-10 m out, where the world accepts its stop, is approaching it, not
+        stalling (SAC crept in from 10 m and stood ~7.9 m out; the counter had run since 10 m, so the episode
+        ended 0-5 s after a stop the world counted, and it never learnt to drive off)."""
+        hold = self.config.no_progress_hold_distance
+        return max(hold, STOP_SIGN_WINDOW) if kind == ConstraintKind.STOP_SIGN else hold
 
     # ------------------------------------------------------------------ ego bookkeeping
     @property
@@ -424,7 +434,8 @@ class World:
         a car that nothing holds must average 0.5 m/s, so creeping (0.1-0.4 m/s) ends the episode
         like standing does. Not counted while :meth:`stopping_constraint` holds the car (red light, stop sign,
         pedestrian, a queue, a junction yield) *and* the car stands within ``no_progress_hold_distance`` (6 m)
-        of where it must stand: parking farther back counts; reset by ``reset``, ``set_route`` and ``place_ego``.
+        of where it must stand (a stop sign: within its 10 m stop window, :meth:`_hold_distance`): parking
+        farther back counts; reset by ``reset``, ``set_route`` and ``place_ego``.
 
         Counting needs the oracle at every stalled control step, so a world only counts once this
         property has been read (it then counts for the rest of its life): users that never ask

@@ -112,3 +112,27 @@ def test_a_stop_made_before_a_replan_still_counts_on_the_new_route(scene):
     assert constraint is None or constraint.kind != "stop_sign"
     kinds, flags, _ = _drive_to_line(world, float(world.route.lane_entry_s[1]), 0.0)
     assert set(flags) == {0} and EventKind.STOP_SIGN not in kinds
+
+
+def test_creeping_up_to_a_stop_sign_inside_its_window_is_not_a_stall(scene):
+    """SAC crept in from 10 m at 0.2-1 m/s and stood ~7.9 m before the line: the counter had run since 10 m (the
+    hold reached 6 m only), so the episode ended right after a stop the world counted. Inside the stop window the
+    sign holds the car; once its stop counts, nothing does: standing on counts, the car has to drive off."""
+    world, conn = scene
+    world.reset(0, route=route_through(world.network, conn))
+    line_s = float(world.route.lane_entry_s[1])
+    half = world.ego.cfg.length / 2
+    world.place_ego(line_s - 9.8 - half, speed=0.3)
+    assert world.no_progress_steps == 0
+    interval = world.config.control_interval
+    for _ in range(30 * interval):  # creep ~1 m at 0.3 m/s: < no_progress_min_advance, 30 control steps
+        speed_error = 0.3 - world.ego.speed
+        world.step(EgoControl(-0.8 * world.route_frame().lateral, max(-1.0, min(1.0, 2.0 * speed_error))))
+    assert world.stopping_constraint().kind == "stop_sign"
+    assert 8.0 < line_s - (world.route_frame().s + half) < 9.8 and world.ego.speed > 0.1
+    assert world.no_progress_steps == 0  # old: 30 (the constraint was farther than 6 m)
+    for _ in range(10 * interval):
+        world.step(BRAKE)
+    assert world.events.stop_counts(world.network.lanes[conn].from_lane)  # the stop counted ...
+    assert world.stopping_constraint() is None  # ... so nothing holds the car any more
+    assert world.no_progress_steps >= 8  # and standing on counts
