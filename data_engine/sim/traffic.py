@@ -28,6 +28,9 @@ from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 
 _PASSABLE = (int(Signal.NONE), int(Signal.GREEN), int(Signal.GREEN_MINOR), int(Signal.OFF))
 _SHADOW_SPAN = np.arange(-2, 3)
+# Per signal code (Signal values 0..5): passable (_PASSABLE), red or yellow. One gather instead of 4 compares.
+_PASSABLE_LUT = np.isin(np.arange(max(Signal) + 1), _PASSABLE)
+_RED_OR_YELLOW_LUT = np.isin(np.arange(max(Signal) + 1), (int(Signal.RED), int(Signal.YELLOW)))
 ROW_CAPACITY = 768
 ROW_BACK = 12  # waypoints kept behind a vehicle when its row is rebuilt
 LOOKAHEAD = 48  # waypoints scanned for a leader (~48 m)
@@ -90,7 +93,7 @@ def idm_acceleration(cfg: TrafficConfig, v: np.ndarray, v0: np.ndarray, gap: np.
     safe_gap = np.maximum(gap, 0.05)
     interaction = np.where(np.isfinite(gap), (s_star / safe_gap) ** 2, 0.0)
     accel = cfg.max_accel * (free - interaction)
-    accel = np.clip(accel, -cfg.max_decel, cfg.max_accel)
+    np.minimum(np.maximum(accel, -cfg.max_decel, out=accel), cfg.max_accel, out=accel)  # = np.clip, cheaper
     creeping = (gap < 0.3) & (v < 0.5)
     accel[creeping] = np.minimum(accel[creeping], -v[creeping] / dt)
     return accel
@@ -109,11 +112,11 @@ def movement_free(conflicts: np.ndarray | None, held_count: np.ndarray, ego_clai
     if conflicts is None or len(conflicts) == 0:
         return True
     held = held_count[conflicts]
-    if held.any():
+    if np.count_nonzero(held):  # (count_nonzero: a fraction of ndarray.any's cost on these tiny arrays)
         if not own:
             return False
         others = held - np.array([own.count(int(c)) for c in conflicts], dtype=held.dtype)
-        if others.any():
+        if np.count_nonzero(others):
             return False
     return not (ego_claim >= 0 and bool(np.any(conflicts == ego_claim)))
 
@@ -155,13 +158,17 @@ def red_queue(at_red_line: np.ndarray, leader: np.ndarray, n: int, depth: int = 
     """Vehicles held by a red light: those stopping for a red line (``at_red_line``) and, through their
     vehicle leaders (``leader``: index in [0, n), else none), every car queued behind one."""
     held = at_red_line.copy()
+    count = np.count_nonzero(held)
+    if not count:  # nobody at a red line (common): nothing to grow
+        return held
     follows = (leader >= 0) & (leader < n)
     lead = np.where(follows, leader, 0)
     for _ in range(depth):
         grown = held | (follows & held[lead])
-        if np.array_equal(grown, held):
+        grown_count = np.count_nonzero(grown)
+        if grown_count == count:  # grown only adds to held: same count, same array (cheaper than array_equal)
             break
-        held = grown
+        held, count = grown, grown_count
     return held
 
 
@@ -518,7 +525,7 @@ class Traffic:
         chord = net.wp_xy[ahead] - net.wp_xy[behind]
         heading = np.arctan2(chord[:, 1], chord[:, 0])
         degenerate = ahead == behind
-        if degenerate.any():
+        if np.count_nonzero(degenerate):
             heading[degenerate] = net.wp_heading[g0[degenerate]]
         if self._any_lateral:
             c, s = np.cos(heading), np.sin(heading)
@@ -556,12 +563,13 @@ class Traffic:
         idx = np.minimum(self.pos.astype(np.int64), self.row_len - 2)
         while True:  # usually 0-1 iterations: advance the waypoint index past the new position
             move = (self.row_s[self._arange, idx + 1] <= self.s) & (idx < self.row_len - 2)
-            if not move.any():
+            if not np.count_nonzero(move):
                 break
             idx += move
         s0 = self.row_s[self._arange, idx]
         seg = np.maximum(self.row_s[self._arange, idx + 1] - s0, 1e-9)
-        self.pos = idx + np.clip((self.s - s0) / seg, 0.0, 1.0)
+        frac = (self.s - s0) / seg
+        self.pos = idx + np.minimum(np.maximum(frac, 0.0, out=frac), 1.0, out=frac)  # = np.clip, cheaper
         if self._any_lateral:
             new_lat = self.lat + self.lat_rate * dt
             done = np.sign(new_lat) != np.sign(self.lat)
@@ -711,16 +719,16 @@ class Traffic:
         has = conn >= 0
         dist = np.where(has, self.next_conn_s - self.s - half, np.inf)  # front to stop line
         approach = has & (dist < np.maximum(12.0, self.speed ** 2 / (2 * cfg.comfort_decel) + 8.0))
-        if not approach.any():
+        if not np.count_nonzero(approach):
             self._at_red.fill(False)
             return out
         idx = np.nonzero(approach)[0]
         sig = self._signal[conn[idx]]
         self._at_red.fill(False)
-        self._at_red[idx[(sig == Signal.RED) | (sig == Signal.YELLOW)]] = True
+        self._at_red[idx[_RED_OR_YELLOW_LUT[sig]]] = True
         stop_needed_dist = self.speed[idx] ** 2 / (2 * cfg.comfort_decel)
         can_stop = dist[idx] >= stop_needed_dist - 0.5
-        green = (sig == Signal.NONE) | (sig == Signal.GREEN) | (sig == Signal.GREEN_MINOR) | (sig == Signal.OFF)
+        green = _PASSABLE_LUT[sig]
         allowed = green | ((sig == Signal.YELLOW) & ~can_stop)
         # Stop signs: full stop within 3 m of the line first.
         is_stop = self._conn_stop[conn[idx]]
@@ -733,9 +741,8 @@ class Traffic:
         if not len(requesting):  # nobody at a line may go: all wait (the common tick, kept cheap)
             out[idx] = dist[idx]
             return out
-        for i in requesting:
-            if not np.isfinite(self.request_time[i]):
-                self.request_time[i] = self.time + i * 1e-6
+        first_ask = requesting[~np.isfinite(self.request_time[requesting])]
+        self.request_time[first_ask] = self.time + first_ask * 1e-6
         # A denied request is retried when some reservation changed, and at least every 3rd tick
         # (exit-lane room changes with moving traffic, not with reservations).
         every_third = self._step % (3 * cfg.decision_interval) == 0
@@ -747,7 +754,7 @@ class Traffic:
         # cycles. A car holding a connector that crosses a starved request's movement is exempt: the starved
         # car waits for it to clear (holding anything exempted the circulating Town03 roundabout cars forever).
         aged = self.time - self.request_time[requesting] > cfg.starvation_wait
-        if aged.any():
+        if np.count_nonzero(aged):
             retried = set(requesting[retry].tolist())
             requesting = requesting[retry | aged]  # aged ones keep their priority between retries
         else:
@@ -846,9 +853,10 @@ class Traffic:
         """connector -> [(holding vehicle, index in its held lists)], rebuilt when reservations change."""
         if self._holders is None or self._holders_version != self._res_version:
             index: dict[int, list[tuple[int, int]]] = {}
-            for j in range(self.n):
-                for k, c in enumerate(self.held[j]):
-                    index.setdefault(c, []).append((j, k))
+            for j, held in enumerate(self.held):
+                if held:  # most hold nothing
+                    for k, c in enumerate(held):
+                        index.setdefault(c, []).append((j, k))
             self._holders = index
             self._holders_version = self._res_version
         return self._holders
@@ -856,7 +864,7 @@ class Traffic:
     def _pending_conflict(self, c: int) -> bool:
         """Whether a connector crossing or merging with ``c`` is wanted by a starved earlier request."""
         conflicts = self.net.conflicts.get(c)
-        return conflicts is not None and len(conflicts) > 0 and bool(self._pending_count[conflicts].any())
+        return conflicts is not None and len(conflicts) > 0 and np.count_nonzero(self._pending_count[conflicts]) > 0
 
     def _keep_clear(self, i: int) -> bool:
         """Whether vehicle i's chain leaves it room to stop past the junction (see :func:`keep_clear`).
@@ -913,12 +921,12 @@ class Traffic:
         cfg = self.cfg
         net = self.net
         due = self.time >= self.next_lane_change
-        if not due.any():
+        if not np.count_nonzero(due):
             return
         self.next_lane_change[due] += cfg.lane_change_interval
         due &= has_leader & (gap < 30.0) & (leader_speed < self.speed_factor * 8.0) & (
             self.lat_rate == 0) & ~np.isfinite(self.release_s)
-        if not due.any():
+        if not np.count_nonzero(due):
             return
         lanes = self.current_lane()
         for i in np.nonzero(due)[0]:
