@@ -254,6 +254,13 @@ class Traffic:
         self._body = np.arange(-4, 5)
         self._body_owner = np.repeat(np.arange(n)[:, None], len(self._body), axis=1)
         self._arange = np.arange(n)
+        # Flat views of row / row_s (filled in place, never rebound) and each vehicle's offset in them: a 1-D
+        # gather at row_base + index reads the same elements as row[arange, index] at about half the cost
+        # (9.2 -> 4.9 us for the (n, LOOKAHEAD) window). Every index used is already clamped to [0, row_len).
+        self._row_flat = self.row.reshape(-1)
+        self._row_s_flat = self.row_s.reshape(-1)
+        self._row_base = self._arange * ROW_CAPACITY
+        self._lookahead_base = self._arange * LOOKAHEAD
         self._step = 0
         self.time = 0.0
         self._any_lateral = False
@@ -510,8 +517,9 @@ class Traffic:
         base = np.minimum(self.pos.astype(np.int64), self.row_len - 2)
         base = np.maximum(base, 0)
         frac = self.pos - base
-        g0 = self.row[self._arange, base]
-        g1 = self.row[self._arange, base + 1]
+        flat = base + self._row_base
+        g0 = self._row_flat[flat]
+        g1 = self._row_flat[flat + 1]
         p0 = net.wp_xy[g0]
         p1 = net.wp_xy[g1]
         p = p0 + (p1 - p0) * frac[:, None]
@@ -520,8 +528,8 @@ class Traffic:
         # jumps at SUMO shape kinks: a 7.5 m truck entering Town03's right turn :1820_3_0 turned 174 -> 157 deg
         # at once and swung its rear into the ego on the adjacent :1820_6_0 (town03_01, 20 vehicles).
         axle = AXLE_FRACTION * self.length
-        ahead = self.row[self._arange, np.minimum((self.pos + axle).astype(np.int64) + 1, self.row_len - 1)]
-        behind = self.row[self._arange, np.maximum((self.pos - axle).astype(np.int64), 0)]
+        ahead = self._row_flat[np.minimum((self.pos + axle).astype(np.int64) + 1, self.row_len - 1) + self._row_base]
+        behind = self._row_flat[np.maximum((self.pos - axle).astype(np.int64), 0) + self._row_base]
         chord = net.wp_xy[ahead] - net.wp_xy[behind]
         heading = np.arctan2(chord[:, 1], chord[:, 0])
         degenerate = ahead == behind
@@ -557,17 +565,19 @@ class Traffic:
         ds = 0.5 * (self.speed + v_new) * dt
         self.speed = v_new
         self.odometer += ds
-        row_end = self.row_s[self._arange, self.row_len - 1]
+        row_s, row_base = self._row_s_flat, self._row_base
+        row_end = row_s[self.row_len - 1 + row_base]
         self.s = np.minimum(self.s + ds, row_end)
         self.speed[self.s >= row_end] = 0.0  # only dead ends (rows are extended well before their end)
         idx = np.minimum(self.pos.astype(np.int64), self.row_len - 2)
         while True:  # usually 0-1 iterations: advance the waypoint index past the new position
-            move = (self.row_s[self._arange, idx + 1] <= self.s) & (idx < self.row_len - 2)
+            move = (row_s[idx + 1 + row_base] <= self.s) & (idx < self.row_len - 2)
             if not np.count_nonzero(move):
                 break
             idx += move
-        s0 = self.row_s[self._arange, idx]
-        seg = np.maximum(self.row_s[self._arange, idx + 1] - s0, 1e-9)
+        flat = idx + row_base
+        s0 = row_s[flat]
+        seg = np.maximum(row_s[flat + 1] - s0, 1e-9)
         frac = (self.s - s0) / seg
         self.pos = idx + np.minimum(np.maximum(frac, 0.0, out=frac), 1.0, out=frac)  # = np.clip, cheaper
         if self._any_lateral:
@@ -584,10 +594,11 @@ class Traffic:
         """Write vehicle ids onto the waypoints their bodies cover."""
         idx = np.maximum(self.pos.astype(np.int64)[:, None] + self._body[None, :], 0)
         np.minimum(idx, self.row_len[:, None] - 1, out=idx)
-        rs = self.row_s[self._arange[:, None], idx] - self.s[:, None]
+        idx += self._row_base[:, None]  # flat indices (see __init__)
+        rs = self._row_s_flat[idx] - self.s[:, None]
         half = self.length[:, None] / 2
         within = (rs >= -half - 0.8) & (rs <= half + 0.6)
-        gids = self.row[self._arange[:, None], idx]
+        gids = self._row_flat[idx]
         occ[gids[within]] = self._body_owner[within]
         changing = np.nonzero(self.shadow_gid >= 0)[0]
         if len(changing):
@@ -618,27 +629,28 @@ class Traffic:
             occ[gids] = occupant
         base = self.pos.astype(np.int64)
         ahead_idx = np.minimum(base[:, None] + self._lookahead[None, :], self.row_len[:, None] - 1)
-        ahead_gid = self.row[self._arange[:, None], ahead_idx]
+        ahead_flat = ahead_idx + self._row_base[:, None]  # (see __init__)
+        ahead_gid = self._row_flat[ahead_flat]
         owner = occ[ahead_gid]
         blocked = (owner >= 0) & (owner != self._arange[:, None])
         has_leader = blocked.any(axis=1)
-        first = np.argmax(blocked, axis=1)
+        first = blocked.argmax(axis=1) + self._lookahead_base  # flat index into the (n, LOOKAHEAD) window
         half = self.length / 2
-        ahead_s = self.row_s[self._arange[:, None], ahead_idx]
-        gap = np.where(has_leader, ahead_s[self._arange, first] - self.s - half - 0.3, np.inf)
-        leader = np.where(has_leader, owner[self._arange, first], -1)
+        ahead_s = self._row_s_flat[ahead_flat]
+        gap = np.where(has_leader, ahead_s.reshape(-1)[first] - self.s - half - 0.3, np.inf)
+        leader = np.where(has_leader, owner.reshape(-1)[first], -1)
         leader_speed = np.zeros(n)
         is_vehicle = (leader >= 0) & (leader < n)
         leader_speed[is_vehicle] = self.speed[leader[is_vehicle]]
         leader_speed[leader == ego_id] = ego_speed
         # Row end (dead end): stop before it.
-        row_end_s = self.row_s[self._arange, self.row_len - 1]
+        row_end_s = self._row_s_flat[self.row_len - 1 + self._row_base]
         end_gap = (row_end_s - self.s) - half
         gap = np.minimum(gap, np.where(self.dead_end, end_gap + cfg.min_gap, np.inf))
 
         # ---------------- junctions
         front_idx = np.minimum(base + (ahead_s <= (self.s + half)[:, None]).sum(axis=1), self.row_len - 1)
-        front_lane = net.wp_lane[self.row[self._arange, front_idx]]
+        front_lane = net.wp_lane[self._row_flat[front_idx + self._row_base]]
         entered = (front_lane != self._front_lane) & (self._front_lane >= 0)
         self.red_light_crossings += int(np.count_nonzero(entered & (self._signal[front_lane] == Signal.RED)))
         self._front_lane = front_lane
