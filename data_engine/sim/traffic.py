@@ -277,6 +277,10 @@ class Traffic:
         self._holders_version = -1
         self._v_max = float(network.lane_speed.max(initial=1.0))  # no background car is faster (v0 <= limit)
         self._lit = [ln.tl_id is not None for ln in network.lanes]  # connectors with a traffic light
+        # Waypoint coordinates as two contiguous arrays: gathering 60 rows of wp_xy costs ~2 us, x and y ~0.2 each.
+        self._wp_x = np.ascontiguousarray(network.wp_xy[:, 0])
+        self._wp_y = np.ascontiguousarray(network.wp_xy[:, 1])
+        self._is_conn = [ln.is_connector for ln in network.lanes]  # (a list lookup, not a property per row entry)
         self.ego_claim = -1  # connector the ego is on or about to enter
         self.ego_state = (0.0, 0.0, 0.0, 0.0)  # x, y, yaw, speed of the ego
 
@@ -354,7 +358,7 @@ class Traffic:
         self.chain_truncated[i] = False
         self._later_red[i] = False
         for k, (ln, _, start_s) in enumerate(self.row_lanes[i]):
-            if self.net.lanes[ln].is_connector and start_s + lengths[ln] > front - 1e-6 and \
+            if self._is_conn[ln] and start_s + lengths[ln] > front - 1e-6 and \
                     not self._occurrence_held(i, ln, start_s):
                 self.next_conn[i] = ln
                 self.next_conn_s[i] = start_s
@@ -380,7 +384,7 @@ class Traffic:
         while k + 2 < len(entries):
             lane_between = entries[k + 1][0]
             nxt = entries[k + 2][0]
-            if not self.net.lanes[nxt].is_connector or self.net.lane_length[lane_between] >= room:
+            if not self._is_conn[nxt] or self.net.lane_length[lane_between] >= room:
                 break
             chain.append(nxt)
             starts.append(entries[k + 2][2])
@@ -520,9 +524,14 @@ class Traffic:
         flat = base + self._row_base
         g0 = self._row_flat[flat]
         g1 = self._row_flat[flat + 1]
-        p0 = net.wp_xy[g0]
-        p1 = net.wp_xy[g1]
-        p = p0 + (p1 - p0) * frac[:, None]
+        wp_x, wp_y = self._wp_x, self._wp_y
+        # Per coordinate, the same float operations as on (n, 2) rows; p and chord keep their (n, 2) layout, so
+        # x / y stay views of p's columns and arctan2 sees the same (strided) inputs as before.
+        p = np.empty((self.n, 2))
+        x0 = wp_x[g0]
+        p[:, 0] = x0 + (wp_x[g1] - x0) * frac
+        y0 = wp_y[g0]
+        p[:, 1] = y0 + (wp_y[g1] - y0) * frac
         # The body is oriented along the chord between its axles (the row waypoints about AXLE_FRACTION of the
         # length ahead and behind; they are ~1 m apart), as a real car's is. The heading of the centre waypoint
         # jumps at SUMO shape kinks: a 7.5 m truck entering Town03's right turn :1820_3_0 turned 174 -> 157 deg
@@ -530,7 +539,9 @@ class Traffic:
         axle = AXLE_FRACTION * self.length
         ahead = self._row_flat[np.minimum((self.pos + axle).astype(np.int64) + 1, self.row_len - 1) + self._row_base]
         behind = self._row_flat[np.maximum((self.pos - axle).astype(np.int64), 0) + self._row_base]
-        chord = net.wp_xy[ahead] - net.wp_xy[behind]
+        chord = np.empty((self.n, 2))
+        chord[:, 0] = wp_x[ahead] - wp_x[behind]
+        chord[:, 1] = wp_y[ahead] - wp_y[behind]
         heading = np.arctan2(chord[:, 1], chord[:, 0])
         degenerate = ahead == behind
         if np.count_nonzero(degenerate):
@@ -890,15 +901,17 @@ class Traffic:
         chain_end = last_start + float(net.lane_length[last])
         length = float(self.length[i])
         next_line = math.inf
+        is_conn = self._is_conn
         for ln, _, start_s in self.row_lanes[i]:
-            if start_s > last_start + 1e-6 and net.lanes[ln].is_connector:
+            if start_s > last_start + 1e-6 and is_conn[ln]:
                 next_line = start_s
                 break
         scan_end = min(next_line, chain_end + length + 2.0 * self.cfg.min_gap + 20.0)
         n_row = int(self.row_len[i])
-        lo, hi = np.searchsorted(self.row_s[i, :n_row], (starts[0], scan_end))
+        row_s = self.row_s[i, :n_row]
+        lo, hi = int(row_s.searchsorted(starts[0])), int(row_s.searchsorted(scan_end))  # (no tuple -> array)
         owners = self._occ[self.row[i, lo:hi]]
-        found = np.nonzero((owners >= 0) & (owners != i))[0]
+        found = ((owners >= 0) & (owners != i)).nonzero()[0]
         obstacle, obstacle_speed = math.inf, 0.0
         if len(found):
             k = int(found[0])
@@ -940,9 +953,9 @@ class Traffic:
             self.lat_rate == 0) & ~np.isfinite(self.release_s)
         if not np.count_nonzero(due):
             return
-        lanes = self.current_lane()
-        for i in np.nonzero(due)[0]:
-            lane = net.lanes[int(lanes[i])]
+        for i in due.nonzero()[0]:
+            # (current_lane() of vehicle i alone: the few due ones, not all n)
+            lane = net.lanes[int(net.wp_lane[self.row[i, min(int(self.pos[i]), int(self.row_len[i]) - 1)]])]
             if lane.kind != LaneKind.DRIVING:
                 continue
             gid = self.row[i, int(self.pos[i])]
