@@ -50,6 +50,14 @@ class MissingResult(Exception):
 # ---------------------------------------------------------------------------------------------- helpers
 
 
+def load_section(results: Path, name: str, key: str) -> tuple[Payload, Payload]:
+    """A result file and one of its sections; MissingResult names both when the section is absent."""
+    p = load(results, name)
+    if key not in p:
+        raise MissingResult(f"{name} (section {key})")
+    return p, p[key]
+
+
 def load(results: Path, name: str) -> Payload:
     path = results / name
     if not path.is_file():
@@ -196,10 +204,8 @@ def world_speed(results: Path) -> list[str]:
 
 def profile_world(results: Path) -> list[str]:
     name = "profile_breakdown.json"
-    p = load(results, name)
-    if "world" not in p:
-        raise MissingResult(f"{name} (section world)")
-    w, src = p["world"], source(name, p)
+    p, w = load_section(results, name, "world")
+    src = source(name, p)
     rows = [
         [f"own time in `{module}`", f"{100 * share:.1f} %", src]
         for module, share in w["own_time_share_by_module"].items()
@@ -278,10 +284,8 @@ def sensor_speed(results: Path) -> list[str]:
 
 def profile_camera(results: Path) -> list[str]:
     name = "profile_breakdown.json"
-    p = load(results, name)
-    if "camera" not in p:
-        raise MissingResult(f"{name} (section camera)")
-    c, src = p["camera"], source(name, p)
+    p, c = load_section(results, name, "camera")
+    src = source(name, p)
     rows = [
         ["`SensorRig.read` (3 cameras, no LiDAR), ms per frame", num(c["ms_per_frame"]), src],
         ["`getCameraImage` (TinyRenderer), ms per camera", num(c["getCameraImage_ms_per_camera"]), src],
@@ -388,10 +392,8 @@ def datagen_speed(results: Path) -> list[str]:
 
 def profile_datagen(results: Path) -> list[str]:
     name = "profile_breakdown.json"
-    p = load(results, name)
-    if "datagen" not in p:
-        raise MissingResult(f"{name} (section datagen)")
-    d, src = p["datagen"], source(name, p)
+    p, d = load_section(results, name, "datagen")
+    src = source(name, p)
     labels = {
         "cameras_ms": "camera rendering",
         "lidar_ms": "LiDAR",
