@@ -645,7 +645,8 @@ def termination_table(dirs: list[Path]) -> list[str]:
         sha = str(info.get("provenance", {}).get("git_sha", ""))[:7] or "unknown"
         rows.append(
             [
-                episodes[0]["agent"] if episodes else d.name,
+                # a SAC agent is a checkpoint path: name the row by its directory, as the driving table does
+                episodes[0]["agent"] if episodes and not str(episodes[0]["agent"]).startswith("sac:") else d.name,
                 str(len(episodes)),
                 *(str(counts.get(k, 0)) for k in kinds),
                 f"{wall:,.0f} s",
