@@ -573,8 +573,14 @@ class World:
         lo = max(i - 3, 0)
         hi = min(i + window, len(route.xy))
         d2 = ((route.xy[lo:hi] - (self.ego.x, self.ego.y)) ** 2).sum(axis=1)
-        turn = np.abs(np.remainder(route.heading[lo:hi] - route.heading[i] + math.pi, 2.0 * math.pi) - math.pi)
-        self._route_index = lo + int(np.argmin(np.where(turn > TRACK_PASS_ANGLE, np.inf, d2)))
+        k = int(np.argmin(d2))
+        # The nearest waypoint is almost always on the same pass, and then it is also the nearest of that
+        # pass (same index, ties included): the per-waypoint heading filter runs only when it is not.
+        turn_k = abs((float(route.heading[lo + k]) - float(route.heading[i]) + math.pi) % (2.0 * math.pi) - math.pi)
+        if turn_k > TRACK_PASS_ANGLE:
+            turn = np.abs(np.remainder(route.heading[lo:hi] - route.heading[i] + math.pi, 2.0 * math.pi) - math.pi)
+            k = int(np.argmin(np.where(turn > TRACK_PASS_ANGLE, np.inf, d2)))
+        self._route_index = lo + k
         self._frame_cache = None
 
     def route_frame(self) -> RouteFrame:
