@@ -310,6 +310,9 @@ def train(cfg: TrainConfig) -> dict:
         if writer is not None:
             writer.close()
         if own_group:
+            # Meet before tearing down: a rank that destroys its group while the other is still inside
+            # train() (rank 0 saving checkpoints) can hang gloo's teardown (pytorch/pytorch#75097).
+            torch.distributed.barrier()
             torch.distributed.destroy_process_group()
     return {"steps": step, "best_val": best_val, "losses": history, "seconds": time.perf_counter() - started,
             "stopped_early": stopped_early,

@@ -148,8 +148,11 @@ def test_resume_continues_the_step_count(tiny_data, tmp_path):
 
 
 _DDP_WORKER = """
-import json, os, sys
+import faulthandler, json, os, sys
 from pathlib import Path
+
+# A hang is killed by the test at 300 s: dump every thread's stack first so the log says where it hung.
+faulthandler.dump_traceback_later(240, exit=False)
 
 import torch
 
@@ -162,12 +165,14 @@ torch.set_num_threads(1)
 cfg = TrainConfig(data=(data,), out=out, preset="cpu", train_towns=("procedural:1",), val_fraction=0.0, epochs=50,
                   batch_size=2, lr=1e-3, warmup_steps=1, max_steps=3, freeze_batchnorm=True,
                   model_overrides=tiny | {"dropout": 0.0})
+# The worker owns the process group and never destroys it: gloo's teardown has hung here under load
+# (pytorch/pytorch#75097; a CI run lost 300 s to it), and teardown is not what this test checks.
+torch.distributed.init_process_group("gloo")
 result = train(cfg)
 (Path(result_dir) / f"rank{rank}.json").write_text(json.dumps(result["losses"]))
-# Skip interpreter teardown: a rank once finished and wrote its losses, then never exited (gloo / thread
-# teardown under load, not reproducible on demand); that is not what this test checks.
+torch.distributed.barrier()  # both ranks wrote their losses
 sys.stdout.flush(); sys.stderr.flush()
-os._exit(0)
+os._exit(0)  # skip interpreter teardown as well (a rank once wrote its losses and never exited)
 """
 
 
@@ -205,7 +210,8 @@ def test_ddp_two_cpu_processes_match_one_process(tiny_data, tmp_path):
                 proc.wait()
         for log in logs:
             log.close()
-    tails = "\n".join(f"rank {r}: " + (tmp_path / f"rank{r}.log").read_text()[-2000:] for r in range(2))
+    tails = "\n".join(f"rank {r} (losses written: {(tmp_path / f'rank{r}.json').exists()}): "
+                      + (tmp_path / f"rank{r}.log").read_text()[-4000:] for r in range(2))
     assert codes == [0, 0], f"DDP ranks exited {codes} (None: killed after 300 s)\n{tails}"
     ddp = json.loads((tmp_path / "rank0.json").read_text())
     assert json.loads((tmp_path / "rank1.json").read_text()) == pytest.approx(ddp, rel=1e-6)
