@@ -1,4 +1,8 @@
-"""Built-in towns (CARLA Town01-03 as SUMO nets, shipped as package data) and ``--town`` resolution."""
+"""Built-in towns (CARLA Town01-03 as SUMO nets, shipped as package data) and ``--town`` resolution.
+
+``netgen07`` is a SUMO net that is not a CARLA town (SUMO's own netgenerate, random layout; how it was made:
+``maps/README-Netgen07.txt``): the perception plan's zero-shot test town for "any SUMO net".
+"""
 
 from __future__ import annotations
 
@@ -9,7 +13,8 @@ from pathlib import Path
 from data_engine.sim.road_network import RoadNetwork
 from data_engine.sim.sumo_net import NetworkLoadError, load_sumo_network
 
-BUILTIN_TOWNS = {"town01": "Town01.net.xml", "town02": "Town02.net.xml", "town03": "Town03.net.xml"}
+BUILTIN_TOWNS = {"town01": "Town01.net.xml", "town02": "Town02.net.xml", "town03": "Town03.net.xml",
+                 "netgen07": "Netgen07.net.xml"}
 PROCEDURAL_PREFIX = "procedural"
 
 

@@ -87,7 +87,8 @@ def test_missing_file_is_refused(tmp_path):
         load_routes(tmp_path / "nope.json")
 
 
-@pytest.mark.parametrize("town, length", [("town01", 570.0), ("town02", 200.0), ("town03", 380.0)])
+@pytest.mark.parametrize("town, length", [("town01", 570.0), ("town02", 200.0), ("town03", 380.0),
+                                          ("netgen07", 380.0)])  # netgen07: DEFAULT_ROUTE_LENGTH
 def test_shipped_route_files_load_and_match_the_paper_lengths(town, length):
     path = shipped_route_file(town)
     assert path is not None
@@ -96,7 +97,7 @@ def test_shipped_route_files_load_and_match_the_paper_lengths(town, length):
     mean = sum(s.length_m for s in rs.specs) / 10
     assert 0.9 * length <= mean <= 1.1 * length
     assert all(s.signalised_junctions >= 1 for s in rs.specs)
-    if town == "town03":  # the only built-in town with stop signs
+    if town in ("town03", "netgen07"):  # the built-in towns with stop signs
         assert sum(1 for s in rs.specs if s.stop_signs) >= 4
 
 

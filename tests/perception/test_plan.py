@@ -19,6 +19,7 @@ def test_the_paper_plan_covers_the_issue():
     assert {"town01", "town02", "town03"} <= set(plan.pool_towns)
     assert sum(t.startswith("procedural:") for t in plan.pool_towns) >= 4
     assert plan.zero_shot_towns and not set(plan.zero_shot_towns) & set(plan.pool_towns)
+    assert "netgen07" in plan.zero_shot_towns  # "any SUMO net": one that is not a CARLA town
     for g in plan.generations:
         assert g.vehicles == (20, 40, 60) and g.weather == "random" and g.pedestrian_rate > 0
     assert plan.split_config().zero_shot_towns == tuple(plan.zero_shot_towns)

@@ -7,7 +7,7 @@ from data_engine.sim.road_network import LaneKind
 from data_engine.sim.sumo_net import NetworkLoadError, _lane_types, load_sumo_network
 from data_engine.sim.towns import BUILTIN_TOWNS, builtin_town_path, load_town
 
-EXPECTED_LIGHTS = {"town01": 16, "town02": 14, "town03": 11}
+EXPECTED_LIGHTS = {"town01": 16, "town02": 14, "town03": 11, "netgen07": 11}
 
 
 def _count_tl_junctions(path) -> int:
