@@ -154,18 +154,22 @@ def run_plan(plan: DataPlan, data_root: Path, binary: str = "mtarl-data", dry_ru
     for generation, command in zip(todo, commands, strict=True):
         logger.info("plan %s: %s (%d frames)", plan.name, generation.name, generation.frames)
         subprocess.run(command, check=True)
-    from perception.split import make_split, write_split
+    from perception.split import make_split, stamp_generations, write_split
 
     split = make_split([data_root / g.name for g in plan.generations], plan.split_config()) | {"plan": plan.to_dict()}
     target = data_root / "split.json"
+    unchanged = False
     if target.is_file():  # keep the file (and so its sha256, which runs record) when nothing changed
         old = json.loads(target.read_text())
         fresh = json.loads(json.dumps(split))  # the form it has on disk (tuples -> lists)
-        if all(old.get(k) == fresh[k] for k in ("episodes", "config", "data_fingerprint")):
-            return commands
-        logger.warning("%s: the data changed; writing a new split (runs record the sha256 of the one they used)",
-                       target)
-    write_split(split, target)
+        unchanged = all(old.get(k) == fresh[k] for k in ("episodes", "config", "data_fingerprint"))
+        if not unchanged:
+            logger.warning("%s: the data changed; writing a new split (runs record the sha256 of the one they "
+                           "used)", target)
+    if not unchanged:
+        write_split(split, target)
+    # The dataset names its split: every generation's manifest.json carries it (also when it was kept).
+    stamp_generations(target, [data_root / g.name for g in plan.generations])
     return commands
 
 

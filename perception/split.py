@@ -141,6 +141,56 @@ def write_split(manifest: dict[str, Any], path: Path) -> Path:
     return path
 
 
+def stamp_generations(split_path: Path, generation_dirs: list[Path]) -> list[Path]:
+    """Write the split into each generation's ``manifest.json`` (key ``split``): the split file (relative path
+    and sha256), its config and hash rule, and the subset of every episode of that generation, so the dataset
+    itself says which split it was cut into. Under the generation's manifest lock, atomically; a generation
+    that is regenerated or resumed rewrites its manifest without the key (the old split no longer describes
+    it) until the plan writes the split again. Returns the manifests stamped."""
+    import fcntl
+
+    from data_engine.dataset.schema import MANIFEST
+    from data_engine.jsonio import write_json
+
+    split_path = Path(split_path)
+    split = load_split(split_path)
+    stamped = []
+    for gen in map(Path, generation_dirs):
+        manifest_path = gen / MANIFEST
+        if not manifest_path.is_file():
+            continue
+        episodes = {e.episode_id: split.subsets.get(e.episode_id) for root in find_shards([gen])
+                    for e in shard_episodes(root)}
+        counts = {s: sum(1 for v in episodes.values() if v == s) for s in SUBSETS}
+        entry = {"file": os.path.relpath(split_path.resolve(), gen.resolve()), "sha256": split.sha256,
+                 "format": SPLIT_FORMAT, "hash_rule": HASH_RULE, "config": split.config.to_dict(),
+                 "episode_counts": counts, "episodes": dict(sorted(episodes.items()))}
+        with open(gen / ".manifest.lock", "w") as lock:  # the data engine's lock (generate.update_manifest)
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            manifest = json.loads(manifest_path.read_text())
+            write_json(manifest_path, manifest | {"split": entry})
+            fcntl.flock(lock, fcntl.LOCK_UN)
+        stamped.append(manifest_path)
+    return stamped
+
+
+def split_named_by(data: list[str | Path]) -> dict[str, str]:
+    """``{manifest path: split sha256}`` of the generations under ``data`` whose manifest names a split."""
+    from data_engine.dataset.schema import MANIFEST
+
+    out = {}
+    for raw in data:
+        path = Path(raw)
+        candidates = [path] + ([p for p in sorted(path.iterdir()) if p.is_dir()] if path.is_dir() else [])
+        for gen in candidates:
+            manifest_path = gen / MANIFEST
+            if manifest_path.is_file():
+                entry = json.loads(manifest_path.read_text()).get("split")
+                if isinstance(entry, dict) and "sha256" in entry:
+                    out[str(manifest_path)] = str(entry["sha256"])
+    return out
+
+
 @dataclass(frozen=True)
 class Split:
     """A loaded split manifest: ``subset_of(episode)``, ``filter(subset)`` and its file's ``sha256``."""

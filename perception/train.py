@@ -129,6 +129,14 @@ def build_datasets(cfg: TrainConfig, model_cfg: ModelConfig):
         train_filter, val_filter = split.filter("train"), split.filter("val")
         has_val = True
     else:
+        from perception.split import split_named_by
+
+        named = split_named_by(list(cfg.data))
+        if named:  # the data was cut into a split by its plan: training beside it is probably a mistake
+            manifest, sha = next(iter(named.items()))
+            logger.warning("%s names split sha256 %s... (key 'split'); pass --split with that file to train on "
+                           "its train subset (now: the --val-fraction hash over all episodes, test ones included)",
+                           manifest, sha[:12])
         # The split hashes each episode's global identity; --seed only seeds the model and the sampler.
         train_filter, val_filter = episode_split(cfg.val_fraction)
         has_val = cfg.val_fraction > 0

@@ -1,6 +1,7 @@
 """Data plans: the paper plan is valid and big enough; a tiny plan runs, resumes and writes the split."""
 
 import json
+import logging
 import sys
 from pathlib import Path
 
@@ -63,6 +64,35 @@ def test_a_tiny_plan_runs_resumes_and_writes_its_split(tmp_path, capsys):
     before = (tmp_path / "data" / "split.json").read_bytes()
     assert run_plan(plan, tmp_path / "data", binary=binary, extra=("--tiny",)) == []  # complete: nothing to redo
     assert (tmp_path / "data" / "split.json").read_bytes() == before  # same file, same sha256 for the runs
+    # The dataset names its split: each generation's manifest carries the file, its sha256 and every episode.
+    for name, subsets in (("pool", ["test", "train", "train", "val"]), ("held-out", ["zero_shot"])):
+        entry = json.loads((tmp_path / "data" / name / "manifest.json").read_text())["split"]
+        assert entry["file"] == "../split.json" and entry["sha256"] == split.sha256
+        assert sorted(entry["episodes"].values()) == subsets
+        assert all(split.subsets[e] == s for e, s in entry["episodes"].items())
+    from perception.split import split_named_by
+
+    assert set(split_named_by([tmp_path / "data"]).values()) == {split.sha256}
+    # Training on the data without --split says the data names one.
+    from perception.train import build_datasets
+
+    caplog_records = []
+
+    class _Catch(logging.Handler):
+        def emit(self, record):
+            caplog_records.append(record.getMessage())
+
+    handler = _Catch()
+    logging.getLogger("perception.train").addHandler(handler)
+    try:
+        from perception.train import TrainConfig
+
+        cfg = TrainConfig(data=(str(tmp_path / "data"),), out=str(tmp_path / "run"), preset="cpu", val_fraction=0.0,
+                          train_towns=None)
+        build_datasets(cfg, cfg.model_config())
+    finally:
+        logging.getLogger("perception.train").removeHandler(handler)
+    assert any("names split sha256" in m and "--split" in m for m in caplog_records)
 
 
 
