@@ -487,6 +487,26 @@ def perception_speed(results: Path) -> list[str]:
 POLICY_FILES = ("policy_speed_env_before_oracle_speedup.json", "policy_speed_env.json", "policy_speed.json")
 
 
+def perception_lamp_pixels(results: Path) -> list[str]:
+    name = "perception_lamp_pixels.json"
+    p = load(results, name)
+    src = source(name, p)
+    per = p["per_approach"]
+    rows = []
+    for option, mean in p["mean_lit_pixels"].items():
+        values = [int(a[option]) for a in per if option in a]
+        rows.append([option, num(mean), f"{min(values)}-{max(values)}" if values else "n/a",
+                     ratio(p["ratio_to_native"][option]), src])
+    lines = run_lines(name, p)
+    lines += [
+        f"{p['town']}: {p['approaches']} signalised approaches, stop line {p['distance_m']:.0f} m ahead; lit-lamp "
+        "pixels above the horizon of the front camera's part of the network input.",
+        "",
+    ]
+    lines += table(["network input", "mean lit pixels", "range", "ratio to native 320x160", "source"], rows)
+    return lines
+
+
 def policy_speed(results: Path) -> list[str]:
     found = {}
     for name in POLICY_FILES:
@@ -704,6 +724,7 @@ SECTIONS: dict[str, Section] = {
     "datagen_speed": Section(datagen_speed, "benchmarks/datagen_speed.py"),
     "profile_datagen": Section(profile_datagen, "benchmarks/profile_breakdown.py --what world camera datagen"),
     "perception_speed": Section(perception_speed, "benchmarks/perception_speed.py"),
+    "perception_lamp_pixels": Section(perception_lamp_pixels, "benchmarks/perception_lamp_pixels.py"),
     "policy_speed": Section(policy_speed, "benchmarks/policy_speed.py"),
     "eval_speed": Section(eval_speed, "benchmarks/eval_speed.py"),
     "driving": Section(driving, "mtarl-eval (see the Driving section)"),
