@@ -1,4 +1,4 @@
-"""``mtarl-policy``: train | evaluate-quick | compare-sources | fit-error-model | plot | demo (thin CLI)."""
+"""``mtarl-policy``: train | evaluate-quick | compare-sources | fit-error-model | plot | curve | demo (thin CLI)."""
 
 from __future__ import annotations
 
@@ -146,9 +146,17 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_curve(args: argparse.Namespace) -> int:
+    from policy.progress import CurveConfig, curve_table
+
+    print("\n".join(curve_table(config_from_args(CurveConfig, args))))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     from policy.demo import PolicyDemoConfig
     from policy.error_model import FitErrorModelConfig
+    from policy.progress import CurveConfig
     from policy.quick_eval import CompareSourcesConfig, QuickEvalConfig
     from policy.train import PlotConfig, TrainConfig
 
@@ -186,6 +194,10 @@ def build_parser() -> argparse.ArgumentParser:
     # PlotConfig.runs (cli=None): repeatable, which config_cli's one-option-per-field form does not express
     p.add_argument("--run", action="append", required=True, help="LABEL=RUN_DIR (repeatable)")
     p.set_defaults(func=_cmd_plot)
+
+    p = sub.add_parser("curve", help="learning-curve table of a run's progress.csv (markdown, per env-step window)")
+    add_config_arguments(p, CurveConfig)
+    p.set_defaults(func=_cmd_curve)
     return parser
 
 

@@ -105,6 +105,7 @@ def _non_default_configs() -> list:
     from policy.agents import CALConfig
     from policy.demo import PolicyDemoConfig
     from policy.error_model import FitErrorModelConfig
+    from policy.progress import CurveConfig
     from policy.quick_eval import CompareSourcesConfig, QuickEvalConfig
     from policy.safety import SafetyConfig
     from policy.train import PlotConfig
@@ -122,6 +123,7 @@ def _non_default_configs() -> list:
         CompareSourcesConfig(agent="expert", out="c.json", sources=("ground_truth", "noisy"), max_steps=9),
         FitErrorModelConfig(predictions="p.parquet", out="em.json", fps=20.0),
         PlotConfig(out="r.png", runs=("dense=runs/a", "sparse=runs/b"), window=5),
+        CurveConfig(run="runs/a", window=25_000, top=2),
     ]
 
 
@@ -160,6 +162,7 @@ def _subcommand_configs() -> dict[str, tuple[type, dict]]:
     """subcommand -> (its config class, the required options' values)."""
     from policy.demo import PolicyDemoConfig
     from policy.error_model import FitErrorModelConfig
+    from policy.progress import CurveConfig
     from policy.quick_eval import CompareSourcesConfig, QuickEvalConfig
     from policy.train import PlotConfig
 
@@ -169,6 +172,7 @@ def _subcommand_configs() -> dict[str, tuple[type, dict]]:
         "compare-sources": (CompareSourcesConfig, {"agent": "rule", "out": "c.json"}),
         "fit-error-model": (FitErrorModelConfig, {"predictions": "p.parquet", "out": "em.json"}),
         "plot": (PlotConfig, {"out": "r.png", "runs": ("a=runs/a",)}),
+        "curve": (CurveConfig, {"run": "runs/a"}),
     }
 
 
@@ -179,7 +183,7 @@ def _argv(required: dict) -> list[str]:
     return argv
 
 
-@pytest.mark.parametrize("command", ["demo", "evaluate-quick", "compare-sources", "fit-error-model", "plot"])
+@pytest.mark.parametrize("command", ["demo", "evaluate-quick", "compare-sources", "fit-error-model", "plot", "curve"])
 def test_subcommand_options_and_defaults_are_the_dataclass(command: str) -> None:
     import dataclasses
 
