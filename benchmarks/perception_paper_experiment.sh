@@ -52,11 +52,12 @@ for g in load_plan(sys.argv[1]).generations: print(sys.argv[2] + '/' + g.name)" 
 read -r -a ZERO_SHOT <<< "$("$BIN/python" -c "from perception.plan import load_plan; import sys
 print(' '.join(load_plan(sys.argv[1]).zero_shot_towns))" "$PLAN")"
 
-train() {  # train RUN EXTRA...   (resumes an interrupted run; 'done' marks a finished one)
+train() {  # train RUN EXTRA...   (resumes an interrupted run, also inside an epoch: a checkpoint every 500
+           # steps, ~13 min here; an epoch of the pool is ~100 min; 'done' marks a finished one)
   local run=$1; shift
   [ -f "$RUNS/$run/done" ] && return 0
   "$BIN/mtarl-perception" train --data "${DIRS[@]}" --split "$SPLIT" --out "$RUNS/$run" --preset cpu \
-    --batch-size 16 --lr 3e-4 --num-workers 2 --cache-dir "$CACHE" --resume "$@"
+    --batch-size 16 --lr 3e-4 --num-workers 2 --cache-dir "$CACHE" --resume --checkpoint-every 500 "$@"
   touch "$RUNS/$run/done"
 }
 bench() {  # bench RUN: the held-out test subset and every zero-shot town

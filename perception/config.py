@@ -159,6 +159,10 @@ class TrainConfig(DictConfig):
     positive_class_weight: float | None = option(
         None, "CE weight of class 1 (not given: inverse frequency of the training set, clipped to [1, 10])")
     resume: bool = option(False, "continue the run in --out from its last.pt")
+    # An epoch of the paper plan's pool is ~100 min on 2 cores; a session that ends mid-epoch would lose it.
+    checkpoint_every: int | None = option(None, "also write last.pt every N optimiser steps inside an epoch; "
+                                                "--resume then continues from that batch (not given: epoch ends "
+                                                "only)")
     # Keep BatchNorm layers on their running statistics. Standard for small per-device batches; it
     # also makes DDP on CPU exactly equal to one process (SyncBatchNorm is GPU-only).
     freeze_batchnorm: bool = option(False, "keep BatchNorm on running statistics")
@@ -172,6 +176,10 @@ class TrainConfig(DictConfig):
     model_overrides: dict[str, Any] = field(default_factory=dict, metadata={"cli": None})
 
     def __post_init__(self) -> None:
+        if self.checkpoint_every is not None and (isinstance(self.checkpoint_every, bool) or not isinstance(
+                self.checkpoint_every, int) or self.checkpoint_every < 1):
+            raise ValueError(f"TrainConfig.checkpoint_every must be an integer >= 1 (or None), got "
+                             f"{self.checkpoint_every!r}")
         if not self.data:
             raise ValueError("TrainConfig.data needs at least one dataset path")
         if self.batch_size < 1:

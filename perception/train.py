@@ -13,12 +13,14 @@ import logging
 import math
 import os
 import time
+from collections import deque
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import torch
 import torch.nn.functional as F
-from torch.utils.data import DataLoader, DistributedSampler
+from torch.utils.data import BatchSampler, DataLoader, DistributedSampler
 from tqdm import tqdm
 
 from data_engine.affordances import AFFORDANCE_INDEX, CATEGORICAL_NAMES, REGRESSION_NAMES, spec_as_dict
@@ -59,10 +61,35 @@ def class_weights_from_targets(targets: np.ndarray, positive_weight: float | Non
 
 
 # ---------------------------------------------------------------------- checkpoints
+class ResumableBatchSampler(BatchSampler):
+    """torch's BatchSampler (the one ``DataLoader(batch_size=, sampler=)`` builds) that can leave out the first
+    batches of its next pass: a run resumed inside an epoch skips the ones it trained on without loading them.
+    ``len()`` stays the full epoch."""
+
+    def __init__(self, sampler, batch_size: int, drop_last: bool) -> None:
+        super().__init__(sampler, batch_size, drop_last)
+        self._skip = 0
+
+    def skip_next(self, batches: int) -> None:
+        self._skip = int(batches)
+
+    def __iter__(self) -> Iterator[list[int]]:
+        skip, self._skip = self._skip, 0
+        for k, batch in enumerate(super().__iter__()):
+            if k >= skip:
+                yield batch
+
+
 def save_checkpoint(path: Path, model: torch.nn.Module, optimizer, scheduler, step: int, epoch: int,
                     train_cfg: TrainConfig, model_cfg: ModelConfig, best_val: float, class_weights: dict,
-                    epochs_since_best: int = 0) -> None:
-    """Atomic write (tmp + rename) so a crash never leaves a truncated checkpoint."""
+                    epochs_since_best: int = 0, batch_in_epoch: int = 0,
+                    recent_losses: list[float] | None = None) -> None:
+    """Atomic write (tmp + rename) so a crash never leaves a truncated checkpoint.
+
+    ``epoch`` is the epoch to continue with; ``batch_in_epoch`` > 0 marks a checkpoint inside it (that many
+    batches done). ``recent_losses``: the last epoch's worth of training losses (a run without validation
+    frames validates on their mean). The torch RNG state (dropout) is saved so a resumed run draws what the
+    uninterrupted one would have."""
     state = {
         "format": CHECKPOINT_FORMAT,
         "model": {k: v.detach().cpu() for k, v in _unwrap(model).state_dict().items()},
@@ -72,6 +99,9 @@ def save_checkpoint(path: Path, model: torch.nn.Module, optimizer, scheduler, st
         "epoch": epoch,
         "best_val": best_val,
         "epochs_since_best": epochs_since_best,
+        "batch_in_epoch": batch_in_epoch,
+        "recent_losses": list(recent_losses or []),
+        "torch_rng": torch.get_rng_state(),
         # Configs as JSON strings: loadable with torch.load(weights_only=True).
         "model_config": json.dumps(model_cfg.to_dict()),
         "train_config": json.dumps(train_cfg.to_dict()),
@@ -203,8 +233,11 @@ def train(cfg: TrainConfig) -> dict:
     # one process with batch N*b sees, step by step (the DDP equivalence the tests check).
     sampler = DistributedSampler(train_set, num_replicas=world, rank=rank, shuffle=True, seed=cfg.seed,
                                  drop_last=len(train_set) >= cfg.batch_size * world)
-    loader = DataLoader(train_set, batch_size=cfg.batch_size, sampler=sampler, num_workers=cfg.num_workers,
-                        drop_last=len(train_set) >= cfg.batch_size * world, persistent_workers=cfg.num_workers > 0)
+    # The batch sampler DataLoader(batch_size=..., sampler=...) would build, able to skip a resumed epoch's done
+    # batches without loading them.
+    batches = ResumableBatchSampler(sampler, cfg.batch_size, drop_last=len(train_set) >= cfg.batch_size * world)
+    loader = DataLoader(train_set, batch_sampler=batches, num_workers=cfg.num_workers,
+                        persistent_workers=cfg.num_workers > 0)
     steps_per_epoch = max(len(loader), 1)
     total_steps = cfg.max_steps or cfg.epochs * steps_per_epoch
 
@@ -216,6 +249,7 @@ def train(cfg: TrainConfig) -> dict:
 
     scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, lr_factor)
     step, start_epoch, best_val, since_best = 0, 0, math.inf, 0
+    resume_batch, resume_losses, resume_rng = 0, [], None
     last = out / "last.pt"
     if cfg.resume and last.exists():
         state = load_checkpoint(last, expected=model_cfg)
@@ -224,7 +258,11 @@ def train(cfg: TrainConfig) -> dict:
         scheduler.load_state_dict(state["scheduler"])
         step, start_epoch, best_val = int(state["step"]), int(state["epoch"]), float(state["best_val"])
         since_best = int(state.get("epochs_since_best", 0))
-        logger.info("resumed from %s at step %d (epoch %d)", last, step, start_epoch)
+        resume_batch = int(state.get("batch_in_epoch", 0))
+        resume_losses = [float(x) for x in state.get("recent_losses", [])]
+        resume_rng = state.get("torch_rng")
+        logger.info("resumed from %s at step %d (epoch %d%s)", last, step, start_epoch,
+                    f", batch {resume_batch}" if resume_batch else "")
     if distributed:
         model = torch.nn.parallel.DistributedDataParallel(model)
     val_loader = DataLoader(val_set, batch_size=cfg.batch_size, shuffle=False) if val_set is not None and len(
@@ -248,7 +286,8 @@ def train(cfg: TrainConfig) -> dict:
         "cpu", enabled=False)
     weights_dev = {k: v.to(device) for k, v in class_weights.items()}
     started = time.perf_counter()
-    history = []
+    history = []  # this call's training losses (the result)
+    recent = deque(resume_losses, maxlen=steps_per_epoch)  # the last epoch's worth, across resumes
     stopped_early = False
     try:
         _set_train_mode(model, cfg.freeze_batchnorm)
@@ -261,7 +300,17 @@ def train(cfg: TrainConfig) -> dict:
             # A step-limited run (--max-steps) ends long before cfg.epochs: show the step budget instead.
             label = f"epoch {epoch + 1}/{cfg.epochs}" if cfg.max_steps is None else \
                 f"epoch {epoch + 1}, step {step}/{total_steps}"
-            bar = tqdm(loader, desc=label, disable=rank != 0, leave=False)
+            skipped = resume_batch if epoch == start_epoch else 0
+            batches.skip_next(skipped)
+            done = skipped  # batches of this epoch behind us
+            if resume_rng is not None and not skipped:
+                torch.set_rng_state(resume_rng)  # at an epoch end: before the iterator draws its seed
+            iterator = iter(loader)  # draws the DataLoader's base seed from the torch RNG
+            if resume_rng is not None and skipped:
+                torch.set_rng_state(resume_rng)  # inside an epoch: the saved state is past that draw
+            resume_rng = None
+            bar = tqdm(iterator, desc=label, disable=rank != 0, leave=False, initial=skipped,
+                       total=steps_per_epoch)
             for batch in bar:
                 if step >= total_steps:
                     break
@@ -285,6 +334,8 @@ def train(cfg: TrainConfig) -> dict:
                     torch.distributed.all_reduce(logged)
                     logged /= world
                 history.append(float(logged))
+                recent.append(float(logged))
+                done += 1
                 loss = logged
                 if rank == 0:
                     lr = scheduler.get_last_lr()[0]
@@ -295,8 +346,13 @@ def train(cfg: TrainConfig) -> dict:
                     if writer is not None:
                         writer.add_scalar("train/loss", float(loss), step)
                         writer.add_scalar("train/lr", lr, step)
+                if (cfg.checkpoint_every is not None and step % cfg.checkpoint_every == 0 and step < total_steps
+                        and done < steps_per_epoch and rank == 0):
+                    csv_file.flush()
+                    save_checkpoint(last, model, optimizer, scheduler, step, epoch, cfg, model_cfg, best_val,
+                                    class_weights, since_best, batch_in_epoch=done, recent_losses=list(recent))
             val_loss = evaluate_loss(model, val_loader, class_weights, cfg, device) if val_loader is not None \
-                else float(np.mean(history[-steps_per_epoch:]))
+                else float(np.mean(recent))
             if rank == 0:
                 csv_writer.writerow([step, epoch, "val", f"{val_loss:.6f}", "", f"{time.perf_counter() - started:.1f}"])
                 csv_file.flush()
@@ -305,7 +361,7 @@ def train(cfg: TrainConfig) -> dict:
             since_best = 0 if val_loss < best_val else since_best + 1  # the same on every rank
             if rank == 0:
                 save_checkpoint(last, model, optimizer, scheduler, step, epoch + 1, cfg, model_cfg,
-                                min(best_val, val_loss), class_weights, since_best)
+                                min(best_val, val_loss), class_weights, since_best, recent_losses=list(recent))
                 if val_loss < best_val:
                     save_checkpoint(out / "best.pt", model, optimizer, scheduler, step, epoch + 1, cfg, model_cfg,
                                     val_loss, class_weights, 0)

@@ -147,6 +147,47 @@ def test_resume_continues_the_step_count(tiny_data, tmp_path):
     assert train_steps == list(range(1, 9))
 
 
+class _Interrupted(Exception):
+    pass
+
+
+def test_resume_inside_an_epoch_continues_exactly(tiny_data, tmp_path, monkeypatch):
+    """A run stopped right after a mid-epoch checkpoint (--checkpoint-every) and resumed trains what the
+    uninterrupted run trains: the same losses from there on (dropout on: the RNG state is restored) and the same
+    weights at the end; the resumed epoch skips the batches it had done."""
+    import perception.train as train_module
+
+    kw = dict(batch_size=4, max_steps=9, epochs=3, checkpoint_every=2, model_overrides=_overrides())
+    whole = train(_config(tiny_data, tmp_path / "whole", **kw))
+    assert whole["steps"] == 9  # 24 frames / 4 = 6 batches per epoch: the run crosses an epoch end
+
+    real_save = train_module.save_checkpoint
+    saved = []
+
+    def save_then_stop(path, *args, **kwargs):
+        real_save(path, *args, **kwargs)
+        if kwargs.get("batch_in_epoch"):
+            saved.append((args[3], kwargs["batch_in_epoch"]))  # (step, batches done in the epoch)
+            if args[3] == 4:
+                raise _Interrupted  # the session ends right after the checkpoint at step 4
+
+    monkeypatch.setattr(train_module, "save_checkpoint", save_then_stop)
+    with pytest.raises(_Interrupted):
+        train(_config(tiny_data, tmp_path / "cut", **kw))
+    assert saved == [(2, 2), (4, 4)]
+    monkeypatch.setattr(train_module, "save_checkpoint", real_save)
+    state = torch.load(tmp_path / "cut" / "last.pt", weights_only=True)
+    assert (state["step"], state["epoch"], state["batch_in_epoch"]) == (4, 0, 4)
+    resumed = train(_config(tiny_data, tmp_path / "cut", resume=True, **kw))
+    assert resumed["steps"] == 9
+    assert resumed["losses"] == pytest.approx(whole["losses"][4:], rel=1e-6)
+    a = torch.load(tmp_path / "whole" / "last.pt", weights_only=True)["model"]
+    b = torch.load(tmp_path / "cut" / "last.pt", weights_only=True)["model"]
+    assert all(torch.allclose(a[k].float(), b[k].float(), rtol=1e-5, atol=1e-7) for k in a)
+    with pytest.raises(ValueError, match="checkpoint_every"):
+        _config(tiny_data, tmp_path / "x", checkpoint_every=0)
+
+
 _DDP_WORKER = """
 import faulthandler, json, os, sys
 from pathlib import Path
