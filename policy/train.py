@@ -13,7 +13,7 @@ Run directory ``DIR``:
 
 ``--resume`` loads the latest checkpoint (model, replay buffer, step count, torch / numpy /
 python RNG states) and continues to ``steps``; only bookkeeping (``steps``, ``checkpoint_every``,
-``keep_checkpoints``, ``out``, ``device``, threads, progress bar) may differ
+``keep_checkpoints``, ``keep_models_every``, ``out``, ``device``, threads, progress bar) may differ
 from the saved config, anything else is an error naming the fields. Episodes running at the
 checkpoint are not part of it: the envs start fresh episodes, seeded from (seed, step), on resume.
 
@@ -47,7 +47,8 @@ from policy.reward import TERM_NAMES
 
 logger = logging.getLogger(__name__)
 
-RESUMABLE_FIELDS = frozenset({"out", "steps", "checkpoint_every", "keep_checkpoints", "progress_bar", "device",
+RESUMABLE_FIELDS = frozenset({"out", "steps", "checkpoint_every", "keep_checkpoints", "keep_models_every",
+                              "progress_bar", "device",
                               "torch_threads"})  # run bookkeeping, not what is learned
 CSV_COLUMNS = ("timesteps", "episode", "env", "reward", *(f"reward_{t}" for t in TERM_NAMES), "length",
                "distance_m", "route_completion", "routes_completed", "termination", "wall_s")
@@ -77,6 +78,10 @@ class TrainConfig(DictConfig):  # from_dict: config_io.config_from_dict (unknown
     ent_coef: str = option("auto", "SAC entropy coefficient: auto, auto_INIT or a number")
     checkpoint_every: int = option(50_000, "env steps between checkpoints")
     keep_checkpoints: int = option(2, "periodic checkpoints kept on disk")
+    # Checkpoints carry the replay buffer (~400k transitions), so only the last few stay; a model that gets
+    # evaluated must outlive them for its figures to stay reproducible (records carry its sha256).
+    keep_models_every: int | None = option(None, "also keep the model (no buffer) of every checkpoint at a multiple "
+                                                 "of N steps as models/step_<N>.zip (not given: none)")
     device: str = option("cpu", "torch device of SAC")
     # small MLPs on CPU: more intra-op threads only add synchronisation
     torch_threads: int = option(1, "torch intra-op threads")
@@ -92,6 +97,11 @@ class TrainConfig(DictConfig):  # from_dict: config_io.config_from_dict (unknown
             value = getattr(self, name)
             if not isinstance(value, int) or value < 1:
                 raise ValueError(f"TrainConfig.{name} must be an integer >= 1, got {value!r}")
+        if self.keep_models_every is not None and (isinstance(self.keep_models_every, bool) or not isinstance(
+                self.keep_models_every, int) or self.keep_models_every < 1
+                or self.keep_models_every % self.checkpoint_every):
+            raise ValueError(f"TrainConfig.keep_models_every must be a multiple of checkpoint_every "
+                             f"({self.checkpoint_every}) or None, got {self.keep_models_every!r}")
         if not isinstance(self.learning_starts, int) or self.learning_starts < 0:
             raise ValueError(f"TrainConfig.learning_starts must be an integer >= 0, got {self.learning_starts!r}")
         if not 0 < self.learning_rate < 1:
@@ -178,8 +188,9 @@ def _restore_rng(state: dict[str, Any]) -> None:
     random.setstate(state["python"])
 
 
-def save_checkpoint(model, out: Path, episodes: int, keep: int) -> Path:
-    """Atomic: everything goes to ``step_<N>.tmp`` first, then one rename, then the ``latest`` pointer."""
+def save_checkpoint(model, out: Path, episodes: int, keep: int, keep_models_every: int | None = None) -> Path:
+    """Atomic: everything goes to ``step_<N>.tmp`` first, then one rename, then the ``latest`` pointer; at a
+    multiple of ``keep_models_every`` steps the model alone is also copied to ``models/step_<N>.zip``."""
     ckpt_dir = out / "checkpoints"
     ckpt_dir.mkdir(parents=True, exist_ok=True)
     name = f"step_{model.num_timesteps:09d}"
@@ -200,6 +211,11 @@ def save_checkpoint(model, out: Path, episodes: int, keep: int) -> Path:
     pointer = ckpt_dir / "latest.tmp"
     pointer.write_text(name)
     os.replace(pointer, ckpt_dir / "latest")
+    if keep_models_every and model.num_timesteps % keep_models_every == 0:
+        models = out / "models"
+        models.mkdir(exist_ok=True)
+        shutil.copyfile(final / "model.zip", models / f"{name}.zip.tmp")
+        os.replace(models / f"{name}.zip.tmp", models / f"{name}.zip")
     for old in sorted(p for p in ckpt_dir.glob("step_*") if p.is_dir() and not p.name.endswith(".tmp"))[:-keep]:
         shutil.rmtree(old, ignore_errors=True)
     return final
@@ -265,7 +281,8 @@ def _callback_class():
                 self._bar.n = min(self.num_timesteps, self.cfg.steps)
                 self._bar.refresh()
             if self.num_timesteps >= self._next_ckpt:
-                save_checkpoint(self.model, self.out, self.episodes, self.cfg.keep_checkpoints)
+                save_checkpoint(self.model, self.out, self.episodes, self.cfg.keep_checkpoints,
+                                self.cfg.keep_models_every)
                 self._next_ckpt += self.cfg.checkpoint_every
                 self._csv.flush()
                 plot_reward_curves({"SAC": self.out / "progress.csv"}, self.out / "reward_curve.png")
@@ -453,7 +470,7 @@ def train(cfg: TrainConfig, resume: bool = False) -> Path:
         if remaining:
             model.learn(total_timesteps=remaining, callback=callback, reset_num_timesteps=not resume,
                         log_interval=10**9, progress_bar=False)
-        save_checkpoint(model, out, callback.episodes, cfg.keep_checkpoints)
+        save_checkpoint(model, out, callback.episodes, cfg.keep_checkpoints, cfg.keep_models_every)
         tmp = out / "final.tmp.zip"
         model.save(tmp)
         os.replace(tmp, out / "final.zip")

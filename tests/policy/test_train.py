@@ -97,6 +97,24 @@ def test_checkpoint_resume_continues_the_run(tmp_path) -> None:
     assert saved["resumes"][0]["versions"]["stable_baselines3"] == saved["versions"]["stable_baselines3"]
 
 
+def test_keep_models_every_keeps_evaluated_models_past_the_checkpoint_pruning(tmp_path) -> None:
+    out = tmp_path / "run"
+    train(tiny_train(out, 300, learning_starts=100, checkpoint_every=100, keep_checkpoints=1))
+    assert not (out / "models").exists()  # not asked for: no copies
+    # A bookkeeping field, so it may be switched on when resuming.
+    train(tiny_train(out, 600, learning_starts=100, checkpoint_every=100, keep_checkpoints=1, keep_models_every=200),
+          resume=True)
+    assert sorted(p.name for p in (out / "models").iterdir()) == ["step_000000400.zip", "step_000000600.zip"]
+    assert [p.name for p in (out / "checkpoints").glob("step_*")] == ["step_000000600"]  # pruned to 1
+    assert (out / "models" / "step_000000600.zip").read_bytes() == (
+        out / "checkpoints" / "step_000000600" / "model.zip").read_bytes()
+    from stable_baselines3 import SAC
+
+    SAC.load(out / "models" / "step_000000400.zip")  # a loadable model without its checkpoint
+    with pytest.raises(ValueError, match="keep_models_every must be a multiple of checkpoint_every"):
+        tiny_train(out, 600, checkpoint_every=200, keep_models_every=300)
+
+
 def _cli(*args: str) -> int:
     return main(list(args))
 
