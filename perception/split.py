@@ -147,8 +147,7 @@ def stamp_generations(split_path: Path, generation_dirs: list[Path]) -> list[Pat
     itself says which split it was cut into. Under the generation's manifest lock, atomically; a generation
     that is regenerated or resumed rewrites its manifest without the key (the old split no longer describes
     it) until the plan writes the split again. Returns the manifests stamped."""
-    import fcntl
-
+    from data_engine.dataset.generate import manifest_lock
     from data_engine.dataset.schema import MANIFEST
     from data_engine.jsonio import write_json
 
@@ -165,11 +164,9 @@ def stamp_generations(split_path: Path, generation_dirs: list[Path]) -> list[Pat
         entry = {"file": os.path.relpath(split_path.resolve(), gen.resolve()), "sha256": split.sha256,
                  "format": SPLIT_FORMAT, "hash_rule": HASH_RULE, "config": split.config.to_dict(),
                  "episode_counts": counts, "episodes": dict(sorted(episodes.items()))}
-        with open(gen / ".manifest.lock", "w") as lock:  # the data engine's lock (generate.update_manifest)
-            fcntl.flock(lock, fcntl.LOCK_EX)
+        with manifest_lock(gen):  # the lock generate.update_manifest writes under
             manifest = json.loads(manifest_path.read_text())
             write_json(manifest_path, manifest | {"split": entry})
-            fcntl.flock(lock, fcntl.LOCK_UN)
         stamped.append(manifest_path)
     return stamped
 

@@ -315,11 +315,20 @@ def generate(config: GenerateConfig) -> dict:
     return manifest
 
 
+@contextlib.contextmanager
+def manifest_lock(out: Path) -> Iterator[None]:
+    """Exclusive lock of a generation's manifest.json (concurrent slices, and readers that add to it)."""
+    with open(Path(out) / ".manifest.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
 def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
     """Rewrite manifest.json from the finished shards on disk (safe with concurrent slices: file lock)."""
-    lock_path = out / ".manifest.lock"
-    with open(lock_path, "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
+    with manifest_lock(out):
         manifest_path = out / MANIFEST
         previous = json.loads(manifest_path.read_text()) if manifest_path.exists() else {}
         shards = []
@@ -344,9 +353,8 @@ def update_manifest(out: Path, config: GenerateConfig | None = None) -> dict:
             "frames": sum(s["frames"] for s in shards),
         }
         write_json(manifest_path, manifest)
-        fcntl.flock(lock, fcntl.LOCK_UN)
     return manifest
 
 
-__all__ = ["EpisodeRunner", "EpisodeSpec", "GenerateConfig", "ShardSpec", "frame_vectors", "generate", "plan_shards",
-           "tiny_config", "update_manifest", "write_shard"]
+__all__ = ["EpisodeRunner", "EpisodeSpec", "GenerateConfig", "ShardSpec", "frame_vectors", "generate", "manifest_lock",
+           "plan_shards", "tiny_config", "update_manifest", "write_shard"]
