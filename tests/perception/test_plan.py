@@ -3,6 +3,7 @@
 import json
 import logging
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -11,7 +12,8 @@ from perception.cli import main
 from perception.plan import DataPlan, load_plan, run_plan
 from perception.split import load_split
 
-PAPER = Path(__file__).resolve().parents[2] / "perception" / "plans" / "paper.json"
+PLANS = Path(__file__).resolve().parents[2] / "perception" / "plans"
+PAPER = PLANS / "paper.json"
 
 
 def test_the_paper_plan_covers_the_issue():
@@ -24,6 +26,17 @@ def test_the_paper_plan_covers_the_issue():
     for g in plan.generations:
         assert g.vehicles == (20, 40, 60) and g.weather == "random" and g.pedestrian_rate > 0
     assert plan.split_config().zero_shot_towns == tuple(plan.zero_shot_towns)
+
+
+def test_the_session_plan_is_the_paper_plan_with_fewer_episodes():
+    # Same generations, seeds and settings, so its episodes are the first ones of the paper plan's.
+    paper, session = load_plan(PAPER), load_plan(PLANS / "paper-session.json")
+    assert [g.name for g in session.generations] == [g.name for g in paper.generations]
+    for small, full in zip(session.generations, paper.generations, strict=True):
+        assert small.episodes < full.episodes
+        assert replace(small, episodes=full.episodes) == full
+    assert session.split == paper.split and session.zero_shot_towns == paper.zero_shot_towns
+    assert session.pool_frames >= 15_000
 
 
 def _tiny_plan() -> dict:
