@@ -17,7 +17,11 @@ Measured in one run, interleaved in rounds so a change of machine load hits both
    compilation is not counted) on DrivingEnv against the same SAC on a trivial 12-dim env (random
    observations, zero reward): the ratio is the share of training time the env does not take. With
    ``sbx-rl`` importable (run the script with an interpreter that has it), SBX's JAX SAC is measured
-   the same way beside SB3's.
+   the same way beside SB3's, and once more with ``train_freq`` K (``--sbx-train-freq``, default 8):
+   bursts of K updates every K env steps, still one update per env step.
+
+    .venv/bin/python benchmarks/policy_speed.py --skip-env --skip-predicted --skip-sb3 \
+        --out benchmarks/results/policy_speed_train_freq.json   # the train_freq figures alone
 
     .venv/bin/python benchmarks/policy_speed.py --town town03 --vehicles 60
 """
@@ -107,13 +111,17 @@ def synthetic_error_model(path: Path) -> Path:
     return ErrorModel.fit(predictions_table(), source="synthetic (speed only)").save(path)
 
 
-def sac_model(env, learning_starts: int, backend: str = "sb3"):
-    """SAC with the Table II settings, already past ``learning_starts`` and 50 updates (jit compiled)."""
+def sac_model(env, learning_starts: int, backend: str = "sb3", train_freq: int = 1):
+    """SAC with the Table II settings, already past ``learning_starts`` and 50 updates (jit compiled).
+
+    ``train_freq`` K: bursts of K updates after every K env steps (TrainConfig.train_freq), still one per step.
+    """
     from policy.train import sac_class
 
     SAC = sac_class(backend)
     model = SAC("MlpPolicy", env, buffer_size=50_000, learning_starts=learning_starts, batch_size=256,
                 learning_rate=3e-4, gamma=0.99, tau=0.005, policy_kwargs={"net_arch": [256, 256]}, seed=0,
+                train_freq=train_freq, gradient_steps=train_freq,
                 device="cpu" if backend == "sb3" else "auto", verbose=0)
     model.learn(learning_starts + 50)
     return model
@@ -179,6 +187,9 @@ def main() -> None:
     parser.add_argument("--skip-predicted", action="store_true")
     parser.add_argument("--skip-sac", action="store_true")
     parser.add_argument("--skip-env", action="store_true", help="only the SAC training figures")
+    parser.add_argument("--skip-sb3", action="store_true", help="SAC figures of SBX only")
+    parser.add_argument("--sbx-train-freq", type=int, default=8,
+                        help="also SBX with bursts of K updates every K steps (TrainConfig.train_freq); 1: not")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "policy_speed.json"))
     args = parser.parse_args()
 
@@ -206,23 +217,31 @@ def main() -> None:
               f"-> {max(full) / max(alone):.2f}x")
     sbx_note = "not measured (sbx-rl / JAX not importable in this interpreter)"
     if not args.skip_sac:
-        backends = ["sb3"]
+        backends = [] if args.skip_sb3 else ["sb3"]
         try:
             import sbx
 
             backends.append("sbx")
             sbx_note = f"sbx-rl {sbx.__version__}"
+            if args.sbx_train_freq > 1:
+                backends.append(f"sbx_tf{args.sbx_train_freq}")
         except ImportError:
             pass
+
+        def build(variant: str, env_kind: str):
+            env = DrivingEnv(EnvConfig(**base)) if env_kind == "env" else trivial_env()
+            if variant.startswith("sbx_tf"):
+                return sac_model(env, 100, "sbx", train_freq=args.sbx_train_freq)
+            return sac_model(env, 100, variant)
+
         # Models built once; timed in interleaved rounds so load changes hit every variant alike.
-        models = {(b, e): sac_model(DrivingEnv(EnvConfig(**base)) if e == "env" else trivial_env(), 100, b)
-                  for b in backends for e in ("env", "trivial")}
+        models = {(b, e): build(b, e) for b in backends for e in ("env", "trivial")}
         rates: dict[tuple[str, str], list[float]] = {k: [] for k in models}
         for _ in range(args.rounds):
             for key, model in models.items():
                 rates[key].append(sac_rate(model, args.sac_steps))
         for backend in backends:
-            prefix = "sac" if backend == "sb3" else "sbx"
+            prefix = "sac" if backend == "sb3" else backend
             on_env, on_trivial = max(rates[(backend, "env")]), max(rates[(backend, "trivial")])
             figures.update({f"{prefix}_env_steps_per_s": on_env, f"{prefix}_trivial_env_steps_per_s": on_trivial,
                             f"{prefix}_env_vs_trivial": on_env / on_trivial,
@@ -230,11 +249,16 @@ def main() -> None:
                                                  if k[0] == backend}})
             print(f"{backend} SAC training: {on_env:.1f} env steps/s on DrivingEnv vs {on_trivial:.1f} on a trivial "
                   f"12-dim env -> {on_env / on_trivial:.2f}x")
-        if "sbx" in backends:
+        if f"sbx_tf{args.sbx_train_freq}" in backends:
+            figures[f"sbx_tf{args.sbx_train_freq}_vs_sbx_on_env"] = (
+                figures[f"sbx_tf{args.sbx_train_freq}_env_steps_per_s"] / figures["sbx_env_steps_per_s"])
+            figures["sbx_train_freq"] = args.sbx_train_freq
+        if "sbx" in backends and "sb3" in backends:
             figures["sbx_vs_sb3_on_env"] = figures["sbx_env_steps_per_s"] / figures["sac_env_steps_per_s"]
     write_result(args.out, {
         "settings": {**base, "steps": args.steps, "rounds": args.rounds, "predicted_steps": args.predicted_steps,
-                     "sac_steps": args.sac_steps, "torch_threads": 1, "sac": "SB3, Table II (learning_starts 100)"},
+                     "sac_steps": args.sac_steps, "torch_threads": 1, "sac": "Table II (learning_starts 100)",
+                     "sbx_train_freq": args.sbx_train_freq},
         "note": "best of rounds; the CPU is shared with other jobs, see the load averages",
         "figures": figures, "sbx": sbx_note},
         benchmark="policy_speed",

@@ -484,7 +484,8 @@ def perception_speed(results: Path) -> list[str]:
     ]
 
 
-POLICY_FILES = ("policy_speed_env_before_oracle_speedup.json", "policy_speed_env.json", "policy_speed.json")
+POLICY_FILES = ("policy_speed_env_before_oracle_speedup.json", "policy_speed_env.json", "policy_speed.json",
+                "policy_speed_train_freq.json")
 
 
 def perception_lamp_pixels(results: Path) -> list[str]:
@@ -546,7 +547,9 @@ def policy_speed(results: Path) -> list[str]:
                     src,
                 ]
             )
-        for prefix, label in (("sac", "SB3 SAC (torch, 1 thread)"), ("sbx", "SBX SAC (JAX)")):
+        bursts = f"sbx_tf{f.get('sbx_train_freq')}"
+        for prefix, label in (("sac", "SB3 SAC (torch, 1 thread)"), ("sbx", "SBX SAC (JAX)"),
+                              (bursts, f"SBX SAC (JAX), train_freq {f.get('sbx_train_freq')}")):
             if f"{prefix}_env_steps_per_s" in f:
                 sac_rows.append(
                     [
@@ -575,6 +578,13 @@ def policy_speed(results: Path) -> list[str]:
             ]
             sbx = f"; SBX is {f['sbx_vs_sb3_on_env']:.2f}x SB3 on the env" if f.get("sbx_vs_sb3_on_env") else ""
             lines += ["", f"1M env steps at these rates (`{name}`): {', '.join(hours)}{sbx}."]
+        bursts = f"sbx_tf{f.get('sbx_train_freq')}"
+        if f.get(f"{bursts}_vs_sbx_on_env"):
+            lines += ["", f"`{name}`: SBX with train_freq {f['sbx_train_freq']} (bursts of {f['sbx_train_freq']} "
+                      f"updates, one per env step) is **{ratio(f[f'{bursts}_vs_sbx_on_env'])}** SBX's env steps/s "
+                      f"with train_freq 1 on the env: 1M env steps in "
+                      f"{1e6 / f[f'{bursts}_env_steps_per_s'] / 3600:.1f} h instead of "
+                      f"{1e6 / f['sbx_env_steps_per_s'] / 3600:.1f} h."]
     return lines
 
 

@@ -19,6 +19,10 @@ checkpoint are not part of it: the envs start fresh episodes, seeded from (seed,
 
 N workers run the env in ``SubprocVecEnv`` processes; SAC then takes N gradient steps per vector
 step (``train_freq=1, gradient_steps=N``), keeping one update per env step as in the paper.
+``train_freq=K`` keeps that ratio in bursts: K vector steps, then K x N gradient steps. SBX runs a
+burst as one jitted ``fori_loop`` over one sampled batch of K x N x batch_size transitions, so the
+per-call cost (dispatch, replay sampling) is paid once per burst: 1.3-1.4x the env steps/s at K=8
+here (BENCHMARKS.md); the policy then acts with parameters up to K-1 updates old.
 """
 
 from __future__ import annotations
@@ -67,6 +71,8 @@ class TrainConfig(DictConfig):  # from_dict: config_io.config_from_dict (unknown
     out: str = option("runs/policy/sac", "run directory")
     steps: int = option(1_000_000, "total env steps (all workers)")
     workers: int = option(1, "env processes (SubprocVecEnv); N updates per vector step")
+    train_freq: int = option(1, "vector steps between update bursts of train_freq x workers gradient steps "
+                                "(one update per env step either way; 8 is ~1.3x faster with sbx)")
     seed: int = option(0, "seed of SAC and of the workers' episodes")
     learning_rate: float = option(3e-4, "Adam learning rate", cli="--lr")
     buffer_size: int = option(400_000, "replay buffer transitions")
@@ -92,8 +98,8 @@ class TrainConfig(DictConfig):  # from_dict: config_io.config_from_dict (unknown
     progress_bar: bool = option(True, "progress bar (--no-progress: none)", cli="--progress")
 
     def __post_init__(self) -> None:
-        for name in ("steps", "workers", "buffer_size", "batch_size", "checkpoint_every", "keep_checkpoints",
-                     "torch_threads"):
+        for name in ("steps", "workers", "train_freq", "buffer_size", "batch_size", "checkpoint_every",
+                     "keep_checkpoints", "torch_threads"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 1:
                 raise ValueError(f"TrainConfig.{name} must be an integer >= 1, got {value!r}")
@@ -453,7 +459,7 @@ def train(cfg: TrainConfig, resume: bool = False) -> Path:
         device = cfg.device if cfg.backend == "sb3" else "auto"  # SBX places arrays with JAX
         model = SAC("MlpPolicy", vec, learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size,
                     learning_starts=cfg.learning_starts, batch_size=cfg.batch_size, gamma=cfg.gamma, tau=cfg.tau,
-                    train_freq=1, gradient_steps=cfg.workers, ent_coef=cfg.ent_coef,
+                    train_freq=cfg.train_freq, gradient_steps=cfg.train_freq * cfg.workers, ent_coef=cfg.ent_coef,
                     policy_kwargs={"net_arch": list(cfg.net_arch)}, seed=cfg.seed, device=device, verbose=0)
         done, episodes = 0, 0
     versions = _versions(cfg.backend)

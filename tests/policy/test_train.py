@@ -244,6 +244,22 @@ def test_resume_is_deterministic_and_workers_keep_one_update_per_step(tmp_path) 
         assert torch.equal(value, finals[1][key]), key  # same checkpoint, same continuation
 
 
+@pytest.mark.slow
+def test_train_freq_bursts_keep_one_update_per_env_step(tmp_path) -> None:
+    from stable_baselines3 import SAC
+
+    out = tmp_path / "bursts"
+    train(tiny_train(out, 300, learning_starts=100, checkpoint_every=300, train_freq=4))
+    model = SAC.load(out / "final.zip")
+    assert (model.train_freq.frequency, model.gradient_steps) == (4, 4)
+    assert model._n_updates == 200  # 4 updates after every 4th env step past learning_starts
+    assert json.loads((out / "config.json").read_text())["config"]["train_freq"] == 4
+    with pytest.raises(ResumeError, match="train_freq"):  # what is learned: not switchable on resume
+        train(tiny_train(out, 400, learning_starts=100, checkpoint_every=300, train_freq=1), resume=True)
+    with pytest.raises(ValueError, match="train_freq"):
+        TrainConfig(train_freq=0)
+
+
 def test_demo_trains_and_compares_agents(tmp_path, capsys) -> None:
     from policy.demo import PolicyDemoConfig, run_policy_demo
 
