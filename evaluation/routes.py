@@ -20,8 +20,10 @@ Selection rule (:func:`select_routes`, seeded, deterministic):
    lane; the A* lane path start -> via -> goal (just start -> goal when that is already long
    enough) is cut where it reaches the target length (the goal is moved onto the next driving
    lane when the cut falls inside a junction). Kept when its length is within
-   [0.85, 1.2] x target, no lane repeats, it takes no U-turn and every lane allows >= 2 m/s
-   (Town03's "bidirectional" lanes are not roads for cars).
+   [0.85, 1.2] x target, no lane repeats, it takes no U-turn, every lane allows >= 2 m/s
+   (Town03's "bidirectional" lanes are not roads for cars) and no connector turns tighter than
+   the ego car can (``RoadNetwork.connector_turn_radius`` below ``EgoVehicleConfig.min_turn_radius``,
+   4.4 m: three bends of netgen07; none in Town01/02/03).
 2. Feature filter: when the town has traffic lights, a route must pass at least one
    signalised junction; when at least one candidate passes a stop sign, the first
    ``ceil(count / 3)`` picks are taken among stop-sign routes.
@@ -47,6 +49,7 @@ import numpy as np
 from data_engine.sim.planner import RoadOption, Route, RouteError, RoutePlanner, turn_option
 from data_engine.sim.road_network import LaneKind, RoadNetwork
 from data_engine.sim.towns import BUILTIN_TOWNS, PROCEDURAL_PREFIX, builtin_town_path, load_town, town_label
+from data_engine.sim.vehicle import EgoVehicleConfig
 
 logger = logging.getLogger(__name__)
 
@@ -55,6 +58,7 @@ FORMAT = "mtarl-eval-routes/1"
 PAPER_ROUTE_LENGTH = {"town01": 570.0, "town02": 200.0, "town03": 380.0}
 DEFAULT_ROUTE_LENGTH = 380.0
 MIN_SPEED_LIMIT = 2.0  # m/s; lanes below this are not roads for cars (Town03 "bidirectional")
+MIN_TURN_RADIUS = EgoVehicleConfig().min_turn_radius  # m; a connector needing a tighter turn is not driven
 LENGTH_TOLERANCE = (0.85, 1.2)
 
 
@@ -188,7 +192,8 @@ class _Candidate:
 
 def _lane_ok(net: RoadNetwork, index: int) -> bool:
     lane = net.lanes[index]
-    return lane.routable and lane.speed_limit >= MIN_SPEED_LIMIT and lane.direction.lower() != "t"
+    return (lane.routable and lane.speed_limit >= MIN_SPEED_LIMIT and lane.direction.lower() != "t"
+            and net.connector_turn_radius(index) >= MIN_TURN_RADIUS)
 
 
 def _cut(net: RoadNetwork, planner: RoutePlanner, path: list[int], start_s: float,

@@ -26,6 +26,7 @@ import numpy as np
 from data_engine.sim.geometry import polyline_headings, resample_polyline, wrap_angle
 
 WAYPOINT_SPACING = 1.0
+STRAIGHT_TURN = math.radians(15.0)  # connector_turn_radius: heading changes below this are straight
 HASH_CELL = 4.0
 
 
@@ -393,6 +394,24 @@ class RoadNetwork:
 
     def waypoint_position(self, gid: int | np.ndarray) -> np.ndarray:
         return self.wp_xy[gid]
+
+    def connector_turn_radius(self, lane_index: int) -> float:
+        """Mean turning radius a car needs through a connector, m (``inf`` for lanes and near-straight connectors).
+
+        The heading change from the end of its incoming lane to the start of its outgoing lane over the
+        connector's length: a bend of two short roads at a SUMO node can turn 65 deg in 1.9 m, which no
+        car drives without leaving its lane (compare ``EgoVehicleConfig.min_turn_radius``). Heading changes
+        under 15 deg count as straight: CARLA's nets join road pieces with connectors of a few cm that
+        carry a kink of 2-7 deg (lanes themselves bend up to 14 deg at a vertex), which a car drives through.
+        """
+        lane = self.lanes[lane_index]
+        if not lane.is_connector or lane.from_lane is None or lane.to_lane is None:
+            return math.inf
+        before, after = self.lanes[lane.from_lane].shape, self.lanes[lane.to_lane].shape
+        heading_in = math.atan2(before[-1][1] - before[-2][1], before[-1][0] - before[-2][0])
+        heading_out = math.atan2(after[1][1] - after[0][1], after[1][0] - after[0][0])
+        turn = abs(math.remainder(heading_out - heading_in, 2.0 * math.pi))
+        return lane.length / turn if turn >= STRAIGHT_TURN else math.inf
 
     def lane_point(self, lane_index: int, s: float) -> tuple[float, float, float]:
         """(x, y, heading) at arc length s of a lane."""

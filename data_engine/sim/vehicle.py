@@ -41,6 +41,13 @@ class EgoVehicleConfig(DictConfig):
             if getattr(self, name) <= 0:
                 raise ValueError(f"EgoVehicleConfig.{name} must be > 0, got {getattr(self, name)}")
 
+    @property
+    def min_turn_radius(self) -> float:
+        """Radius of the centre's path at full steer, m: the kinematic bicycle of ``EgoVehicle.step``
+        (slip angle beta = atan(tan(delta) / 2), yaw rate v sin(beta) / (wheelbase / 2)); 4.4 m by default."""
+        beta = math.atan(0.5 * math.tan(self.max_steer))
+        return (self.wheelbase / 2.0) / math.sin(beta)
+
 
 class EgoVehicle:
     """Bicycle model about the box centre (highway-env's kinematics with slip angle beta)."""

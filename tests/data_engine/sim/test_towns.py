@@ -36,6 +36,31 @@ def test_builtin_town_loads_and_counts_match_net(name):
         assert np.all(np.linalg.norm(np.diff(pts, axis=0), axis=1) <= 1.0 + 1e-6)
 
 
+def _max_vertex_bend_deg(shape: np.ndarray) -> float:
+    d = np.diff(np.asarray(shape), axis=0)
+    d = d[np.linalg.norm(d, axis=1) > 1e-6]
+    if len(d) < 2:
+        return 0.0
+    h = np.arctan2(d[:, 1], d[:, 0])
+    return float(np.degrees(np.abs(np.remainder(np.diff(h) + np.pi, 2 * np.pi) - np.pi)).max())
+
+
+def test_netgen07_connectors_are_smooth_and_its_undrivable_bends_are_known():
+    from data_engine.sim.vehicle import EgoVehicleConfig
+
+    limit = EgoVehicleConfig().min_turn_radius
+    net = load_town("netgen07")
+    # netgenerate's default of 5 points per connector bent turns by up to 54 deg at a vertex.
+    assert max(_max_vertex_bend_deg(lane.shape) for lane in net.lanes if lane.is_connector) <= 30.0
+    tight = {lane.lane_id for lane in net.lanes
+             if lane.direction.lower() != "t" and net.connector_turn_radius(lane.index) < limit}
+    assert tight == {":93_1_0", ":409_2_0", ":718_0_0"}
+    assert net.connector_turn_radius(net.lane_by_id[":93_1_0"]) == pytest.approx(1.6, abs=0.1)
+    for town in ("town01", "town02", "town03"):  # CARLA's towns: every connector is drivable
+        carla = load_town(town)
+        assert min(carla.connector_turn_radius(i) for i in range(len(carla.lanes))) >= limit, town
+
+
 def test_town03_stop_signs_follow_the_rule():
     net = load_town("town03")
     assert net.summary()["stop_signs"] > 0

@@ -28,6 +28,21 @@ def test_bicycle_model_accelerates_brakes_and_turns_left_for_positive_steer():
         EgoVehicleConfig(wheelbase=0.0)
 
 
+def test_min_turn_radius_is_the_circle_the_car_drives_at_full_steer():
+    cfg = EgoVehicleConfig()
+    ego = EgoVehicle(cfg)
+    ego.reset(0.0, 0.0, 0.0, speed=3.0)
+    points = []
+    for _ in range(400):  # 20 s at ~3 m/s: more than a full circle; drag slows it, the radius does not change
+        ego.step(EgoControl(1.0, 0.1), 0.05)
+        points.append((ego.x, ego.y))
+    xy = np.array(points[100:])  # after the steering has reached full lock
+    centre = (xy.max(axis=0) + xy.min(axis=0)) / 2.0
+    radius = np.linalg.norm(xy - centre, axis=1)
+    assert radius.mean() == pytest.approx(cfg.min_turn_radius, rel=0.02)
+    assert cfg.min_turn_radius == pytest.approx(4.39, abs=0.01)
+
+
 def test_world_config_validation_names_the_field():
     with pytest.raises(ValueError, match="dt"):
         WorldConfig(dt=0.0)
