@@ -22,8 +22,8 @@ Selection rule (:func:`select_routes`, seeded, deterministic):
    lane when the cut falls inside a junction). Kept when its length is within
    [0.85, 1.2] x target, no lane repeats, it takes no U-turn, every lane allows >= 2 m/s
    (Town03's "bidirectional" lanes are not roads for cars) and no connector turns tighter than
-   the ego car can (``RoadNetwork.connector_turn_radius`` below ``EgoVehicleConfig.min_turn_radius``,
-   4.4 m: three bends of netgen07; none in Town01/02/03).
+   the ego car can (``RoadNetwork.connector_turn_radius`` below 0.9 x ``EgoVehicleConfig.min_turn_radius``,
+   3.95 m: 12 connectors of netgen07, one of Town03 that no shipped route takes, none in Town01/02).
 2. Feature filter: when the town has traffic lights, a route must pass at least one
    signalised junction; when at least one candidate passes a stop sign, the first
    ``ceil(count / 3)`` picks are taken among stop-sign routes.
@@ -58,7 +58,9 @@ FORMAT = "mtarl-eval-routes/1"
 PAPER_ROUTE_LENGTH = {"town01": 570.0, "town02": 200.0, "town03": 380.0}
 DEFAULT_ROUTE_LENGTH = 380.0
 MIN_SPEED_LIMIT = 2.0  # m/s; lanes below this are not roads for cars (Town03 "bidirectional")
-MIN_TURN_RADIUS = EgoVehicleConfig().min_turn_radius  # m; a connector needing a tighter turn is not driven
+# m; a connector needing a tighter turn is not driven. 10 % allowance: a 3 m window over CARLA's 5-point
+# connectors reads a vertex's kink as a little tighter than the curve it samples (Town03's :1441_1_0: 4.37 m).
+MIN_TURN_RADIUS = 0.9 * EgoVehicleConfig().min_turn_radius
 LENGTH_TOLERANCE = (0.85, 1.2)
 
 

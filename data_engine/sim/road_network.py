@@ -27,6 +27,7 @@ from data_engine.sim.geometry import polyline_headings, resample_polyline, wrap_
 
 WAYPOINT_SPACING = 1.0
 STRAIGHT_TURN = math.radians(15.0)  # connector_turn_radius: heading changes below this are straight
+TURN_WINDOW = 3.0  # m, connector_turn_radius: the stretch over which a turn's radius is measured
 HASH_CELL = 4.0
 
 
@@ -396,22 +397,44 @@ class RoadNetwork:
         return self.wp_xy[gid]
 
     def connector_turn_radius(self, lane_index: int) -> float:
-        """Mean turning radius a car needs through a connector, m (``inf`` for lanes and near-straight connectors).
+        """Tightest turning radius a car needs through a connector, m (``inf`` for lanes and straight connectors).
 
-        The heading change from the end of its incoming lane to the start of its outgoing lane over the
-        connector's length: a bend of two short roads at a SUMO node can turn 65 deg in 1.9 m, which no
-        car drives without leaving its lane (compare ``EgoVehicleConfig.min_turn_radius``). Heading changes
-        under 15 deg count as straight: CARLA's nets join road pieces with connectors of a few cm that
-        carry a kink of 2-7 deg (lanes themselves bend up to 14 deg at a vertex), which a car drives through.
+        The least arc length over heading change of any stretch of ``TURN_WINDOW`` metres (the whole
+        connector when shorter) of the heading profile: the incoming lane's end heading at the connector's
+        start, its segments, the outgoing lane's start heading at its end. A bend of two short roads at a
+        SUMO node can turn 65 deg in 1.9 m, and a 119 deg right turn of netgenerate's turns 71 deg in its
+        middle 4 m (radius 3.4 m), which no car drives in its lane (``EgoVehicleConfig.min_turn_radius``).
+        Connectors whose whole heading change is under 15 deg count as straight: CARLA's nets join road
+        pieces with connectors of a few cm that carry a kink of 2-7 deg, which a car drives through.
         """
+        cache = self.__dict__.setdefault("_turn_radius", {})
+        if lane_index not in cache:
+            cache[lane_index] = self._connector_turn_radius(lane_index)
+        return cache[lane_index]
+
+    def _connector_turn_radius(self, lane_index: int) -> float:
         lane = self.lanes[lane_index]
         if not lane.is_connector or lane.from_lane is None or lane.to_lane is None:
             return math.inf
         before, after = self.lanes[lane.from_lane].shape, self.lanes[lane.to_lane].shape
         heading_in = math.atan2(before[-1][1] - before[-2][1], before[-1][0] - before[-2][0])
         heading_out = math.atan2(after[1][1] - after[0][1], after[1][0] - after[0][0])
-        turn = abs(math.remainder(heading_out - heading_in, 2.0 * math.pi))
-        return lane.length / turn if turn >= STRAIGHT_TURN else math.inf
+        if abs(math.remainder(heading_out - heading_in, 2.0 * math.pi)) < STRAIGHT_TURN:
+            return math.inf
+        steps = np.diff(np.asarray(lane.shape, dtype=np.float64), axis=0)
+        lengths = np.hypot(steps[:, 0], steps[:, 1])
+        keep = lengths > 1e-6
+        steps, lengths = steps[keep], lengths[keep]
+        # Heading profile at arc positions: lane end, segment midpoints, lane start of the next lane.
+        at = np.concatenate([[0.0], np.cumsum(lengths) - lengths / 2.0, [lengths.sum()]])
+        headings = np.unwrap(np.concatenate([[heading_in], np.arctan2(steps[:, 1], steps[:, 0]), [heading_out]]))
+        tightest = math.inf
+        for i in range(len(at) - 1):
+            j = min(int(np.searchsorted(at, at[i] + TURN_WINDOW)), len(at) - 1)
+            turn = abs(headings[j] - headings[i])
+            if turn > 1e-6:
+                tightest = min(tightest, max(at[j] - at[i], 1e-6) / turn)
+        return tightest
 
     def lane_point(self, lane_index: int, s: float) -> tuple[float, float, float]:
         """(x, y, heading) at arc length s of a lane."""

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Issue 10: the policy half of the paper, end to end and resumable (each step is skipped when its output
+# exists; an interrupted training run continues from its last checkpoint).
+#
+#   1. main     SAC on `noisy` observations (ground truth through the perception error model fitted from
+#               the main perception run's held-out predictions, ERROR_MODEL), Table II settings, Town03,
+#               60 vehicles, pedestrians, dense reward, STEPS env steps. --train-freq 8 keeps one update per
+#               env step in bursts (1.22x the env steps/s of train_freq 1 with SBX, BENCHMARKS.md): 1M steps
+#               in ~1.7 h of the machine alone, so the run fits one 3-hour session. The run's config,
+#               progress.csv, reward curve and learning-curve table go to REPORTS/policy/sac-noisy.
+#   2. eval     the full grid (Town01/02/03 x 10 routes x 20/40/60 vehicles x 3 repeats) of the trained
+#               policy on `noisy` and on `ground_truth`, and of the rule agent on `noisy`
+#               (REPORTS/driving/{sac-noisy,sac-ground_truth,rule-noisy}); compare-60 beside them.
+#   3. sparse   Table VII: the same run with --reward sparse (R_rule dropped), same budget, and its grid.
+#   4. predicted (needs PERCEPTION, a perception checkpoint on this machine) the paper's setting: SAC and
+#               the rule agent on `predicted` observations, density 60, one repeat, and compare-sources
+#               (same policy, same seeds, noisy vs predicted: how far the error model is from the model).
+#
+#   bash benchmarks/policy_paper_experiment.sh                       # main + eval (+ predicted with PERCEPTION)
+#   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | eval | sparse | predicted
+#   STEPS=3000 LEARNING_STARTS=500 RUNS=/tmp/p/runs REPORTS=/tmp/p/reports REPEATS=1 DENSITIES=20 \
+#     TOWNS=town01 bash benchmarks/policy_paper_experiment.sh        # smoke test in minutes
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${BIN:-.venv/bin}
+RUNS=${RUNS:-runs}
+REPORTS=${REPORTS:-reports}
+ERROR_MODEL=${ERROR_MODEL:-reports/perception-main-heldout/error_model.json}
+PERCEPTION=${PERCEPTION:-}
+STEPS=${STEPS:-1000000}
+LEARNING_STARTS=${LEARNING_STARTS:-50000}
+TRAIN_FREQ=${TRAIN_FREQ:-8}
+CHECKPOINT_EVERY=${CHECKPOINT_EVERY:-25000}
+KEEP_MODELS_EVERY=${KEEP_MODELS_EVERY:-50000}
+TOWNS=${TOWNS:-"town01 town02 town03"}
+DENSITIES=${DENSITIES:-"20 40 60"}
+REPEATS=${REPEATS:-3}
+WORKERS=${WORKERS:-2}
+STAGE=${STAGE:-all}
+export HF_HUB_OFFLINE=1 MPLBACKEND=Agg JAX_PLATFORMS=cpu
+[ -f "$ERROR_MODEL" ] || { echo "error: $ERROR_MODEL missing (benchmarks/perception_paper_experiment.sh STAGE=main fits it)" >&2; exit 2; }
+read -r -a towns <<< "$TOWNS"
+read -r -a densities <<< "$DENSITIES"
+
+train() {  # train RUN EXTRA...
+  local run=$RUNS/$1; shift
+  [ -f "$run/final.zip" ] && return 0
+  local resume=()
+  [ -e "$run/checkpoints/latest" ] && resume=(--resume)
+  "$BIN/mtarl-policy" train --town town03 --vehicles 60 --observation noisy --error-model "$ERROR_MODEL" \
+    --steps "$STEPS" --learning-starts "$LEARNING_STARTS" --train-freq "$TRAIN_FREQ" \
+    --checkpoint-every "$CHECKPOINT_EVERY" --keep-models-every "$KEEP_MODELS_EVERY" --out "$run" \
+    --no-progress "${resume[@]}" "$@"
+}
+publish() {  # publish RUN: config, progress and curves into REPORTS/policy/RUN (never the models)
+  local run=$RUNS/$1 out=$REPORTS/policy/$1
+  mkdir -p "$out"
+  cp "$run/config.json" "$run/progress.csv" "$out/"
+  [ -f "$run/reward_curve.png" ] && cp "$run/reward_curve.png" "$out/"
+  "$BIN/mtarl-policy" curve --run "$run" > "$out/learning_curve.md"
+  sha256sum "$run/final.zip" | cut -d' ' -f1 > "$out/final.sha256"
+}
+grid() {  # grid OUT AGENT OBSERVATION EXTRA...
+  local out=$1 agent=$2 obs=$3; shift 3
+  [ -f "$out/eval_info.json" ] && return 0
+  local resume=()
+  [ -f "$out/config.json" ] && resume=(--resume)
+  local model=()
+  [ "$obs" = noisy ] && model=(--error-model "$ERROR_MODEL")
+  [ "$obs" = predicted ] && model=(--perception "$PERCEPTION")
+  "$BIN/mtarl-eval" run --agent "$agent" --observation "$obs" "${model[@]}" --towns "${towns[@]}" \
+    --densities "${densities[@]}" --repeats "$REPEATS" --workers "$WORKERS" --out "$out" --quiet "${resume[@]}" "$@"
+}
+
+if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
+  train sac-noisy
+  publish sac-noisy
+fi
+if [ "$STAGE" = all ] || [ "$STAGE" = eval ]; then
+  sac="sac:$RUNS/sac-noisy/final.zip"
+  grid "$REPORTS/driving/sac-noisy" "$sac" noisy
+  grid "$REPORTS/driving/sac-ground_truth" "$sac" ground_truth
+  grid "$REPORTS/driving/rule-noisy" rule noisy
+  "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-noisy-60" \
+    --names rule-noisy sac-noisy sac-ground_truth -- "$REPORTS/driving/rule-noisy" "$REPORTS/driving/sac-noisy" "$REPORTS/driving/sac-ground_truth" > /dev/null
+fi
+if [ "$STAGE" = sparse ]; then
+  train sac_sparse-noisy --reward sparse
+  publish sac_sparse-noisy
+  "$BIN/mtarl-policy" plot --run "dense=$RUNS/sac-noisy" --run "sparse=$RUNS/sac_sparse-noisy" \
+    --out "$REPORTS/policy/sac_sparse-noisy/reward_curves_dense_vs_sparse.png"
+  grid "$REPORTS/driving/sac_sparse-noisy" "sac:$RUNS/sac_sparse-noisy/final.zip" noisy
+fi
+if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; then
+  [ -f "$PERCEPTION" ] || { echo "error: PERCEPTION=$PERCEPTION is not a perception checkpoint" >&2; exit 2; }
+  densities=(60)
+  REPEATS=1
+  grid "$REPORTS/driving/rule-predicted" rule predicted
+  grid "$REPORTS/driving/sac-predicted" "sac:$RUNS/sac-noisy/final.zip" predicted
+  "$BIN/mtarl-policy" compare-sources --agent "sac:$RUNS/sac-noisy/final.zip" --town town03 --vehicles 60 \
+    --error-model "$ERROR_MODEL" --perception-checkpoint "$PERCEPTION" --episodes 5 --max-steps 1000 \
+    --out "$REPORTS/policy/noisy_vs_predicted.json"
+fi
