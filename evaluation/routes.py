@@ -47,9 +47,8 @@ from typing import Any
 import numpy as np
 
 from data_engine.sim.planner import RoadOption, Route, RouteError, RoutePlanner, turn_option
-from data_engine.sim.road_network import LaneKind, RoadNetwork
+from data_engine.sim.road_network import DRIVABLE_TURN_RADIUS, LaneKind, RoadNetwork
 from data_engine.sim.towns import BUILTIN_TOWNS, PROCEDURAL_PREFIX, builtin_town_path, load_town, town_label
-from data_engine.sim.vehicle import EgoVehicleConfig
 
 logger = logging.getLogger(__name__)
 
@@ -58,9 +57,7 @@ FORMAT = "mtarl-eval-routes/1"
 PAPER_ROUTE_LENGTH = {"town01": 570.0, "town02": 200.0, "town03": 380.0}
 DEFAULT_ROUTE_LENGTH = 380.0
 MIN_SPEED_LIMIT = 2.0  # m/s; lanes below this are not roads for cars (Town03 "bidirectional")
-# m; a connector needing a tighter turn is not driven. 10 % allowance: a 3 m window over CARLA's 5-point
-# connectors reads a vertex's kink as a little tighter than the curve it samples (Town03's :1441_1_0: 4.37 m).
-MIN_TURN_RADIUS = 0.9 * EgoVehicleConfig().min_turn_radius
+MIN_TURN_RADIUS = DRIVABLE_TURN_RADIUS  # m; a connector needing a tighter turn is not driven (road_network)
 LENGTH_TOLERANCE = (0.85, 1.2)
 
 

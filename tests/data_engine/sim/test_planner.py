@@ -6,6 +6,22 @@ from data_engine.sim.road_network import LaneKind
 from data_engine.sim.towns import load_town
 
 
+def test_routes_leave_out_connectors_tighter_than_the_car_can_turn():
+    from data_engine.sim.road_network import DRIVABLE_TURN_RADIUS
+
+    net = load_town("netgen07")
+    bend = net.lane_by_id[":93_1_0"]  # 65 deg in 1.9 m: the only movement of its two-road node's right bend
+    assert net.connector_turn_radius(bend) < DRIVABLE_TURN_RADIUS
+    before, after = net.lanes[bend].from_lane, net.lanes[bend].to_lane
+    path = net.shortest_lane_path(before, after)
+    assert path is None or bend not in path  # around the block, or nowhere: never through the bend
+    planner = RoutePlanner(net)
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        route = planner.random_route(rng, min_length=300.0)
+        assert all(net.connector_turn_radius(int(i)) >= DRIVABLE_TURN_RADIUS for i in route.lanes)
+
+
 @pytest.mark.parametrize("town", ["town01", "town02", "town03", "procedural:1"])
 def test_random_routes_are_connected_and_dense(town):
     net = load_town(town)
