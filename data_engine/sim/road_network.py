@@ -29,10 +29,11 @@ from data_engine.sim.vehicle import EgoVehicleConfig
 WAYPOINT_SPACING = 1.0
 STRAIGHT_TURN = math.radians(15.0)  # connector_turn_radius: heading changes below this are straight
 TURN_WINDOW = 3.0  # m, connector_turn_radius: the stretch over which a turn's radius is measured
-# m; routes (shortest_lane_path) do not take a connector needing a tighter turn. 10 % allowance: a 3 m
+# m; routes (shortest_lane_path) avoid a connector needing a tighter turn. 10 % allowance: a 3 m
 # window over CARLA's 5-point connectors reads a vertex's kink as a little tighter than the curve it
 # samples (Town03's :1441_1_0: 4.37 m). Background traffic follows its lanes exactly and still drives them.
 DRIVABLE_TURN_RADIUS = 0.9 * EgoVehicleConfig().min_turn_radius
+UNDRIVABLE_TURN_COST = 1000.0  # m added to a route through such a connector (shortest_lane_path)
 HASH_CELL = 4.0
 
 
@@ -519,8 +520,9 @@ class RoadNetwork:
         the lane, at least ``MIN_LANE_CHANGE_LENGTH`` long) ``LANE_CHANGE_JUNCTION_CLEARANCE`` m
         before the stop line (see :meth:`lane_change_limit`), so a route never changes lanes at a
         stop line (the car would cross one lane's line and enter the junction from the other).
-        Connectors tighter than the ego car can turn (:meth:`connector_turn_radius` below
-        ``DRIVABLE_TURN_RADIUS``) are not moves.
+        A connector tighter than the ego car can turn (:meth:`connector_turn_radius` below
+        ``DRIVABLE_TURN_RADIUS``) costs ``UNDRIVABLE_TURN_COST`` m more: taken only where no other way
+        exists (a two-lane procedural town's right turns from the right lane are all 3.2 m).
         """
         if start == goal:
             return [start]
@@ -550,9 +552,11 @@ class RoadNetwork:
                     if side is not None and self.lane_change_limit(node, side) >= 2.0 + MIN_LANE_CHANGE_LENGTH:
                         moves.append((side, lane_change_cost))
             for nxt, step in moves:
-                if not self.lanes[nxt].routable or self.connector_turn_radius(nxt) < DRIVABLE_TURN_RADIUS:
+                if not self.lanes[nxt].routable:
                     continue
                 new_cost = cost + step
+                if self.connector_turn_radius(nxt) < DRIVABLE_TURN_RADIUS:
+                    new_cost += UNDRIVABLE_TURN_COST
                 if new_cost < best.get(nxt, math.inf) - 1e-9:
                     best[nxt] = new_cost
                     parent[nxt] = node

@@ -6,20 +6,27 @@ from data_engine.sim.road_network import LaneKind
 from data_engine.sim.towns import load_town
 
 
-def test_routes_leave_out_connectors_tighter_than_the_car_can_turn():
+def test_routes_avoid_connectors_tighter_than_the_car_can_turn(monkeypatch):
+    from data_engine.sim import road_network
     from data_engine.sim.road_network import DRIVABLE_TURN_RADIUS
 
     net = load_town("netgen07")
-    bend = net.lane_by_id[":93_1_0"]  # 65 deg in 1.9 m: the only movement of its two-road node's right bend
+    bend = net.lane_by_id[":93_1_0"]  # 65 deg in 1.9 m: the right bend of a two-road node
     assert net.connector_turn_radius(bend) < DRIVABLE_TURN_RADIUS
     before, after = net.lanes[bend].from_lane, net.lanes[bend].to_lane
-    path = net.shortest_lane_path(before, after)
-    assert path is None or bend not in path  # around the block, or nowhere: never through the bend
-    planner = RoutePlanner(net)
-    rng = np.random.default_rng(0)
-    for _ in range(30):
-        route = planner.random_route(rng, min_length=300.0)
-        assert all(net.connector_turn_radius(int(i)) >= DRIVABLE_TURN_RADIUS for i in route.lanes)
+    assert net.shortest_lane_path(before, after) == [before, bend, after]  # the only way: still a route
+
+    def tight_connectors(cost: float) -> int:
+        monkeypatch.setattr(road_network, "UNDRIVABLE_TURN_COST", cost)
+        planner = RoutePlanner(net)
+        rng = np.random.default_rng(0)
+        routes = [planner.random_route(rng, min_length=300.0) for _ in range(40)]
+        return sum(net.connector_turn_radius(int(i)) < DRIVABLE_TURN_RADIUS for r in routes for i in set(r.lanes))
+
+    # The rest of the penalised ones are forced: routes that start or end on a road whose only way
+    # on is the bend (netgen07's tight bends sit at its edge).
+    unpenalised = tight_connectors(0.0)
+    assert unpenalised >= 10 and tight_connectors(1000.0) < 0.7 * unpenalised
 
 
 @pytest.mark.parametrize("town", ["town01", "town02", "town03", "procedural:1"])
