@@ -710,6 +710,32 @@ def perception_accuracy(results: Path) -> list[str]:
     return [main_table(reports, PERCEPTION_RUN, list(PERCEPTION_TESTS)), "", *sources]
 
 
+MAIN_RUN = "perception-main"
+MAIN_TESTS = ("heldout", "procedural91", "procedural92", "netgen07")  # benchmarks/perception_paper_experiment.sh
+
+
+def perception_main(results: Path) -> list[str]:
+    """Issue 12's main run: the held-out test subset (paper-comparable) and the zero-shot towns."""
+    from perception_tables import main_table
+
+    reports = ROOT / "reports"
+    files = [reports / f"{MAIN_RUN}-{t}" / "metrics.json" for t in MAIN_TESTS]
+    sources = _perception_sources(files, f"reports/{MAIN_RUN}-{{test}}/metrics.json")
+    heldout = json.loads(files[0].read_text())
+    train_cfg = heldout.get("train_config", {})
+    lines = [
+        f"Checkpoint sha256 `{str(heldout.get('checkpoint_sha256', ''))[:16]}...`, data fingerprint "
+        f"`{str(heldout.get('data_fingerprint', ''))[:16]}...`, trained at git `{str(heldout.get('git_sha', ''))[:7]}` "
+        f"(variant {train_cfg.get('variant', '?')}, preset {train_cfg.get('preset', '?')}, "
+        f"{train_cfg.get('epochs', '?')} epochs max, patience {train_cfg.get('patience', '?')}).",
+        "",
+        main_table(reports, MAIN_RUN, list(MAIN_TESTS)),
+        "",
+        *sources,
+    ]
+    return lines
+
+
 def perception_ablation(results: Path) -> list[str]:
     from perception_tables import ablation_table
 
@@ -738,6 +764,7 @@ SECTIONS: dict[str, Section] = {
     "policy_speed": Section(policy_speed, "benchmarks/policy_speed.py"),
     "eval_speed": Section(eval_speed, "benchmarks/eval_speed.py"),
     "driving": Section(driving, "mtarl-eval (see the Driving section)"),
+    "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
     "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),
 }
