@@ -723,11 +723,19 @@ def perception_main(results: Path) -> list[str]:
     sources = _perception_sources(files, f"reports/{MAIN_RUN}-{{test}}/metrics.json")
     heldout = json.loads(files[0].read_text())
     train_cfg = heldout.get("train_config", {})
+    fingerprint = heldout.get("data_fingerprint", {})
+    if isinstance(fingerprint, dict):
+        fingerprint = f"{str(fingerprint.get('sha256', ''))[:16]}...` ({fingerprint.get('frames', '?')} frames, " \
+                      f"{fingerprint.get('episodes', '?')} episodes"
+    else:
+        fingerprint = f"{str(fingerprint)[:16]}...`"
+    split = heldout.get("split", {})
     lines = [
         f"Checkpoint sha256 `{str(heldout.get('checkpoint_sha256', ''))[:16]}...`, data fingerprint "
-        f"`{str(heldout.get('data_fingerprint', ''))[:16]}...`, trained at git `{str(heldout.get('git_sha', ''))[:7]}` "
-        f"(variant {train_cfg.get('variant', '?')}, preset {train_cfg.get('preset', '?')}, "
-        f"{train_cfg.get('epochs', '?')} epochs max, patience {train_cfg.get('patience', '?')}).",
+        f"`{fingerprint}), split sha256 `{str(split.get('sha256', ''))[:16]}...`, benchmarked at git "
+        f"`{str(heldout.get('git_sha', ''))[:7]}` (variant {train_cfg.get('variant', '?')}, preset "
+        f"{train_cfg.get('preset', '?')}, at most {train_cfg.get('epochs', '?')} epochs, patience "
+        f"{train_cfg.get('patience', '?')}, batch {train_cfg.get('batch_size', '?')}, lr {train_cfg.get('lr', '?')}).",
         "",
         main_table(reports, MAIN_RUN, list(MAIN_TESTS)),
         "",
