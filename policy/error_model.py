@@ -7,7 +7,12 @@ errors a real checkpoint makes, with the temporal correlation seen in recorded s
   chain over "the prediction is wrong": ``enter`` = P(wrong now | right before), ``stay`` =
   P(wrong now | wrong before), fitted from consecutive frames of the same episode with the same
   true class. ``rate`` is the false-positive (true 0) / false-negative (true 1) rate. A class change
-  starts the chain fresh at its stationary rate.
+  starts the chain fresh at its stationary rate. The chains are also fitted per bin of the flag's
+  true distance (``FLAG_DISTANCE``: the light's, the stop sign's, the nearer of vehicle and
+  pedestrian; bins ``FLAG_EDGES``), because a network misses a red light mostly far away (the main
+  perception run: IoU 92 % within 20 m, 47 % at 20-30 m); a bin with fewer than ``min_frames``
+  frames (or pairs) uses its class's pooled chain. Files without ``flags_by_distance`` sample the
+  pooled chains.
 - **Continuous affordances**: residual ``pred - true`` binned by the true value (distances in 5 m
   bins plus a bin for "nothing within D"; lateral distance and relative angle by signed value);
   each bin keeps mean, std and the lag-1 autocorrelation of the standardised residual. Sampling is
@@ -55,6 +60,21 @@ DEFAULT_EDGES: dict[str, list[float]] = {
     **{name: [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, _D - 1e-3, math.inf]
        for name in ("vehicle_distance", "traffic_light_distance", "stop_sign_distance", "pedestrian_distance")},
 }
+
+
+# The distance a flag's error depends on (hazard: the nearer of the two) and its bins, m.
+FLAG_DISTANCE: dict[str, tuple[str, ...]] = {"red_light": ("traffic_light_distance",),
+                                             "stop_sign": ("stop_sign_distance",),
+                                             "hazard_stop": ("vehicle_distance", "pedestrian_distance")}
+FLAG_EDGES: list[float] = [0.0, 10.0, 20.0, _D - 1e-3, math.inf]
+
+
+def flag_distance(name: str, values: Any) -> Any:
+    """The true distance a flag's error is binned by, from physical values (a table's ``true.*`` columns
+    as a mapping of arrays, or one affordance vector in spec order)."""
+    if isinstance(values, np.ndarray) and values.ndim == 1:
+        return min(float(values[AFFORDANCE_INDEX[d]]) for d in FLAG_DISTANCE[name])
+    return np.min(np.stack([np.asarray(values[d], dtype=np.float64) for d in FLAG_DISTANCE[name]]), axis=0)
 
 
 class ErrorModelError(ValueError):
@@ -118,15 +138,29 @@ def _fit_chain(wrong: np.ndarray, pairs: np.ndarray, fps: float, min_pairs: int)
     return float(pi * (1.0 - lam10)), float(pi + (1.0 - pi) * lam10), n_pairs
 
 
+def _flag_chain(wrong: np.ndarray, mask: np.ndarray, same_episode: np.ndarray, fps: float,
+                min_pairs: int) -> FlagError:
+    """The "prediction is wrong" chain of the frames in ``mask`` (pairs: consecutive frames both in it)."""
+    pair = same_episode.copy()
+    pair[1:] &= mask[1:] & mask[:-1]
+    idx = np.nonzero(pair)[0]
+    enter, stay, n_pairs = _fit_chain(wrong[mask], np.stack([wrong[idx - 1], wrong[idx]]), fps, min_pairs)
+    return FlagError(rate=float(wrong[mask].mean()) if mask.any() else 0.0, enter=enter, stay=stay,
+                     frames=int(mask.sum()), pairs=int(n_pairs))
+
+
 class ErrorModel:
     def __init__(self, flags: dict[str, dict[int, FlagError]], residuals: dict[str, list[ResidualBin]],
-                 meta: dict[str, Any] | None = None) -> None:
+                 meta: dict[str, Any] | None = None,
+                 flags_by_distance: dict[str, dict[int, list[FlagError]]] | None = None) -> None:
         missing = [n for n in CATEGORICAL_NAMES if n not in flags] + [n for n in REGRESSION_NAMES if n not in residuals]
         if missing:
             raise ErrorModelError(f"error model lacks affordance(s) {missing}")
         self.flags = flags
         self.residuals = residuals
         self.meta = meta or {}
+        # per flag and true class: one chain per FLAG_EDGES bin (None: the pooled chains only)
+        self.flags_by_distance = flags_by_distance
 
     # ------------------------------------------------------------------ fitting
     @classmethod
@@ -163,21 +197,26 @@ class ErrorModel:
         same_episode = np.zeros(len(df), dtype=bool)  # row t is the frame right after row t-1, same episode
         same_episode[1:] = (episode[1:] == episode[:-1]) & (frame[1:] == frame[:-1] + 1)
         flags: dict[str, dict[int, FlagError]] = {}
+        by_distance: dict[str, dict[int, list[FlagError]]] = {}
+        truth_columns = {d: df[f"true.{d}"] for names in FLAG_DISTANCE.values() for d in names}
         for name in CATEGORICAL_NAMES:
             true = np.rint(df[f"true.{name}"].to_numpy(np.float64)).astype(int)
             pred = np.rint(df[f"pred.{name}"].to_numpy(np.float64)).astype(int)
             wrong = pred != true
-            per_class = {}
+            distance_bin = np.clip(np.searchsorted(FLAG_EDGES, flag_distance(name, truth_columns), side="right") - 1,
+                                   0, len(FLAG_EDGES) - 2)
+            per_class, per_bin = {}, {}
             for c in (0, 1):
-                mask = true == c
-                pair = same_episode.copy()
-                pair[1:] &= mask[1:] & mask[:-1]
-                idx = np.nonzero(pair)[0]
-                enter, stay, n_pairs = _fit_chain(wrong[mask], np.stack([wrong[idx - 1], wrong[idx]]), fps,
-                                                  min_pairs)
-                per_class[c] = FlagError(rate=float(wrong[mask].mean()) if mask.any() else 0.0, enter=enter,
-                                         stay=stay, frames=int(mask.sum()), pairs=int(n_pairs))
+                pooled = per_class[c] = _flag_chain(wrong, true == c, same_episode, fps, min_pairs)
+                bins = []
+                for k in range(len(FLAG_EDGES) - 1):
+                    fitted = _flag_chain(wrong, (true == c) & (distance_bin == k), same_episode, fps, min_pairs)
+                    bins.append(fitted if fitted.frames >= min_frames and fitted.pairs >= min_pairs else
+                                FlagError(rate=pooled.rate, enter=pooled.enter, stay=pooled.stay,
+                                          frames=fitted.frames, pairs=fitted.pairs))
+                per_bin[c] = bins
             flags[name] = per_class
+            by_distance[name] = per_bin
         residuals: dict[str, list[ResidualBin]] = {}
         for name in REGRESSION_NAMES:
             true = df[f"true.{name}"].to_numpy(np.float64)
@@ -206,7 +245,7 @@ class ErrorModel:
         meta = {"source": source, "frames": len(df), "episodes": len(set(episode)), "fps": float(fps),
                 "fps_values": fps_values, "pairs": int(same_episode.sum()),
                 "towns": sorted(set(df["town"].astype(str))) if "town" in df.columns else []}
-        return cls(flags, residuals, meta)
+        return cls(flags, residuals, meta, by_distance)
 
     @classmethod
     def fit_parquet(cls, path: Path, fps: float | None = None) -> ErrorModel:
@@ -229,7 +268,7 @@ class ErrorModel:
         def num(x: float) -> float | str:
             return x if math.isfinite(x) else ("inf" if x > 0 else "-inf")
 
-        return {
+        data = {
             "format": FORMAT,
             "spec": spec_as_dict(),
             "meta": self.meta,
@@ -237,6 +276,12 @@ class ErrorModel:
             "residuals": {n: [{**vars(b), "lo": num(b.lo), "hi": num(b.hi)} for b in bins]
                           for n, bins in self.residuals.items()},
         }
+        if self.flags_by_distance is not None:
+            data["flags_by_distance"] = {
+                "edges": [num(x) for x in FLAG_EDGES], "distance": {n: list(d) for n, d in FLAG_DISTANCE.items()},
+                **{n: {str(c): [vars(e) for e in bins] for c, bins in per.items()}
+                   for n, per in self.flags_by_distance.items()}}
+        return data
 
     def save(self, path: Path) -> Path:
         path = Path(path)
@@ -259,9 +304,18 @@ class ErrorModel:
             flags = {n: {int(c): FlagError(**e) for c, e in per.items()} for n, per in data["flags"].items()}
             residuals = {n: [ResidualBin(**{**b, "lo": float(b["lo"]), "hi": float(b["hi"])}) for b in bins]
                          for n, bins in data["residuals"].items()}
+            by_distance = None
+            if "flags_by_distance" in data:
+                raw = data["flags_by_distance"]
+                if [float(x) for x in raw["edges"]] != FLAG_EDGES or raw["distance"] != {
+                        n: list(d) for n, d in FLAG_DISTANCE.items()}:
+                    raise ErrorModelError(f"{source}: flags_by_distance has other bins ({raw['edges']}) than this "
+                                          f"code ({FLAG_EDGES}); refit it with `mtarl-policy fit-error-model`")
+                by_distance = {n: {int(c): [FlagError(**e) for e in bins] for c, bins in raw[n].items()}
+                               for n in CATEGORICAL_NAMES}
         except (KeyError, TypeError, ValueError) as exc:
             raise ErrorModelError(f"{source}: malformed error model ({exc})") from exc
-        return cls(flags, residuals, data.get("meta"))
+        return cls(flags, residuals, data.get("meta"), by_distance)
 
     @classmethod
     def load(cls, path: Path) -> ErrorModel:
@@ -317,10 +371,15 @@ class ErrorSampler:
             self._z[name] = z
             lo, hi = _RANGES[name]
             out[k] = min(max(truth[k] + b.mean + b.std * z, lo), hi)
+        by_distance = self.model.flags_by_distance
         for name in CATEGORICAL_NAMES:
             k = AFFORDANCE_INDEX[name]
             c = round(float(truth[k]))
-            e = self.model.flags[name][c]
+            if by_distance is None:
+                e = self.model.flags[name][c]
+            else:  # a change of bin keeps the chain's state (the same object, seen from elsewhere)
+                d = int(np.searchsorted(FLAG_EDGES, flag_distance(name, truth), side="right")) - 1
+                e = by_distance[name][c][min(max(d, 0), len(FLAG_EDGES) - 2)]
             prev = self._flag_state[name]
             u = float(rng.random())
             if prev is None or prev[0] != c:

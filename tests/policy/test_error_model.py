@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from data_engine.affordances import AFFORDANCE_INDEX, LOOKAHEAD_DISTANCE
+from data_engine.affordances import AFFORDANCE_INDEX, AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE
 from policy.env import DrivingEnv, EnvConfig
 from policy.error_model import ErrorModel, ErrorModelError
 from tests.policy.helpers import TINY, predictions_table
@@ -124,3 +124,33 @@ def test_fit_from_a_report_directory(tmp_path) -> None:
     predictions_table().to_parquet(tmp_path / "predictions.parquet")
     model = ErrorModel.fit_parquet(tmp_path)
     assert model.meta["frames"] == 720 and model.meta["fps"] == 10.0
+
+
+def test_flag_errors_depend_on_the_true_distance(tmp_path) -> None:
+    # Red lights missed only beyond 20 m (as the main perception run's: IoU 92 % within 20 m, 47 % beyond).
+    table = predictions_table(n_episodes=8, frames=120, seed=3)
+    red = table["true.red_light"] == 1
+    distance = np.where(red, 5.0 + (table["frame_index"] % 60) * (24.0 / 30.0), 30.0)  # 5 -> 29 m per red run
+    table["true.traffic_light_distance"] = table["pred.traffic_light_distance"] = distance
+    rng = np.random.default_rng(0)
+    table.loc[red, "pred.red_light"] = np.where((distance[red] >= 20.0) & (rng.random(int(red.sum())) < 0.5), 0.0,
+                                                1.0)
+    model = ErrorModel.fit(table, fps=10.0)
+    near, far = model.flags_by_distance["red_light"][1][0], model.flags_by_distance["red_light"][1][2]
+    assert near.rate == 0.0 and far.rate == pytest.approx(0.5, abs=0.1)
+    assert 0.0 < model.flags["red_light"][1].rate < far.rate  # the pooled rate sits in between
+    loaded = ErrorModel.load(model.save(tmp_path / "em.json"))
+    assert loaded.flags_by_distance == model.flags_by_distance
+    sampler = loaded.sampler(np.random.default_rng(1))
+    truth = np.zeros(len(AFFORDANCE_NAMES))
+    truth[AFFORDANCE_INDEX["red_light"]] = 1.0
+    misses = {}
+    for d in (8.0, 25.0):
+        truth[AFFORDANCE_INDEX["traffic_light_distance"]] = d
+        out = [sampler.apply(truth)[AFFORDANCE_INDEX["red_light"]] for _ in range(3000)]
+        misses[d] = 1.0 - float(np.mean(out))
+    assert misses[8.0] == 0.0 and misses[25.0] == pytest.approx(0.5, abs=0.1)
+    # A file written before flags_by_distance existed samples the pooled chains.
+    data = json.loads((tmp_path / "em.json").read_text())
+    del data["flags_by_distance"]
+    assert ErrorModel.from_dict(data).flags_by_distance is None
