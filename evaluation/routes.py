@@ -57,7 +57,6 @@ FORMAT = "mtarl-eval-routes/1"
 PAPER_ROUTE_LENGTH = {"town01": 570.0, "town02": 200.0, "town03": 380.0}
 DEFAULT_ROUTE_LENGTH = 380.0
 MIN_SPEED_LIMIT = 2.0  # m/s; lanes below this are not roads for cars (Town03 "bidirectional")
-MIN_TURN_RADIUS = DRIVABLE_TURN_RADIUS  # m; a connector needing a tighter turn is not driven (road_network)
 LENGTH_TOLERANCE = (0.85, 1.2)
 
 
@@ -192,7 +191,7 @@ class _Candidate:
 def _lane_ok(net: RoadNetwork, index: int) -> bool:
     lane = net.lanes[index]
     return (lane.routable and lane.speed_limit >= MIN_SPEED_LIMIT and lane.direction.lower() != "t"
-            and net.connector_turn_radius(index) >= MIN_TURN_RADIUS)
+            and net.connector_turn_radius(index) >= DRIVABLE_TURN_RADIUS)
 
 
 def _cut(net: RoadNetwork, planner: RoutePlanner, path: list[int], start_s: float,

@@ -27,6 +27,7 @@ The JSON holds the affordance spec it was fitted for; loading it under another s
 
 from __future__ import annotations
 
+import bisect
 import json
 import logging
 import math
@@ -378,7 +379,7 @@ class ErrorSampler:
             if by_distance is None:
                 e = self.model.flags[name][c]
             else:  # a change of bin keeps the chain's state (the same object, seen from elsewhere)
-                d = int(np.searchsorted(FLAG_EDGES, flag_distance(name, truth), side="right")) - 1
+                d = bisect.bisect_right(FLAG_EDGES, flag_distance(name, truth)) - 1  # per step: no array
                 e = by_distance[name][c][min(max(d, 0), len(FLAG_EDGES) - 2)]
             prev = self._flag_state[name]
             u = float(rng.random())

@@ -159,6 +159,7 @@ class RoadNetwork:
         self.stop_sign_lanes: set[int] = set()
         self.lane_by_id = {lane.lane_id: lane.index for lane in lanes}
         self._junction_gap_cache: dict[tuple[int, float], float] = {}
+        self._turn_radius_cache: dict[int, float] = {}
 
     # ------------------------------------------------------------------ build
     def build(self) -> RoadNetwork:
@@ -413,7 +414,7 @@ class RoadNetwork:
         Connectors whose whole heading change is under 15 deg count as straight: CARLA's nets join road
         pieces with connectors of a few cm that carry a kink of 2-7 deg, which a car drives through.
         """
-        cache = self.__dict__.setdefault("_turn_radius", {})
+        cache = self._turn_radius_cache
         if lane_index not in cache:
             cache[lane_index] = self._connector_turn_radius(lane_index)
         return cache[lane_index]

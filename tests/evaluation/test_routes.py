@@ -99,10 +99,11 @@ def test_shipped_route_files_load_and_match_the_paper_lengths(town, length):
     assert all(s.signalised_junctions >= 1 for s in rs.specs)
     if town in ("town03", "netgen07"):  # the built-in towns with stop signs
         assert sum(1 for s in rs.specs if s.stop_signs) >= 4
-    from evaluation.routes import MIN_TURN_RADIUS
+    from data_engine.sim.road_network import DRIVABLE_TURN_RADIUS
 
     net = load_town(town)  # no route takes a connector tighter than the car can turn (netgen07 has 12)
-    assert all(net.connector_turn_radius(net.lane_by_id[lane]) >= MIN_TURN_RADIUS for s in rs.specs for lane in s.lanes)
+    assert all(net.connector_turn_radius(net.lane_by_id[lane]) >= DRIVABLE_TURN_RADIUS
+               for s in rs.specs for lane in s.lanes)
 
 
 def test_a_route_the_planner_now_refuses_is_a_route_file_error(route_file, monkeypatch):
