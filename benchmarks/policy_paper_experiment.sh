@@ -5,7 +5,7 @@
 #   1. main     SAC on `noisy` observations (ground truth through the perception error model fitted from
 #               the main perception run's held-out predictions, ERROR_MODEL), Table II settings, Town03,
 #               60 vehicles, pedestrians, dense reward, STEPS env steps. --train-freq 8 keeps one update per
-#               env step in bursts (1.22x the env steps/s of train_freq 1 with SBX, BENCHMARKS.md): 1M steps
+#               env step in bursts (1.2-1.6x the env steps/s of train_freq 1 with SBX, BENCHMARKS.md): 1M steps
 #               in ~1.7 h of the machine alone, so the run fits one 3-hour session. The run's config,
 #               progress.csv, reward curve and learning-curve table go to REPORTS/policy/sac-noisy.
 #   2. eval     the full grid (Town01/02/03 x 10 routes x 20/40/60 vehicles x 3 repeats) of the trained

@@ -21,7 +21,7 @@ N workers run the env in ``SubprocVecEnv`` processes; SAC then takes N gradient 
 step (``train_freq=1, gradient_steps=N``), keeping one update per env step as in the paper.
 ``train_freq=K`` keeps that ratio in bursts: K vector steps, then K x N gradient steps. SBX runs a
 burst as one jitted ``fori_loop`` over one sampled batch of K x N x batch_size transitions, so the
-per-call cost (dispatch, replay sampling) is paid once per burst: 1.3-1.4x the env steps/s at K=8
+per-call cost (dispatch, replay sampling) is paid once per burst: 1.2-1.6x the env steps/s at K=8
 here (BENCHMARKS.md); the policy then acts with parameters up to K-1 updates old.
 """
 
@@ -72,7 +72,7 @@ class TrainConfig(DictConfig):  # from_dict: config_io.config_from_dict (unknown
     steps: int = option(1_000_000, "total env steps (all workers)")
     workers: int = option(1, "env processes (SubprocVecEnv); N updates per vector step")
     train_freq: int = option(1, "vector steps between update bursts of train_freq x workers gradient steps "
-                                "(one update per env step either way; 8 is ~1.3x faster with sbx)")
+                                "(one update per env step either way; 8 is 1.2-1.6x faster with sbx)")
     seed: int = option(0, "seed of SAC and of the workers' episodes")
     learning_rate: float = option(3e-4, "Adam learning rate", cli="--lr")
     buffer_size: int = option(400_000, "replay buffer transitions")
