@@ -7,10 +7,11 @@
 #               60 vehicles, pedestrians, dense reward, STEPS env steps. --train-freq 8 keeps one update per
 #               env step in bursts (1.2-1.6x the env steps/s of train_freq 1 with SBX, BENCHMARKS.md): 1M steps
 #               in ~1.7 h of the machine alone, so the run fits one 3-hour session. The run's config,
-#               progress.csv, reward curve and learning-curve table go to REPORTS/policy/sac-noisy.
+#               progress.csv, reward curve and learning-curve table go to REPORTS/policy/sac-noisy-dense.
 #   2. eval     the full grid (Town01/02/03 x 10 routes x 20/40/60 vehicles x 3 repeats) of the trained
 #               policy on `noisy` and on `ground_truth`, and of the rule agent on `noisy`
-#               (REPORTS/driving/{sac-noisy,sac-ground_truth,rule-noisy}); compare-60 beside them.
+#               (REPORTS/driving/{sac_noisy-noisy,sac_noisy-ground_truth,rule-noisy}: <agent>-<observation>,
+#               the agent named after its training run); compare-noisy-60 beside them.
 #   3. sparse   Table VII: the same run with --reward sparse (R_rule dropped), same budget, and its grid.
 #   4. predicted (needs PERCEPTION, a perception checkpoint on this machine) the paper's setting: SAC and
 #               the rule agent on `predicted` observations, density 60, one repeat, and compare-sources
@@ -52,8 +53,8 @@ train() {  # train RUN EXTRA...
     --checkpoint-every "$CHECKPOINT_EVERY" --keep-models-every "$KEEP_MODELS_EVERY" --out "$run" \
     --no-progress "${resume[@]}" "$@"
 }
-publish() {  # publish RUN: config, progress and curves into REPORTS/policy/RUN (never the models)
-  local run=$RUNS/$1 out=$REPORTS/policy/$1
+publish() {  # publish RUN NAME: config, progress and curves into REPORTS/policy/NAME (never the models)
+  local run=$RUNS/$1 out=$REPORTS/policy/$2
   mkdir -p "$out"
   cp "$run/config.json" "$run/progress.csv" "$out/"
   [ -f "$run/reward_curve.png" ] && cp "$run/reward_curve.png" "$out/"
@@ -74,30 +75,31 @@ grid() {  # grid OUT AGENT OBSERVATION EXTRA...
 
 if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
   train sac-noisy
-  publish sac-noisy
+  publish sac-noisy sac-noisy-dense
 fi
 if [ "$STAGE" = all ] || [ "$STAGE" = eval ]; then
   sac="sac:$RUNS/sac-noisy/final.zip"
-  grid "$REPORTS/driving/sac-noisy" "$sac" noisy
-  grid "$REPORTS/driving/sac-ground_truth" "$sac" ground_truth
+  grid "$REPORTS/driving/sac_noisy-noisy" "$sac" noisy
+  grid "$REPORTS/driving/sac_noisy-ground_truth" "$sac" ground_truth
   grid "$REPORTS/driving/rule-noisy" rule noisy
   "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-noisy-60" \
-    --names rule-noisy sac-noisy sac-ground_truth -- "$REPORTS/driving/rule-noisy" "$REPORTS/driving/sac-noisy" "$REPORTS/driving/sac-ground_truth" > /dev/null
+    --names rule-noisy sac_noisy-noisy sac_noisy-ground_truth -- "$REPORTS/driving/rule-noisy" \
+    "$REPORTS/driving/sac_noisy-noisy" "$REPORTS/driving/sac_noisy-ground_truth" > /dev/null
 fi
 if [ "$STAGE" = sparse ]; then
   train sac_sparse-noisy --reward sparse
-  publish sac_sparse-noisy
+  publish sac_sparse-noisy sac-noisy-sparse
   "$BIN/mtarl-policy" plot --run "dense=$RUNS/sac-noisy" --run "sparse=$RUNS/sac_sparse-noisy" \
-    --out "$REPORTS/policy/sac_sparse-noisy/reward_curves_dense_vs_sparse.png"
-  grid "$REPORTS/driving/sac_sparse-noisy" "sac:$RUNS/sac_sparse-noisy/final.zip" noisy
+    --out "$REPORTS/policy/sac-noisy-sparse/reward_curves_dense_vs_sparse.png"
+  grid "$REPORTS/driving/sac_sparse_noisy-noisy" "sac:$RUNS/sac_sparse-noisy/final.zip" noisy
 fi
 if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; then
   [ -f "$PERCEPTION" ] || { echo "error: PERCEPTION=$PERCEPTION is not a perception checkpoint" >&2; exit 2; }
   densities=(60)
   REPEATS=1
   grid "$REPORTS/driving/rule-predicted" rule predicted
-  grid "$REPORTS/driving/sac-predicted" "sac:$RUNS/sac-noisy/final.zip" predicted
+  grid "$REPORTS/driving/sac_noisy-predicted" "sac:$RUNS/sac-noisy/final.zip" predicted
   "$BIN/mtarl-policy" compare-sources --agent "sac:$RUNS/sac-noisy/final.zip" --town town03 --vehicles 60 \
     --error-model "$ERROR_MODEL" --perception-checkpoint "$PERCEPTION" --episodes 5 --max-steps 1000 \
-    --out "$REPORTS/policy/noisy_vs_predicted.json"
+    --out "$REPORTS/policy/noisy_vs_predicted-sac_noisy.json"
 fi

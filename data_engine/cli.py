@@ -80,10 +80,14 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _generate_config(args: argparse.Namespace):
-    from data_engine.config_cli import config_from_args
+    from dataclasses import replace
+
+    from data_engine.config_cli import apply_overrides, config_from_args
     from data_engine.dataset.generate import GenerateConfig, tiny_config
 
     base = tiny_config(args.out) if args.tiny else GenerateConfig(out=args.out)
+    if args.expert:
+        base = replace(base, expert=apply_overrides(base.expert, args.expert, "--expert"))
     return config_from_args(GenerateConfig, args, base=base)
 
 
@@ -181,6 +185,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("generate", help="expert driving -> sharded LeRobot v3.0 datasets")
     add_config_arguments(p, GenerateConfig)  # one option per GenerateConfig field
     p.add_argument("--tiny", action="store_true", help="tiny sensors (64x32 cameras, 8x128 LiDAR) for smoke tests")
+    p.add_argument("--expert", action="append", default=[], metavar="KEY=VALUE",
+                   help="an ExpertConfig field (JSON value), repeatable: --expert offset_rate=0.4")
     p.set_defaults(func=_cmd_generate)
     p = sub.add_parser("validate", help="check a generation or shard: schema, values, files, frame counts")
     p.add_argument("path")

@@ -126,3 +126,23 @@ def config_from_args[T](cls: type[T], args: argparse.Namespace, base: T | None =
              if hasattr(args, dest_prefix + f.name)}
     values = (dataclasses.asdict(base) if base is not None else {}) | given  # type: ignore[call-overload]
     return config_from_dict(cls, values, where="command line")
+
+
+def apply_overrides[T](config: T, pairs: Collection[str], where: str) -> T:
+    """``config`` with ``KEY=VALUE`` overrides applied (VALUE parsed as JSON, else taken as a string):
+    ``apply_overrides(ExpertConfig(), ["offset_rate=0.4", "offset_range=[0.3,1.0]"], "--expert")``.
+
+    For nested configs that have no options of their own; ValueError names the bad pair or field.
+    """
+    import json
+
+    values: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, text = pair.partition("=")
+        if not sep or not key:
+            raise ValueError(f"{where}: expected KEY=VALUE, got {pair!r}")
+        try:
+            values[key.strip()] = json.loads(text)
+        except json.JSONDecodeError:
+            values[key.strip()] = text
+    return config_from_dict(type(config), dataclasses.asdict(config) | values, where=where)  # type: ignore[call-overload]

@@ -10,6 +10,14 @@ stops at its end, for fixed evaluation routes).
 Noise injection (short, temporally correlated steering/throttle perturbations with natural
 recovery, as in CIL/TransFuser data collection) makes lateral offsets and heading errors
 non-trivial. The *clean* expert action is what gets recorded; the perturbed one is executed.
+
+Lane-offset excursions (``offset_rate`` > 0, off by default) widen the lateral-distance label's
+range, which the short perturbations leave narrow (88 % of the main perception run's frames had
+|offset| < 0.2 m, and its lateral head learned "about 0"): now and then the executed steering
+tracks the route centre shifted sideways by a drawn offset, slewed in and out at ``offset_slew``
+(so heading errors come with it), held for ``offset_hold`` seconds and clamped so the car's body
+stays inside its lane (no off-lane events); it returns to the centre before junctions. The
+recorded action is still the clean one, toward the centre.
 """
 
 from __future__ import annotations
@@ -44,6 +52,12 @@ class ExpertConfig(DictConfig):
     noise_steer: tuple[float, float] = (0.06, 0.2)  # at <= 5 m/s; scaled by 5 / v above (same lateral effect)
     noise_long: float = 0.3
     noise_junction_margin: float = 20.0
+    offset_rate: float = 0.0  # lane-offset excursions started per second (0: none)
+    offset_junction_margin: float = 8.0  # m: none starts, and a running one ends, this close to a junction
+    offset_range: tuple[float, float] = (0.3, 1.0)  # m, |target offset| drawn in it, then clamped to the lane
+    offset_hold: tuple[float, float] = (2.0, 6.0)  # s at the offset before returning to the centre
+    offset_slew: float = 0.4  # m/s: how fast the tracked offset moves toward its target
+    offset_lane_margin: float = 0.1  # m kept between the car's side and its lane's edge
     pedestrian_caution: float = 4.5  # m from the route centre: walkers this close ahead are yielded to
     replan_min_length: float = 250.0
     replan: bool = True  # False: never replace the route (fixed evaluation routes) ...
@@ -61,6 +75,14 @@ class ExpertConfig(DictConfig):
         lo, hi = self.noise_duration
         if not 0 < lo <= hi:
             raise ValueError(f"ExpertConfig.noise_duration must be (low, high) with 0 < low <= high, got {lo, hi}")
+        if self.offset_rate < 0:
+            raise ValueError(f"ExpertConfig.offset_rate must be >= 0, got {self.offset_rate}")
+        for name in ("offset_range", "offset_hold"):
+            lo, hi = getattr(self, name)
+            if not 0 <= lo <= hi:
+                raise ValueError(f"ExpertConfig.{name} must be (low, high) with 0 <= low <= high, got {lo, hi}")
+        if self.offset_slew <= 0:
+            raise ValueError(f"ExpertConfig.offset_slew must be > 0 m/s, got {self.offset_slew}")
 
 
 class ExpertDriver:
@@ -77,6 +99,10 @@ class ExpertDriver:
         self._yellow: tuple[int, bool] | None = None  # (connector, go) latched at the first yellow seen
         self.replans = 0
         self.noise_events = 0
+        self._offset = 0.0  # m, + left: the lateral offset the executed steering tracks now
+        self._offset_target = 0.0
+        self._offset_left = 0.0  # s the target is held
+        self.offset_events = 0
 
     # ------------------------------------------------------------------ control
     def act(self, dt: float) -> tuple[EgoControl, EgoControl]:
@@ -84,9 +110,41 @@ class ExpertDriver:
         self._maybe_replan()
         clean = EgoControl(self._steer(), self._longitudinal(dt))
         executed = self._perturb(clean, dt)
+        if self.config.offset_rate > 0:
+            self._update_offset(dt)
+            if self._offset != 0.0:
+                # Executed steering toward the shifted centre, the short perturbation on top of it.
+                executed = EgoControl(executed.steer - clean.steer + self._steer(self._offset), executed.long).clipped()
         return clean, executed
 
-    def _steer(self) -> float:
+    def _update_offset(self, dt: float) -> None:
+        """Start, hold and end lane-offset excursions; slew the tracked offset toward its target."""
+        cfg, world = self.config, self.world
+        near_junction = (world.next_connector_distance(cfg.offset_junction_margin) is not None
+                         or world.affordances().in_junction)
+        if self._offset_left > 0.0:
+            self._offset_left -= dt
+            if self._offset_left <= 0.0 or near_junction:
+                self._offset_left, self._offset_target = 0.0, 0.0
+        elif self._offset == 0.0 and not near_junction and self.rng.random() < cfg.offset_rate * dt:
+            sign = 1.0 if self.rng.random() < 0.5 else -1.0
+            self._offset_target = sign * float(self.rng.uniform(*cfg.offset_range))
+            self._offset_left = float(self.rng.uniform(*cfg.offset_hold))
+            self.offset_events += 1
+        lane = world.network.lanes[int(world.extended_route.lane[world.track_index])]
+        fit = max(0.0, (lane.width - world.ego.cfg.width) / 2.0 - cfg.offset_lane_margin)
+        target = max(-fit, min(fit, self._offset_target))
+        step = cfg.offset_slew * dt
+        self._offset += max(-step, min(step, target - self._offset))
+        if abs(self._offset) < 1e-6:
+            self._offset = 0.0
+
+    @property
+    def lane_offset(self) -> float:
+        """The lateral offset (m, + left) the executed steering tracks now (0 outside excursions)."""
+        return self._offset
+
+    def _steer(self, offset: float = 0.0) -> float:
         world, cfg = self.world, self.config
         ego = world.ego
         route = world.route
@@ -94,7 +152,9 @@ class ExpertDriver:
         lookahead = max(4.0, 2.0 + cfg.lookahead_time * ego.speed)
         # Pure pursuit from the rear axle toward the route point ``lookahead`` ahead.
         rear = ego.cfg.wheelbase / 2.0
-        tx, ty, _ = route.point_at(min(s_centre + lookahead, route.length))
+        tx, ty, heading = route.point_at(min(s_centre + lookahead, route.length))
+        if offset:  # the target point shifted to the left (+) or right (-) of the centre line
+            tx, ty = tx - offset * math.sin(heading), ty + offset * math.cos(heading)
         rx, ry = ego.x - rear * math.cos(ego.yaw), ego.y - rear * math.sin(ego.yaw)
         dx, dy = tx - rx, ty - ry
         c, s = math.cos(ego.yaw), math.sin(ego.yaw)

@@ -18,6 +18,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from data_engine.config_cli import apply_overrides
+from data_engine.expert import ExpertConfig
 from perception.split import SplitConfig
 
 logger = logging.getLogger(__name__)
@@ -38,6 +40,8 @@ class Generation:
     weather: str = "random"
     episodes_per_shard: int = 10
     workers: int = 2
+    # ExpertConfig overrides of this generation (e.g. {"offset_rate": 0.4}), passed as --expert KEY=VALUE
+    expert: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not self.name or "/" in self.name:
@@ -49,6 +53,10 @@ class Generation:
         for key in ("episodes", "frames_per_episode", "episodes_per_shard", "workers"):
             if getattr(self, key) < 1:
                 raise ValueError(f"Generation {self.name}: {key} must be >= 1, got {getattr(self, key)}")
+        apply_overrides(ExpertConfig(), self._expert_pairs(), f"Generation {self.name}: expert")  # fail early
+
+    def _expert_pairs(self) -> list[str]:
+        return [f"{key}={json.dumps(value)}" for key, value in sorted(self.expert.items())]
 
     @property
     def frames(self) -> int:
@@ -61,7 +69,8 @@ class Generation:
                 "--vehicles", *map(str, self.vehicles), "--pedestrian-rate", f"{self.pedestrian_rate:g}",
                 "--weather", self.weather, "--workers", str(self.workers),
                 "--episodes-per-shard", str(self.episodes_per_shard), "--seed", str(self.seed),
-                "--out", str(Path(data_root) / self.name), "--resume", *extra]
+                "--out", str(Path(data_root) / self.name), "--resume",
+                *(arg for pair in self._expert_pairs() for arg in ("--expert", pair)), *extra]
 
     def is_complete(self, data_root: Path) -> bool:
         """manifest.json lists every planned frame (the data engine rewrites it after each shard)."""

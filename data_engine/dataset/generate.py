@@ -27,6 +27,7 @@ import queue
 import shutil
 import time
 from collections.abc import Iterator, Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -35,6 +36,7 @@ from tqdm import tqdm
 
 import data_engine
 from data_engine.affordances import spec_as_dict
+from data_engine.config_io import config_from_dict
 from data_engine.dataset.columns import class_balance
 from data_engine.dataset.config import GenerateConfig, tiny_config
 from data_engine.dataset.episode import EpisodeRunner, frame_vectors, mcap_record
@@ -52,6 +54,7 @@ from data_engine.dataset.schema import (
     repo_id_for,
     shard_complete,
 )
+from data_engine.expert import ExpertConfig
 from data_engine.jsonio import dumps, write_json
 from data_engine.sim.towns import load_town, town_label
 
@@ -265,6 +268,15 @@ def generate(config: GenerateConfig) -> dict:
     if previous is not None and previous.get("plan") not in (None, config.plan_dict()):
         raise ValueError(f"{manifest_path}: this directory holds a generation with a different plan (towns, "
                          "episodes, seed, workers, sizes ...); use a new --out")
+    if previous is not None and previous.get("config") is not None:
+        # The expert drives every label (e.g. lane-offset excursions): a resume must not mix two experts.
+        # Compared as configs, so a field added since (with its default) is not a difference.
+        old_expert = config_from_dict(ExpertConfig, previous["config"].get("expert", {}), where=f"{manifest_path}: "
+                                      "config.expert")
+        if old_expert != config.expert:
+            changed = sorted(k for k, v in asdict(config.expert).items() if asdict(old_expert)[k] != v)
+            raise ValueError(f"{manifest_path}: this directory holds a generation with another expert config "
+                             f"(fields {changed} differ); use a new --out")
     if busy and not config.resume and not sibling_slice:
         raise FileExistsError(f"{out}: output directory is not empty (use --resume to continue a generation)")
     out.mkdir(parents=True, exist_ok=True)

@@ -97,3 +97,40 @@ def test_expert_does_not_turn_into_a_junction_it_can_no_longer_yield_at():
     assert collisions == []
     assert world.route_progress > 300.0
     assert world.bg_collision_count == 0
+
+
+def _lateral_run(offset_rate: float, seed: int = 1, steps: int = 1500) -> tuple[np.ndarray, list, ExpertDriver]:
+    world = World.from_config(WorldConfig(town="town03", traffic=TrafficConfig(num_vehicles=20)))
+    expert = ExpertDriver(world, ExpertConfig(offset_rate=offset_rate))
+    expert.reset(np.random.default_rng(seed))
+    world.reset(seed, route=expert.plan_route())
+    lateral, events, fits = [], [], []
+    for _ in range(steps):
+        executed = expert.act(1.0 / world.config.control_hz)[1]
+        for _ in range(world.config.control_interval):
+            events += [e.as_dict() for e in world.step(executed).events if e.kind != EventKind.DESTINATION]
+        lane = world.network.lanes[int(world.extended_route.lane[world.track_index])]
+        fits.append(abs(expert.lane_offset) <= (lane.width - world.ego.cfg.width) / 2.0)
+        lateral.append(world.affordances().lateral_distance)
+    assert all(fits), "the tracked offset left the room the lane has beside the car"
+    return np.abs(np.array(lateral)), events, expert
+
+
+def test_lane_offset_excursions_widen_the_lateral_label_without_events():
+    """The main perception run's lateral head learned "about 0" because the expert drives centred; the
+    excursions drive held offsets of up to ~0.7 m inside the lane, so the label spreads, and still no
+    off-lane / off-road / collision / rule event fires."""
+    centred, events_centred, _ = _lateral_run(0.0)
+    wide, events, expert = _lateral_run(0.4)
+    assert events_centred == [] and events == [], events or events_centred
+    assert expert.offset_events >= 5
+    assert np.median(wide) > 2 * np.median(centred)
+    assert (wide > 0.3).mean() > max(0.2, 2 * (centred > 0.3).mean())  # seed 1: 35 % vs 13 % of the steps
+
+
+def test_lane_offset_config_is_validated_and_off_by_default():
+    assert ExpertConfig().offset_rate == 0.0
+    with pytest.raises(ValueError, match="offset_range"):
+        ExpertConfig(offset_range=(1.0, 0.5))
+    with pytest.raises(ValueError, match="offset_slew"):
+        ExpertConfig(offset_slew=0.0)

@@ -125,3 +125,21 @@ def test_a_data_root_of_generations_expands_to_their_shards(tmp_path):
     assert find_shards([tmp_path / "root" / "a"]) == found[:1]
     with pytest.raises(FileNotFoundError):
         find_shards([tmp_path / "root" / "cache"])
+
+
+def test_the_offsets_plan_is_the_session_plan_with_lane_offset_excursions(tmp_path):
+    session, offsets = load_plan(PLANS / "paper-session.json"), load_plan(PLANS / "paper-session-offsets.json")
+    assert len(offsets.generations) == len(session.generations)
+    for g, base in zip(offsets.generations, session.generations, strict=True):
+        assert g.expert == {"offset_rate": 0.3}
+        assert replace(g, expert={}) == base
+        command = g.command(tmp_path)
+        assert command[command.index("--expert") + 1] == "offset_rate=0.3"
+    assert offsets.split == session.split
+
+
+def test_a_generation_with_an_unknown_expert_field_is_refused():
+    bad = _tiny_plan()
+    bad["generations"][0]["expert"] = {"ofset_rate": 0.3}
+    with pytest.raises(ValueError, match="ofset_rate"):
+        DataPlan.from_dict(bad)

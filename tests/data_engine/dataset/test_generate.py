@@ -252,3 +252,25 @@ def test_workers_exit_when_the_parent_is_killed(tmp_path):
         for p in workers:
             if p.is_running():
                 p.kill()
+
+
+def test_expert_overrides_reach_the_manifest_and_a_resume_keeps_them(tmp_path, capsys):
+    """``--expert KEY=VALUE`` sets ExpertConfig fields (lane-offset excursions for lateral-label
+    diversity); the manifest records them, and resuming with another expert is refused, not mixed."""
+    from data_engine import cli
+
+    out = tmp_path / "gen"
+    base = ["generate", "--tiny", "--town", TOWN[0], "--episodes", "1", "--frames-per-episode", "2", "--vehicles",
+            "2", "--out", str(out)]
+    assert cli.main([*base, "--expert", "offset_rate=0.5", "--expert", "offset_range=[0.2, 0.6]"]) == 0
+    expert = json.loads((out / "manifest.json").read_text())["config"]["expert"]
+    assert expert["offset_rate"] == 0.5 and expert["offset_range"] == [0.2, 0.6]
+    capsys.readouterr()
+    assert cli.main([*base, "--resume", "--expert", "offset_rate=0.1"]) == 2
+    assert "another expert config" in capsys.readouterr().err
+    assert cli.main([*base, "--resume", "--expert", "offset_rate=0.5", "--expert", "offset_range=[0.2,0.6]"]) == 0
+    assert cli.main([*base, "--resume", "--expert", "offset_rat=0.5"]) == 2
+    err = capsys.readouterr().err
+    assert "--expert" in err and "offset_rat" in err
+    assert cli.main([*base, "--resume", "--expert", "offset_rate"]) == 2
+    assert "KEY=VALUE" in capsys.readouterr().err
