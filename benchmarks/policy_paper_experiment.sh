@@ -9,9 +9,10 @@
 #               in ~1.7 h of the machine alone, so the run fits one 3-hour session. The run's config,
 #               progress.csv, reward curve and learning-curve table go to REPORTS/policy/sac-noisy-dense.
 #   2. eval     the full grid (Town01/02/03 x 10 routes x 20/40/60 vehicles x 3 repeats) of the trained
-#               policy on `noisy` and on `ground_truth`, and of the rule agent on `noisy`
-#               (REPORTS/driving/{sac_noisy-noisy,sac_noisy-ground_truth,rule-noisy}: <agent>-<observation>,
-#               the agent named after its training run); compare-noisy-60 beside them.
+#               policy on `noisy` (without and with the safety wrapper) and on `ground_truth`, and of the
+#               rule agent on `noisy`
+#               (REPORTS/driving/{sac_noisy-noisy,sac_noisy_shield-noisy,sac_noisy-ground_truth,rule-noisy}:
+#               <agent>-<observation>, the agent named after its training run); compare-noisy-60 beside them.
 #   3. sparse   Table VII: the same run with --reward sparse (R_rule dropped), same budget, and its grid.
 #   4. predicted (needs PERCEPTION, a perception checkpoint on this machine) the paper's setting: SAC and
 #               the rule agent on `predicted` observations, density 60, one repeat, and compare-sources
@@ -82,9 +83,11 @@ if [ "$STAGE" = all ] || [ "$STAGE" = eval ]; then
   grid "$REPORTS/driving/sac_noisy-noisy" "$sac" noisy
   grid "$REPORTS/driving/sac_noisy-ground_truth" "$sac" ground_truth
   grid "$REPORTS/driving/rule-noisy" rule noisy
+  grid "$REPORTS/driving/sac_noisy_shield-noisy" "$sac" noisy --safety-wrapper
   "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-noisy-60" \
-    --names rule-noisy sac_noisy-noisy sac_noisy-ground_truth -- "$REPORTS/driving/rule-noisy" \
-    "$REPORTS/driving/sac_noisy-noisy" "$REPORTS/driving/sac_noisy-ground_truth" > /dev/null
+    --names rule-noisy sac_noisy-noisy sac_noisy_shield-noisy sac_noisy-ground_truth -- \
+    "$REPORTS/driving/rule-noisy" "$REPORTS/driving/sac_noisy-noisy" "$REPORTS/driving/sac_noisy_shield-noisy" \
+    "$REPORTS/driving/sac_noisy-ground_truth" > /dev/null
 fi
 if [ "$STAGE" = sparse ]; then
   train sac_sparse-noisy --reward sparse
