@@ -14,8 +14,9 @@
 #               (REPORTS/driving/{sac_noisy-noisy,sac_noisy_shield-noisy,sac_noisy-ground_truth,rule-noisy}:
 #               <agent>-<observation>, the agent named after its training run); compare-noisy-60 beside them.
 #   3. sparse   Table VII: the same run with --reward sparse (R_rule dropped), same budget, and its grid.
-#   4. predicted (needs PERCEPTION, a perception checkpoint on this machine) the paper's setting: SAC and
-#               the rule agent on `predicted` observations, density 60, one repeat, and compare-sources
+#   4. predicted (needs PERCEPTION, a perception checkpoint on this machine) the paper's setting: SAC (also
+#               with the safety wrapper) and the rule agent on `predicted` observations, density 60, one
+#               repeat (~7 control steps/s per worker: rendering + perception), and compare-sources
 #               (same policy, same seeds, noisy vs predicted: how far the error model is from the model).
 #
 #   bash benchmarks/policy_paper_experiment.sh                       # main + eval (+ predicted with PERCEPTION)
@@ -102,6 +103,7 @@ if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; 
   REPEATS=1
   grid "$REPORTS/driving/rule-predicted" rule predicted
   grid "$REPORTS/driving/sac_noisy-predicted" "sac:$RUNS/sac-noisy/final.zip" predicted
+  grid "$REPORTS/driving/sac_noisy_shield-predicted" "sac:$RUNS/sac-noisy/final.zip" predicted --safety-wrapper
   "$BIN/mtarl-policy" compare-sources --agent "sac:$RUNS/sac-noisy/final.zip" --town town03 --vehicles 60 \
     --error-model "$ERROR_MODEL" --perception-checkpoint "$PERCEPTION" --episodes 5 --max-steps 1000 \
     --out "$REPORTS/policy/noisy_vs_predicted-sac_noisy.json"

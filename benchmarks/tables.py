@@ -639,8 +639,9 @@ def driving(results: Path) -> list[str]:
     missing = [d for d in dirs if not (d / "eval_info.json").is_file()]
     if missing:
         raise MissingResult(", ".join(str(d.relative_to(ROOT)) + "/eval_info.json" for d in missing))
-    # Trained agents' grids where they exist (reports/driving/sac*-<observation>/), after the baselines.
-    dirs += sorted(d for d in (ROOT / "reports" / "driving").glob("sac*-*") if (d / "eval_info.json").is_file())
+    # Trained agents on ground truth where they exist (reports/driving/sac*-ground_truth/), after the baselines.
+    trained = (ROOT / "reports" / "driving").glob("sac*-ground_truth")
+    dirs += sorted(d for d in trained if (d / "eval_info.json").is_file())
     names = [str(d.relative_to(ROOT)) for d in dirs]
     lines = [
         f"Generated from {', '.join(f'`{d}`' for d in names)} (`eval_info.json` + `config.json`; "
@@ -655,6 +656,41 @@ def driving(results: Path) -> list[str]:
         "",
         *termination_table(dirs),
     ]
+
+
+# Perception in the loop (issue 10): agents on noisy / predicted observations, the same agent on ground truth.
+PERCEPTION_LOOP_DIRS = (
+    "reports/driving/rule-noisy",
+    "reports/driving/rule-predicted",
+    "reports/driving/sac_noisy-ground_truth",
+    "reports/driving/sac_noisy-noisy",
+    "reports/driving/sac_noisy_shield-noisy",
+    "reports/driving/sac_noisy-predicted",
+    "reports/driving/sac_noisy_shield-predicted",
+)
+
+
+def driving_perception(results: Path) -> list[str]:
+    """Grids with perception in the loop, where they exist (a grid not run yet is named as missing)."""
+    from driving_tables import driving_table
+
+    dirs = [ROOT / d for d in PERCEPTION_LOOP_DIRS if (ROOT / d / "eval_info.json").is_file()]
+    if not dirs:
+        raise MissingResult(", ".join(f"{d}/eval_info.json" for d in PERCEPTION_LOOP_DIRS))
+    absent = [Path(d).name for d in PERCEPTION_LOOP_DIRS if not (ROOT / d / "eval_info.json").is_file()]
+    lines = [
+        f"Generated from {', '.join(f'`{d.relative_to(ROOT)}`' for d in dirs)} (density 60; `noisy` grids have 3 "
+        "repeats, `predicted` grids 1, so their ± is 0). Directory = `<agent>-<observation>`; `sac_noisy` is SAC "
+        "trained on `noisy` observations (`reports/policy/sac-noisy-dense/`), `_shield` with the safety wrapper."
+        + (f" Not run yet: {', '.join(f'`{a}`' for a in absent)}." if absent else ""),
+        "",
+        driving_table(dirs, 60, source_column=True),
+        "",
+        "How the episodes of each whole grid ended:",
+        "",
+        *termination_table(dirs),
+    ]
+    return lines
 
 
 def termination_table(dirs: list[Path]) -> list[str]:
@@ -675,8 +711,7 @@ def termination_table(dirs: list[Path]) -> list[str]:
         sha = str(info.get("provenance", {}).get("git_sha", ""))[:7] or "unknown"
         rows.append(
             [
-                # a SAC agent is a checkpoint path: name the row by its directory, as the driving table does
-                episodes[0]["agent"] if episodes and not str(episodes[0]["agent"]).startswith("sac:") else d.name,
+                d.name,  # <agent>-<observation>: one agent's grids on several sources stay apart
                 str(len(episodes)),
                 *(str(counts.get(k, 0)) for k in kinds),
                 f"{wall:,.0f} s",
@@ -772,6 +807,7 @@ SECTIONS: dict[str, Section] = {
     "policy_speed": Section(policy_speed, "benchmarks/policy_speed.py"),
     "eval_speed": Section(eval_speed, "benchmarks/eval_speed.py"),
     "driving": Section(driving, "mtarl-eval (see the Driving section)"),
+    "driving_perception": Section(driving_perception, "bash benchmarks/policy_paper_experiment.sh (eval, predicted)"),
     "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
     "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),

@@ -201,6 +201,7 @@ def test_benchmarks_md_is_generated_from_the_committed_results() -> None:
 
 
 def test_termination_table_counts_episode_ends(tmp_path: Path) -> None:
+    """Rows are named by directory (<agent>-<observation>), so the rule agent on noisy and on predicted differ."""
     run = tmp_path / "rule-ground_truth"
     run.mkdir()
     episodes = [{"agent": "rule", "termination": t, "wall_seconds": 2.0, "steps": 500}
@@ -209,7 +210,7 @@ def test_termination_table_counts_episode_ends(tmp_path: Path) -> None:
     lines = tables.termination_table([run])
     assert lines[0] == ("| agent | episodes | route_completed | red_light_violation | episode wall time | "
                         "control steps/s per worker | source |")
-    assert lines[2] == "| rule | 3 | 2 | 1 | 6 s | 250 | `rule-ground_truth/eval_info.json` @ abc1234 |"
+    assert lines[2] == "| rule-ground_truth | 3 | 2 | 1 | 6 s | 250 | `rule-ground_truth/eval_info.json` @ abc1234 |"
 
 
 def test_write_result_keeps_the_sha_measured_when_head_moves(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
