@@ -19,6 +19,8 @@
 # Every step is skipped when its output exists, so rerunning continues where it stopped:
 #   bash benchmarks/perception_paper_experiment.sh                 # everything (many hours on 2 cores)
 #   STAGE=data bash benchmarks/perception_paper_experiment.sh      # one stage: data | main | ablation | ab
+#   PLAN=perception/plans/paper-session-offsets.json DATA=data/paper-session-offsets MAIN=perception-offsets \
+#     MAIN_EPOCHS=5 STAGE=main bash benchmarks/perception_paper_experiment.sh   # the lane-offset data's main run
 #   PLAN=perception/plans/smoke.json TINY=1 DATA=/tmp/smoke RUNS=/tmp/smoke/runs REPORTS=/tmp/smoke/reports \
 #     BUDGET=2 MAIN_EPOCHS=1 bash benchmarks/perception_paper_experiment.sh   # smoke test in minutes
 # Disk: the preprocessed caches are ~117 KB/frame for the cpu default (8.6 GB for the pool), ~270 KB/frame
@@ -31,6 +33,7 @@ DATA=${DATA:-data/paper}
 RUNS=${RUNS:-runs}
 REPORTS=${REPORTS:-reports}
 CACHE=${CACHE:-$DATA/cache}
+MAIN=${MAIN:-perception-main}  # the main run's name: RUNS/MAIN, REPORTS/MAIN-heldout, REPORTS/MAIN-<town>
 MAIN_EPOCHS=${MAIN_EPOCHS:-20}  # an upper bound (and the cosine schedule's length); --patience stops earlier
 PATIENCE=${PATIENCE:-2}
 BUDGET=${BUDGET:-3000}          # steps of every equal-budget run (the earlier ablation used 400)
@@ -79,12 +82,12 @@ compare() {  # compare OUT REPORT...
 
 # --- 2. main run -----------------------------------------------------------------------------------------
 if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
-  train perception-main --variant transfuser --epochs "$MAIN_EPOCHS" --patience "$PATIENCE"
-  bench perception-main
+  train "$MAIN" --variant transfuser --epochs "$MAIN_EPOCHS" --patience "$PATIENCE"
+  bench "$MAIN"
   # The policy's noisy observations: the error model fitted from the held-out predictions, written into the
   # report (a few KB, committed with it) so the SAC main run does not need the checkpoint, which is never committed.
-  [ -f "$REPORTS/perception-main-heldout/error_model.json" ] || "$BIN/mtarl-policy" fit-error-model \
-    --predictions "$REPORTS/perception-main-heldout" --out "$REPORTS/perception-main-heldout/error_model.json"
+  [ -f "$REPORTS/$MAIN-heldout/error_model.json" ] || "$BIN/mtarl-policy" fit-error-model \
+    --predictions "$REPORTS/$MAIN-heldout" --out "$REPORTS/$MAIN-heldout/error_model.json"
 fi
 
 # --- 3. equal-budget ablation (Table III) ----------------------------------------------------------------
@@ -118,7 +121,7 @@ if [ "$STAGE" = all ] || [ "$STAGE" = ab ]; then
       "$REPORTS/ab-image128x576-$test" "$REPORTS/ab-signal-view64-$test"
   done
 fi
-echo "done: reports in $REPORTS (perception-main-heldout, perception-main-<town>, perception-ablation-*, perception-image-ab-*)"
+echo "done: reports in $REPORTS ($MAIN-heldout, $MAIN-<town>, perception-ablation-*, perception-image-ab-*)"
 if [ "$STAGE" = all ]; then  # the BENCHMARKS.md tables, copied from the reports by a script
   "$BIN/python" benchmarks/perception_tables.py --layout paper --reports "$REPORTS" --tests heldout "${ZERO_SHOT[@]//:/}" \
     > "$REPORTS/perception-paper-tables.md"
