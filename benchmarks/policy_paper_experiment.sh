@@ -23,6 +23,9 @@
 #   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | eval | sparse | predicted
 #   STEPS=3000 LEARNING_STARTS=500 RUNS=/tmp/p/runs REPORTS=/tmp/p/reports REPEATS=1 DENSITIES=20 \
 #     TOWNS=town01 bash benchmarks/policy_paper_experiment.sh        # smoke test in minutes
+# The whole script is one { ... } block: bash parses it before running any of it, so editing this file while a
+# stage runs (hours) cannot change what the running copy does next.
+{
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
@@ -108,3 +111,5 @@ if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; 
     --error-model "$ERROR_MODEL" --perception-checkpoint "$PERCEPTION" --episodes 5 --max-steps 1000 \
     --out "$REPORTS/policy/noisy_vs_predicted-sac_noisy.json"
 fi
+exit
+}
