@@ -42,6 +42,8 @@ AMBIENT_BINS: tuple[float, ...] = (0.0, 0.55, 0.65, math.inf)  # WeatherConfig.a
 NOISE_BINS: tuple[float, ...] = (0.0, 1.0, 2.0, math.inf)  # WeatherConfig.noise_std is U(0, 3) 8-bit levels
 SUN_BINS: tuple[float, ...] = (0.0, 35.0, 55.0, 90.0)  # WeatherConfig.sun_elevation_deg is U(20, 75)
 LIGHT_STATES: tuple[str, ...] = ("none", "green", "yellow", "red", "red_or_yellow")
+LATERAL_BINS: tuple[float, ...] = (0.0, 0.2, 0.5, 1.0, math.inf)  # |true lateral offset| (m)
+ANGLE_BINS: tuple[float, ...] = (0.0, 0.03, 0.1, 0.3, math.inf)  # |true relative angle| (rad)
 CONTINUITY_M: tuple[float, float] = (-1.0, 8.0)  # d(prev) - d(now) of one light over one frame at <= 12 m/s, 2 Hz
 
 
@@ -117,6 +119,33 @@ def _binned(values: np.ndarray, edges: tuple[float, ...]) -> list[tuple[str, np.
     return groups
 
 
+def pose_scores(true: np.ndarray, pred: np.ndarray) -> dict[str, list[dict[str, Any]]]:
+    """Lateral offset and heading error by the size of the true value, with how much of it the prediction
+    follows: a head that always predicts ~0 has a small MAE where most frames are centred (the expert drives
+    the lane centre) and an error as large as the offset itself where it matters. Per group: n, MAE,
+    mean |true|, mean |pred|, the signed mean of pred - true relative to the truth's sign (negative:
+    toward 0), and the slope of pred on true (1: follows it, 0: ignores it)."""
+    true = np.asarray(true, dtype=np.float64)
+    pred = np.asarray(pred, dtype=np.float64)
+    out: dict[str, list[dict[str, Any]]] = {}
+    for name, edges in (("lateral_distance", LATERAL_BINS), ("relative_angle", ANGLE_BINS)):
+        k = AFFORDANCE_INDEX[name]
+        t, p = true[:, k], pred[:, k]
+        rows = []
+        for label, mask in [("all", np.ones(len(t), dtype=bool)), *_binned(np.abs(t), edges)]:
+            tm, pm = t[mask], p[mask]
+            n = int(mask.sum())
+            slope = float(np.polyfit(tm, pm, 1)[0]) if n >= 3 and tm.std() > 1e-9 else math.nan
+            rows.append({"group": label, "n": n,
+                         "mae": float(np.mean(np.abs(pm - tm))) if n else math.nan,
+                         "mean_abs_true": float(np.mean(np.abs(tm))) if n else math.nan,
+                         "mean_abs_pred": float(np.mean(np.abs(pm))) if n else math.nan,
+                         "bias_outward": float(np.mean((pm - tm) * np.sign(tm))) if n else math.nan,
+                         "slope": slope})
+        out[name] = rows
+    return out
+
+
 def compute_breakdown(frames: Mapping[str, np.ndarray], true: np.ndarray, pred: np.ndarray) -> dict[str, Any]:
     """All breakdowns of one benchmark. ``frames``: ``AffordanceDataset.frame_table()`` (+ ``light_state``);
     ``true`` / ``pred``: (N, 9) physical units (categoricals 0/1). Predicted distances are clipped to D first,
@@ -138,6 +167,7 @@ def compute_breakdown(frames: Mapping[str, np.ndarray], true: np.ndarray, pred: 
                                                        for label, mask in _binned(np.asarray(frames[key]), edges)]
     towns = np.asarray(frames["town"])
     out["by_town"] = [{"group": str(t)} | group_scores(towns == t, true, pred) for t in sorted(set(towns.tolist()))]
+    out["by_pose"] = pose_scores(true, pred)
     return out
 
 
@@ -181,4 +211,17 @@ def breakdown_markdown(breakdown: Mapping[str, Any], digits: int = 2) -> list[st
         lines += table(rows, f"By weather: {key}")
     if breakdown.get("by_town"):
         lines += table(breakdown["by_town"], "By town")
+    for name, rows in breakdown.get("by_pose", {}).items():
+        unit = "m" if name == "lateral_distance" else "rad"
+        lines += [f"### `{name}` by its true size ({unit})", "",
+                  f"| abs(true) ({unit}) | n | MAE | mean abs(true) | mean abs(pred) | bias outward "
+                  "| slope pred on true |",
+                  "|---|---:|---:|---:|---:|---:|---:|"]
+        lines += [f"| {r['group']} | {r['n']} | {cell(r['mae'])} | {cell(r['mean_abs_true'])} | "
+                  f"{cell(r['mean_abs_pred'])} | {cell(r['bias_outward'])} | {cell(r['slope'])} |" for r in rows]
+        lines += [""]
+    if breakdown.get("by_pose"):
+        lines += ["Bias outward: mean of (pred - true) x sign(true), negative when predictions fall toward 0; slope: "
+                  "least-squares slope of pred on true within the group (1 follows the truth, 0 ignores it). A "
+                  "small overall MAE can hide a head that predicts ~0: look at the large-offset rows.", ""]
     return lines

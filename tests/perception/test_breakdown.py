@@ -102,3 +102,28 @@ def test_signal_view_config_is_validated_and_the_model_takes_the_taller_input():
     with torch.no_grad():
         out = model(torch.zeros(2, 3, cfg.input_height, 128), torch.zeros(2, 3, 64, 64))
     assert out["logits"]["red_light"].shape == (2, 2)
+
+
+def test_pose_scores_expose_a_lateral_head_that_predicts_zero():
+    """The main perception run's lateral MAE looked fine (most frames centred) while its head ignored the
+    offset; the by-size rows show it: slope ~0 and an error as large as the offset where it is large."""
+    from data_engine.affordances import AFFORDANCE_INDEX
+    from perception.breakdown import breakdown_markdown, pose_scores
+
+    rng = np.random.default_rng(0)
+    true = np.zeros((400, 9))
+    true[:, AFFORDANCE_INDEX["lateral_distance"]] = np.concatenate([rng.uniform(-0.1, 0.1, 300),
+                                                                    rng.uniform(0.5, 0.9, 100)])
+    true[:, AFFORDANCE_INDEX["relative_angle"]] = rng.uniform(-0.2, 0.2, 400)
+    pred = true.copy()
+    pred[:, AFFORDANCE_INDEX["lateral_distance"]] = rng.normal(0.0, 0.02, 400)  # ignores the offset
+    rows = {r["group"]: r for r in pose_scores(true, pred)["lateral_distance"]}
+    assert rows["all"]["n"] == 400 and rows["0–0.2"]["n"] == 300 and rows["0.5–1"]["n"] == 100
+    assert rows["0.5–1"]["mae"] > 0.45 and rows["0.5–1"]["bias_outward"] < -0.45
+    assert abs(rows["all"]["slope"]) < 0.1
+    angle = {r["group"]: r for r in pose_scores(true, pred)["relative_angle"]}
+    assert angle["all"]["mae"] == 0.0 and abs(angle["all"]["slope"] - 1.0) < 1e-9  # a perfect head: slope 1
+    text = "\n".join(breakdown_markdown({"by_pose": pose_scores(true, pred)}))
+    assert "`lateral_distance` by its true size (m)" in text
+    table = [line for line in text.splitlines() if line.startswith("| 0.5–1 |")]
+    assert table and table[0].count("|") == 8  # 7 columns: no stray pipes in the cells
