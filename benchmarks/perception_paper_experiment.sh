@@ -25,6 +25,8 @@
 #     BUDGET=2 MAIN_EPOCHS=1 bash benchmarks/perception_paper_experiment.sh   # smoke test in minutes
 # Disk: the preprocessed caches are ~117 KB/frame for the cpu default (8.6 GB for the pool), ~270 KB/frame
 # at 128x576 and ~185 KB/frame with the signal view.
+# One { ... } block: bash parses it before running any of it, so editing this file during a stage is safe.
+{
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
@@ -127,3 +129,5 @@ if [ "$STAGE" = all ]; then  # the BENCHMARKS.md tables, copied from the reports
     > "$REPORTS/perception-paper-tables.md"
   echo "tables: $REPORTS/perception-paper-tables.md"
 fi
+exit
+}
