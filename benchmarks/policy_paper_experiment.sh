@@ -98,7 +98,10 @@ if [ "$STAGE" = sparse ]; then
   publish sac_sparse-noisy sac-noisy-sparse
   "$BIN/mtarl-policy" plot --run "dense=$RUNS/sac-noisy" --run "sparse=$RUNS/sac_sparse-noisy" \
     --out "$REPORTS/policy/sac-noisy-sparse/reward_curves_dense_vs_sparse.png"
-  grid "$REPORTS/driving/sac_sparse_noisy-noisy" "sac:$RUNS/sac_sparse-noisy/final.zip" noisy
+  grid "$REPORTS/driving/sac_sparse-noisy" "sac:$RUNS/sac_sparse-noisy/final.zip" noisy
+  "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-sparse-60" \
+    --names sac_noisy-noisy sac_sparse-noisy -- "$REPORTS/driving/sac_noisy-noisy" "$REPORTS/driving/sac_sparse-noisy" \
+    > /dev/null  # Table VII: dense vs sparse shaping, same budget, same observations
 fi
 if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; then
   [ -f "$PERCEPTION" ] || { echo "error: PERCEPTION=$PERCEPTION is not a perception checkpoint" >&2; exit 2; }

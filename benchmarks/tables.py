@@ -665,6 +665,7 @@ PERCEPTION_LOOP_DIRS = (
     "reports/driving/sac_noisy-ground_truth",
     "reports/driving/sac_noisy-noisy",
     "reports/driving/sac_noisy_shield-noisy",
+    "reports/driving/sac_sparse-noisy",
     "reports/driving/sac_noisy-predicted",
     "reports/driving/sac_noisy_shield-predicted",
 )
