@@ -1,0 +1,71 @@
+"""What held the car when a grid's ``no_progress`` episodes ended: replays them (episodes are seeded, so a
+replay is the same episode) and records the world's stopping constraint when the counter started.
+
+    .venv/bin/python benchmarks/no_progress_causes.py reports/driving/sac_noisy-noisy
+
+writes ``<grid>/no_progress_causes.json``: per episode the constraint kind (``red_light``, ``vehicle``, ... or
+``none``), its distance from where the car must stand (the world suspends the counter only within
+``WorldConfig.no_progress_hold_distance``, 6 m; a stop sign within 10 m) and the observed flags, plus a summary.
+Needs the grid's ``episodes/`` records and its agent (a SAC checkpoint on this machine).
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from evaluation.records import read_all_episodes, write_json_atomic
+from evaluation.routes import load_routes
+from evaluation.runner import build_grid, load_route_sets, make_env, read_config_json, resolve_route_files
+from policy.agents import load_agent
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("grid", type=Path, help="an mtarl-eval output directory with episodes/")
+    args = parser.parse_args()
+    config, _ = read_config_json(args.grid / "config.json")
+    records = [e["record"] for e in read_all_episodes(args.grid)]
+    stalled = [r for r in records if r["termination"] == "no_progress"]
+    grid = {s.key: s for s in build_grid(config, load_route_sets(resolve_route_files(config)))}
+    agent = load_agent(config.agent)
+    envs: dict = {}
+    rows = []
+    for record in stalled:
+        spec = grid[f"{record['town']}/{record['route_id']}/{record['density']}/{record['repeat']}"]
+        key = (spec.town, spec.density)
+        if key not in envs:
+            envs[key] = make_env(config, spec.town, spec.density, spec.cap_steps)
+        env = envs[key]
+        obs, info = env.reset(seed=spec.seed, options={"route": load_routes(spec.route_file).routes[spec.route_index]})
+        agent.reset(spec.seed)
+        cause: dict = {"kind": "unknown"}
+        for _ in range(spec.cap_steps):
+            obs, _, terminated, truncated, info = env.step(agent.act(obs, info))
+            if env.world.no_progress_steps == 1:  # the counter (re)started: what holds the car now
+                c = env.world.stopping_constraint()
+                cause = {"kind": str(c.kind) if c else "none", "distance_m": round(c.distance, 2) if c else None,
+                         "observed_flags": dict(zip(("red_light", "stop_sign", "hazard_stop"),
+                                                    obs[6:9].round().astype(int).tolist(), strict=True))}
+            if terminated or truncated:
+                break
+        rows.append({"episode": spec.key, "reproduced": info["termination"] == "no_progress", **cause})
+    kinds = collections.Counter(r["kind"] for r in rows)
+    summary = {"episodes": len(records), "no_progress": len(rows), "reproduced": sum(r["reproduced"] for r in rows),
+               "by_kind": dict(kinds.most_common()), "distance_m_p10_p50_p90": {
+                   k: np.percentile([r["distance_m"] for r in rows if r["kind"] == k and r["distance_m"] is not None],
+                                    [10, 50, 90]).round(1).tolist()
+                   for k in kinds if any(r["kind"] == k and r["distance_m"] is not None for r in rows)}}
+    write_json_atomic(args.grid / "no_progress_causes.json", {"grid": str(args.grid), "agent": config.agent,
+                                                               "summary": summary, "episodes": rows})
+    print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
