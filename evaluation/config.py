@@ -14,7 +14,7 @@ OBSERVATIONS = ("ground_truth", "noisy", "predicted")
 AGENT_KINDS = ("expert", "rule", "random")
 # Fields that define the episodes' content; a --resume or merge refuses a config differing in them.
 IDENTITY_FIELDS = ("agent", "observation", "perception", "error_model", "pedestrians", "seed", "time_cap_base_s",
-                   "time_cap_min_speed_mps", "no_progress_steps", "trajectory_stride")
+                   "time_cap_min_speed_mps", "no_progress_steps", "trajectory_stride", "no_progress_light_hold")
 
 
 def episode_seed(base_seed: int, town: str, route_id: str, density: int, repeat: int) -> int:
@@ -63,6 +63,9 @@ class EvalConfig:
     time_cap_base_s: float = option(60.0, "s; time cap = base + route length / min speed", cli="--time-cap-base")
     time_cap_min_speed_mps: float = option(2.0, "m/s", cli="--time-cap-min-speed")
     no_progress_steps: int = option(50, "the paper's \"stuck for more than N steps\"")
+    no_progress_light_hold: float | None = option(
+        None, "m: standing this close to a red light's stand point is waiting, not 'no progress' (default: the "
+              "world's 6 m); a sensitivity option")
     trajectory_stride: int = option(5, "ego x, y, speed kept every N control steps (plots)")
     workers: int = option(1, "worker processes (episodes in parallel)")
     # torch intra-op threads per worker (SAC / perception in the loop). 1: the grid is parallel over
@@ -95,6 +98,9 @@ class EvalConfig:
             raise ValueError(f"EvalConfig.densities must be non-negative vehicle counts, got {self.densities}")
         if len(set(self.densities)) != len(self.densities):
             raise ValueError(f"EvalConfig.densities has duplicates: {self.densities}")
+        if self.no_progress_light_hold is not None and not self.no_progress_light_hold >= 0:
+            raise ValueError("EvalConfig.no_progress_light_hold must be >= 0 m or None, "
+                             f"got {self.no_progress_light_hold}")
         for name in ("repeats", "workers", "num_shards", "trajectory_stride", "no_progress_steps", "torch_threads"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"EvalConfig.{name} must be >= 1, got {getattr(self, name)}")

@@ -187,7 +187,8 @@ def make_env(config: EvalConfig, town: str, density: int, max_steps: int) -> Any
                                 observation=config.observation, perception_checkpoint=config.perception,
                                 error_model=config.error_model,
                                 max_episode_steps=max_steps, replan_at_destination=False,
-                                no_progress_steps=config.no_progress_steps, safety_wrapper=config.safety_wrapper))
+                                no_progress_steps=config.no_progress_steps, safety_wrapper=config.safety_wrapper,
+                                no_progress_light_hold=config.no_progress_light_hold))
 
 
 def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: EvalConfig,

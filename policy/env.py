@@ -134,6 +134,9 @@ class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
     replan_at_destination: bool = option(True, "plan a new route at the destination; --no-replan: end there "
                                                "(ROUTE_COMPLETED)", cli="--replan")
     no_progress_steps: int = option(50, "control steps without progress before NO_PROGRESS")
+    no_progress_light_hold: float | None = option(
+        None, "m before a red light's stand point within which standing is not 'no progress' (default: the "
+              "world's 6 m hold window; WorldConfig.no_progress_light_hold_distance)")
     # the CLI's --reward sets reward.shaping (nested configs have no options of their own)
     reward: RewardConfig = field(default_factory=RewardConfig)
     safety_wrapper: bool = option(False, "brake for observed red lights / stops / hazards")
@@ -176,7 +179,8 @@ class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
                                             "ambient_pedestrians_per_minute": 0.0}
         return WorldConfig(town=self.town, map_seed=self.map_seed,
                            traffic=TrafficConfig(num_vehicles=self.num_vehicles),
-                           route_min_length=self.route_min_length, **peds)
+                           route_min_length=self.route_min_length,
+                           no_progress_light_hold_distance=self.no_progress_light_hold, **peds)
 
 
 def observation_space() -> spaces.Box:

@@ -79,6 +79,11 @@ class WorldConfig(DictConfig):
     # the time cap (red team R1). The expert stands 3-4 m short (p95), CAL's rule agent 2-5 m; the reward's
     # I_free uses the same 6 m (policy.reward.RewardConfig.hold_distance).
     no_progress_hold_distance: float = 6.0
+    # m: the same window for a red light, when given (None: no_progress_hold_distance). A red light turns green
+    # by itself, so a wider window cannot be parked in for ever as a stop sign's could (Roach treats a red light
+    # within 18 m as "not a free road"); SAC on noisy observations stands 8-13 m short of the 6 m window
+    # (benchmarks/no_progress_causes.py). An option for evaluation sensitivity runs; the default is unchanged.
+    no_progress_light_hold_distance: float | None = None
 
     def __post_init__(self) -> None:
         if not 0.0 < self.dt <= 0.2:
@@ -94,6 +99,9 @@ class WorldConfig(DictConfig):
         if not self.no_progress_hold_distance >= 0:
             raise ValueError("WorldConfig.no_progress_hold_distance must be >= 0 m, "
                              f"got {self.no_progress_hold_distance}")
+        if self.no_progress_light_hold_distance is not None and not self.no_progress_light_hold_distance >= 0:
+            raise ValueError("WorldConfig.no_progress_light_hold_distance must be >= 0 m or None, "
+                             f"got {self.no_progress_light_hold_distance}")
         if self.max_pedestrians < 0:
             raise ValueError(f"WorldConfig.max_pedestrians must be >= 0, got {self.max_pedestrians}")
 
@@ -371,6 +379,8 @@ class World:
         stalling (SAC crept in from 10 m and stood ~7.9 m out; the counter had run since 10 m, so the episode
         ended 0-5 s after a stop the world counted, and it never learnt to drive off)."""
         hold = self.config.no_progress_hold_distance
+        if kind == ConstraintKind.RED_LIGHT and self.config.no_progress_light_hold_distance is not None:
+            return self.config.no_progress_light_hold_distance
         return max(hold, STOP_SIGN_WINDOW) if kind == ConstraintKind.STOP_SIGN else hold
 
     # ------------------------------------------------------------------ ego bookkeeping

@@ -1,12 +1,14 @@
 """The world's public oracle queries: pure (order-independent, cached per state) and correct."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from data_engine.sim.oracle import ConstraintKind, StoppingConstraint
 from data_engine.sim.vehicle import EgoControl
+from data_engine.sim.world import WorldConfig
 from tests.data_engine.sim.helpers import find_connector, follow_control, quiet_world, route_through
 
 HOLD = EgoControl(0.0, -1.0)
@@ -163,3 +165,26 @@ def test_no_progress_counts_when_parked_far_behind_what_holds_the_car():
     c = world.stopping_constraint()
     assert c is not None and c.kind == ConstraintKind.VEHICLE and c.distance > 15.0
     assert world.no_progress_steps == 60
+
+
+def test_a_wider_red_light_hold_window_is_an_option_and_the_default_is_unchanged():
+    """SAC on noisy observations stands 8-13 m before red lights, outside the 6 m window (no_progress_causes.py);
+    ``no_progress_light_hold_distance`` widens the window for red lights only (they turn green by themselves)."""
+    results = {}
+    for hold in (None, 15.0):
+        world, conn = _world(light=True)
+        if hold is not None:
+            world.config = replace(world.config, no_progress_light_hold_distance=hold)
+        line_s = world.route.lane_entry_s[1]
+        world.place_ego(line_s - 10.0 - world.ego.cfg.length / 2)  # 10 m short of the stop line
+        _set_signal(world, conn, "r")
+        assert world.no_progress_steps == 0
+        for _ in range(30 * world.config.control_interval):
+            world.step(HOLD)
+            _set_signal(world, conn, "r")
+        c = world.stopping_constraint()
+        assert c is not None and c.kind == ConstraintKind.RED_LIGHT and 6.0 < c.distance < 15.0
+        results[hold] = world.no_progress_steps
+    assert results == {None: 30, 15.0: 0}
+    with pytest.raises(ValueError, match="no_progress_light_hold_distance"):
+        WorldConfig(no_progress_light_hold_distance=-1.0)
