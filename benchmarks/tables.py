@@ -694,6 +694,28 @@ def driving_perception(results: Path) -> list[str]:
     return lines
 
 
+LIGHT_HOLD_DIRS = tuple(f"reports/driving/light-hold-15/{d}" for d in ("rule-noisy", "sac_noisy-noisy",
+                                                                        "sac_noisy-ground_truth"))
+
+
+def driving_light_hold(results: Path) -> list[str]:
+    """The same agents with the no-progress hold window at red lights widened to 15 m (a sensitivity run)."""
+    from driving_tables import driving_table
+
+    dirs = [ROOT / d for d in LIGHT_HOLD_DIRS]
+    missing = [d for d in dirs if not (d / "eval_info.json").is_file()]
+    if missing:
+        raise MissingResult(", ".join(f"{d.relative_to(ROOT)}/eval_info.json" for d in missing))
+    return [
+        f"Generated from {', '.join(f'`{d.relative_to(ROOT)}`' for d in dirs)} (`--no-progress-light-hold 15`, "
+        "density 60, 3 repeats):",
+        "",
+        driving_table(dirs, 60, source_column=True),
+        "",
+        *termination_table(dirs),
+    ]
+
+
 def termination_table(dirs: list[Path]) -> list[str]:
     """Episode ends per agent over the whole grid, and the summed episode wall time (not the grid's clock time)."""
     runs = []
@@ -809,6 +831,7 @@ SECTIONS: dict[str, Section] = {
     "eval_speed": Section(eval_speed, "benchmarks/eval_speed.py"),
     "driving": Section(driving, "mtarl-eval (see the Driving section)"),
     "driving_perception": Section(driving_perception, "bash benchmarks/policy_paper_experiment.sh (eval, predicted)"),
+    "driving_light_hold": Section(driving_light_hold, "mtarl-eval run ... --no-progress-light-hold 15"),
     "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
     "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),
