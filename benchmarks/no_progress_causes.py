@@ -5,7 +5,8 @@ replay is the same episode) and records the world's stopping constraint when the
 
 writes ``<grid>/no_progress_causes.json``: per episode the constraint kind (``red_light``, ``vehicle``, ... or
 ``none``), its distance from where the car must stand (the world suspends the counter only within
-``WorldConfig.no_progress_hold_distance``, 6 m; a stop sign within 10 m) and the observed flags, plus a summary.
+``WorldConfig.no_progress_hold_distance``, 6 m; a stop sign within 10 m) and the flags of the observation the
+agent acted on then, plus a summary. The replay runs the evaluation's own episode loop (``run_episode``).
 Needs the grid's ``episodes/`` records and its agent (a SAC checkpoint on this machine).
 """
 
@@ -16,13 +17,35 @@ import collections
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from evaluation.records import read_all_episodes, write_json_atomic
 from evaluation.routes import load_routes
-from evaluation.runner import build_grid, load_route_sets, make_env, read_config_json, resolve_route_files
+from evaluation.runner import (
+    build_grid,
+    load_route_sets,
+    make_env,
+    read_config_json,
+    resolve_route_files,
+    run_episode,
+)
 from policy.agents import load_agent
+
+
+class _Watching:
+    """The agent, keeping the observation it last acted on (run_episode's ``on_frame`` sees only ``info``)."""
+
+    def __init__(self, agent: Any) -> None:
+        self.agent, self.observation = agent, None
+
+    def reset(self, seed: int) -> None:
+        self.agent.reset(seed)
+
+    def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
+        self.observation = observation
+        return self.agent.act(observation, info)
 
 
 def main() -> int:
@@ -33,7 +56,7 @@ def main() -> int:
     records = [e["record"] for e in read_all_episodes(args.grid)]
     stalled = [r for r in records if r["termination"] == "no_progress"]
     grid = {s.key: s for s in build_grid(config, load_route_sets(resolve_route_files(config)))}
-    agent = load_agent(config.agent)
+    agent = _Watching(load_agent(config.agent))
     envs: dict = {}
     rows = []
     for record in stalled:
@@ -42,19 +65,20 @@ def main() -> int:
         if key not in envs:
             envs[key] = make_env(config, spec.town, spec.density, spec.cap_steps)
         env = envs[key]
-        obs, info = env.reset(seed=spec.seed, options={"route": load_routes(spec.route_file).routes[spec.route_index]})
-        agent.reset(spec.seed)
         cause: dict = {"kind": "unknown"}
-        for _ in range(spec.cap_steps):
-            obs, _, terminated, truncated, info = env.step(agent.act(obs, info))
-            if env.world.no_progress_steps == 1:  # the counter (re)started: what holds the car now
+
+        def on_frame(info: dict, env: Any = env, cause: dict = cause) -> None:
+            if env.world.no_progress_steps == 1 and agent.observation is not None:  # the counter (re)started
                 c = env.world.stopping_constraint()
-                cause = {"kind": str(c.kind) if c else "none", "distance_m": round(c.distance, 2) if c else None,
-                         "observed_flags": dict(zip(("red_light", "stop_sign", "hazard_stop"),
-                                                    obs[6:9].round().astype(int).tolist(), strict=True))}
-            if terminated or truncated:
-                break
-        rows.append({"episode": spec.key, "reproduced": info["termination"] == "no_progress", **cause})
+                flags = agent.observation[6:9].round().astype(int).tolist()
+                cause.clear()
+                cause.update(kind=str(c.kind) if c else "none", distance_m=round(c.distance, 2) if c else None,
+                             observed_flags=dict(zip(("red_light", "stop_sign", "hazard_stop"), flags, strict=True)))
+
+        # The evaluation's own episode loop, so the replay is the recorded episode (same seed, route, cap).
+        replay, _ = run_episode(env, agent, load_routes(spec.route_file).routes[spec.route_index], spec, config,
+                                {}, on_frame=on_frame)
+        rows.append({"episode": spec.key, "reproduced": replay["termination"] == "no_progress", **cause})
     kinds = collections.Counter(r["kind"] for r in rows)
     summary = {"episodes": len(records), "no_progress": len(rows), "reproduced": sum(r["reproduced"] for r in rows),
                "by_kind": dict(kinds.most_common()), "distance_m_p10_p50_p90": {

@@ -632,30 +632,36 @@ def eval_speed(results: Path) -> list[str]:
     ]
 
 
-def driving(results: Path) -> list[str]:
+def _driving_grids(dirs: list[Path], note: str, ended: str | None) -> list[str]:
+    """The density-60 driving table of ``dirs`` and how their episodes ended (``ended``: the line above that
+    table, None for none); ``note`` follows the list of sources."""
     from driving_tables import driving_table
 
-    dirs = [ROOT / d for d in DRIVING_DIRS]
+    return [
+        f"Generated from {', '.join(f'`{d.relative_to(ROOT)}`' for d in dirs)} {note}",
+        "",
+        driving_table(dirs, 60, source_column=True),
+        "",
+        *([ended, ""] if ended else []),
+        *termination_table(dirs),
+    ]
+
+
+def _require(dirs: list[Path]) -> None:
     missing = [d for d in dirs if not (d / "eval_info.json").is_file()]
     if missing:
-        raise MissingResult(", ".join(str(d.relative_to(ROOT)) + "/eval_info.json" for d in missing))
+        raise MissingResult(", ".join(f"{d.relative_to(ROOT)}/eval_info.json" for d in missing))
+
+
+def driving(results: Path) -> list[str]:
+    dirs = [ROOT / d for d in DRIVING_DIRS]
+    _require(dirs)
     # Trained agents on ground truth where they exist (reports/driving/sac*-ground_truth/), after the baselines.
     trained = (ROOT / "reports" / "driving").glob("sac*-ground_truth")
     dirs += sorted(d for d in trained if (d / "eval_info.json").is_file())
-    names = [str(d.relative_to(ROOT)) for d in dirs]
-    lines = [
-        f"Generated from {', '.join(f'`{d}`' for d in names)} (`eval_info.json` + `config.json`; "
-        "mean ± std over the repeats, density 60):",
-        "",
-        driving_table(dirs, 60, source_column=True),
-    ]
-    return [
-        *lines,
-        "",
-        "How the episodes of each whole grid (all towns and densities) ended, and their summed episode wall time:",
-        "",
-        *termination_table(dirs),
-    ]
+    return _driving_grids(dirs, "(`eval_info.json` + `config.json`; mean ± std over the repeats, density 60):",
+                          "How the episodes of each whole grid (all towns and densities) ended, and their summed "
+                          "episode wall time:")
 
 
 # Perception in the loop (issue 10): agents on noisy / predicted observations, the same agent on ground truth.
@@ -673,25 +679,15 @@ PERCEPTION_LOOP_DIRS = (
 
 def driving_perception(results: Path) -> list[str]:
     """Grids with perception in the loop, where they exist (a grid not run yet is named as missing)."""
-    from driving_tables import driving_table
-
     dirs = [ROOT / d for d in PERCEPTION_LOOP_DIRS if (ROOT / d / "eval_info.json").is_file()]
     if not dirs:
         raise MissingResult(", ".join(f"{d}/eval_info.json" for d in PERCEPTION_LOOP_DIRS))
     absent = [Path(d).name for d in PERCEPTION_LOOP_DIRS if not (ROOT / d / "eval_info.json").is_file()]
-    lines = [
-        f"Generated from {', '.join(f'`{d.relative_to(ROOT)}`' for d in dirs)} (density 60; `noisy` grids have 3 "
-        "repeats, `predicted` grids 1, so their ± is 0). Directory = `<agent>-<observation>`; `sac_noisy` is SAC "
-        "trained on `noisy` observations (`reports/policy/sac-noisy-dense/`), `_shield` with the safety wrapper."
-        + (f" Not run yet: {', '.join(f'`{a}`' for a in absent)}." if absent else ""),
-        "",
-        driving_table(dirs, 60, source_column=True),
-        "",
-        "How the episodes of each whole grid ended:",
-        "",
-        *termination_table(dirs),
-    ]
-    return lines
+    note = ("(density 60; `noisy` grids have 3 repeats, `predicted` grids 1, so their ± is 0). Directory = "
+            "`<agent>-<observation>`; `sac_noisy` is SAC trained on `noisy` observations "
+            "(`reports/policy/sac-noisy-dense/`), `_shield` with the safety wrapper."
+            + (f" Not run yet: {', '.join(f'`{a}`' for a in absent)}." if absent else ""))
+    return _driving_grids(dirs, note, "How the episodes of each whole grid ended:")
 
 
 LIGHT_HOLD_DIRS = tuple(f"reports/driving/light-hold-15/{d}" for d in ("rule-noisy", "sac_noisy-noisy",
@@ -700,20 +696,9 @@ LIGHT_HOLD_DIRS = tuple(f"reports/driving/light-hold-15/{d}" for d in ("rule-noi
 
 def driving_light_hold(results: Path) -> list[str]:
     """The same agents with the no-progress hold window at red lights widened to 15 m (a sensitivity run)."""
-    from driving_tables import driving_table
-
     dirs = [ROOT / d for d in LIGHT_HOLD_DIRS]
-    missing = [d for d in dirs if not (d / "eval_info.json").is_file()]
-    if missing:
-        raise MissingResult(", ".join(f"{d.relative_to(ROOT)}/eval_info.json" for d in missing))
-    return [
-        f"Generated from {', '.join(f'`{d.relative_to(ROOT)}`' for d in dirs)} (`--no-progress-light-hold 15`, "
-        "density 60, 3 repeats):",
-        "",
-        driving_table(dirs, 60, source_column=True),
-        "",
-        *termination_table(dirs),
-    ]
+    _require(dirs)
+    return _driving_grids(dirs, "(`--no-progress-light-hold 15`, density 60, 3 repeats):", None)
 
 
 def termination_table(dirs: list[Path]) -> list[str]:

@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from data_engine.config_cli import apply_overrides
+from data_engine.config_io import config_from_dict
 from data_engine.expert import ExpertConfig
 from perception.split import SplitConfig
 
@@ -53,7 +53,7 @@ class Generation:
         for key in ("episodes", "frames_per_episode", "episodes_per_shard", "workers"):
             if getattr(self, key) < 1:
                 raise ValueError(f"Generation {self.name}: {key} must be >= 1, got {getattr(self, key)}")
-        apply_overrides(ExpertConfig(), self._expert_pairs(), f"Generation {self.name}: expert")  # fail early
+        config_from_dict(ExpertConfig, self.expert, where=f"Generation {self.name}: expert")  # fail early
 
     def _expert_pairs(self) -> list[str]:
         return [f"{key}={json.dumps(value)}" for key, value in sorted(self.expert.items())]
