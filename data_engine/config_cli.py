@@ -71,6 +71,16 @@ class _Split:
         return [self.kind(part) for part in text.split(self.sep)]
 
 
+class _OrNone:
+    """argparse ``type`` of an optional scalar whose default is not None: ``"none"`` -> None, else ``kind(text)``."""
+
+    def __init__(self, kind: type) -> None:
+        self.kind, self.__name__ = kind, f"{kind.__name__} or 'none'"
+
+    def __call__(self, text: str) -> Any:
+        return None if text.lower() == "none" else self.kind(text)
+
+
 class _Flatten(argparse.Action):
     """Joins the lists of several ``_Split`` values: ``--net-arch 256,256`` == ``--net-arch 256 256``."""
 
@@ -107,6 +117,8 @@ def add_config_arguments(parser: argparse.ArgumentParser, cls: type, exclude: Co
                 default = joiner.join(str(v) for v in default) or "none"
         elif _scalar(hint) is not None:
             kwargs["type"] = _scalar(hint)
+            if _optional(hint) is not hint and default is not None:  # an X | None field: "none" gives None
+                kwargs["type"] = _OrNone(kwargs["type"])
         else:
             raise TypeError(f"{cls.__name__}.{f.name}: no command-line form for type {hint}; mark it cli=None")
         if "choices" in f.metadata:

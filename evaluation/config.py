@@ -14,7 +14,13 @@ OBSERVATIONS = ("ground_truth", "noisy", "predicted")
 AGENT_KINDS = ("expert", "rule", "random")
 # Fields that define the episodes' content; a --resume or merge refuses a config differing in them.
 IDENTITY_FIELDS = ("agent", "observation", "perception", "error_model", "pedestrians", "seed", "time_cap_base_s",
-                   "time_cap_min_speed_mps", "no_progress_steps", "trajectory_stride", "no_progress_light_hold")
+                   "time_cap_min_speed_mps", "no_progress_steps", "trajectory_stride", "no_progress_light_hold",
+                   "no_progress_queue_hold")
+
+
+# Fields added after grids were committed, with the value those older runs had in effect: a config.json
+# without them is read with these (not with today's defaults), so a resume or merge compares like with like.
+LEGACY_VALUES: dict[str, Any] = {"no_progress_light_hold": None, "no_progress_queue_hold": None}
 
 
 def episode_seed(base_seed: int, town: str, route_id: str, density: int, repeat: int) -> int:
@@ -63,9 +69,13 @@ class EvalConfig:
     time_cap_base_s: float = option(60.0, "s; time cap = base + route length / min speed", cli="--time-cap-base")
     time_cap_min_speed_mps: float = option(2.0, "m/s", cli="--time-cap-min-speed")
     no_progress_steps: int = option(50, "the paper's \"stuck for more than N steps\"")
+    # The world's no-progress hold windows (policy.env.EnvConfig, WorldConfig.no_progress_*_hold_distance):
+    # standing this close to a red light's / a stopped lead's stand point is waiting, not "no progress".
+    # None: the general 6 m window, the only one before 2026-12-24 (read_config_json maps older configs to it).
     no_progress_light_hold: float | None = option(
-        None, "m: standing this close to a red light's stand point is waiting, not 'no progress' (default: the "
-              "world's 6 m); a sensitivity option")
+        15.0, "m: standing this close to a red light's stand point is waiting, not 'no progress' (none: 6 m)")
+    no_progress_queue_hold: float | None = option(
+        15.0, "m: standing this close behind a stopped lead vehicle is waiting, not 'no progress' (none: 6 m)")
     trajectory_stride: int = option(5, "ego x, y, speed kept every N control steps (plots)")
     workers: int = option(1, "worker processes (episodes in parallel)")
     # torch intra-op threads per worker (SAC / perception in the loop). 1: the grid is parallel over
@@ -98,9 +108,10 @@ class EvalConfig:
             raise ValueError(f"EvalConfig.densities must be non-negative vehicle counts, got {self.densities}")
         if len(set(self.densities)) != len(self.densities):
             raise ValueError(f"EvalConfig.densities has duplicates: {self.densities}")
-        if self.no_progress_light_hold is not None and not self.no_progress_light_hold >= 0:
-            raise ValueError("EvalConfig.no_progress_light_hold must be >= 0 m or None, "
-                             f"got {self.no_progress_light_hold}")
+        for name in ("no_progress_light_hold", "no_progress_queue_hold"):
+            value = getattr(self, name)
+            if value is not None and not value >= 0:
+                raise ValueError(f"EvalConfig.{name} must be >= 0 m or None, got {value}")
         for name in ("repeats", "workers", "num_shards", "trajectory_stride", "no_progress_steps", "torch_threads"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"EvalConfig.{name} must be >= 1, got {getattr(self, name)}")

@@ -31,7 +31,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from evaluation.config import EvalConfig, episode_seed, time_cap_steps
+from evaluation.config import LEGACY_VALUES, EvalConfig, episode_seed, time_cap_steps
 from evaluation.metrics import COLLISION_TERMINATIONS, INFRACTION_KINDS, MS_TO_KMH, driving_score
 from evaluation.records import (
     EPISODES_DIR,
@@ -188,7 +188,8 @@ def make_env(config: EvalConfig, town: str, density: int, max_steps: int) -> Any
                                 error_model=config.error_model,
                                 max_episode_steps=max_steps, replan_at_destination=False,
                                 no_progress_steps=config.no_progress_steps, safety_wrapper=config.safety_wrapper,
-                                no_progress_light_hold=config.no_progress_light_hold))
+                                no_progress_light_hold=config.no_progress_light_hold,
+                                no_progress_queue_hold=config.no_progress_queue_hold))
 
 
 def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: EvalConfig,
@@ -368,7 +369,7 @@ def read_config_json(path: Path) -> tuple[EvalConfig, dict[str, Any]]:
     """(EvalConfig, the run's extra keys: route_files, provenance, grid_size, merged_from) of a config.json."""
     raw = json.loads(Path(path).read_text())
     extra = {k: raw.pop(k) for k in ("route_files", "provenance", "grid_size", "merged_from") if k in raw}
-    return EvalConfig.from_dict(raw), extra
+    return EvalConfig.from_dict(LEGACY_VALUES | raw), extra
 
 
 def provenance_of(config: EvalConfig) -> dict[str, str]:

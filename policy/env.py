@@ -134,9 +134,14 @@ class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
     replan_at_destination: bool = option(True, "plan a new route at the destination; --no-replan: end there "
                                                "(ROUTE_COMPLETED)", cli="--replan")
     no_progress_steps: int = option(50, "control steps without progress before NO_PROGRESS")
+    # The world's no-progress hold windows (WorldConfig.no_progress_light_hold_distance / _queue_): standing
+    # this close to a red light's / a stopped lead's stand point is waiting, not "no progress", for the
+    # counter and the reward's I_free alike. None: the world's general 6 m window (runs before 2026-12-24).
     no_progress_light_hold: float | None = option(
-        None, "m before a red light's stand point within which standing is not 'no progress' (default: the "
-              "world's 6 m hold window; WorldConfig.no_progress_light_hold_distance)")
+        15.0, "m before a red light's stand point within which standing is waiting, not 'no progress' "
+              "(none: the 6 m window of pedestrians and junction yields)")
+    no_progress_queue_hold: float | None = option(
+        15.0, "m behind a stopped lead vehicle within which standing is waiting, not 'no progress' (none: 6 m)")
     # the CLI's --reward sets reward.shaping (nested configs have no options of their own)
     reward: RewardConfig = field(default_factory=RewardConfig)
     safety_wrapper: bool = option(False, "brake for observed red lights / stops / hazards")
@@ -180,7 +185,8 @@ class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
         return WorldConfig(town=self.town, map_seed=self.map_seed,
                            traffic=TrafficConfig(num_vehicles=self.num_vehicles),
                            route_min_length=self.route_min_length,
-                           no_progress_light_hold_distance=self.no_progress_light_hold, **peds)
+                           no_progress_light_hold_distance=self.no_progress_light_hold,
+                           no_progress_queue_hold_distance=self.no_progress_queue_hold, **peds)
 
 
 def observation_space() -> spaces.Box:
@@ -420,7 +426,8 @@ class DrivingEnv(gym.Env):
             prev_relative_angle=self._prev_angle, speed=speed, free_speed=world.desired_speed(),
             speed_limit=aff.speed_limit, steer=float(act[0]), prev_steer=float(self._prev_action[0]),
             progress_delta=max(progress - self._prev_progress, 0.0), constraint_distance=distance,
-            constraint_kind=kind, stop_sign_distance=stop_sign, constraint_observable=observable, bonus_steps_used=used,
+            constraint_kind=kind, hold_window=None if kind is None else world.hold_distance(kind),
+            stop_sign_distance=stop_sign, constraint_observable=observable, bonus_steps_used=used,
             termination=None if termination is None else str(termination), destinations=destinations)
         self._prev_progress = progress
         return compute_reward(rcfg, inputs, stop)

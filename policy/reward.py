@@ -30,15 +30,18 @@ Values the paper leaves open, and what we chose (also in the README):
   i.e. 0.2 m/s).
 - ``I_free``: 1 when no stopping constraint is active (``world.stopping_constraint() is None``),
   so standing still at a red light, a stop line, behind a stopped queue or for a pedestrian is not
-  punished as "not moving". **Deviation: a constraint farther than ``hold_distance`` (6 m) does not
-  excuse standing** (``I_free`` = 1 there too, :func:`is_free`): the paper's "free" would let a car park
-  anywhere before a light, stop sign or queue within D = 30 m without the "not moving" penalty, and SAC
-  did (red team R1: standing 14-28 m before a stop sign until the time cap, ~1.4 per step with no risk).
+  punished as "not moving". **Deviation: a constraint farther than its hold window does not
+  excuse standing** (``I_free`` = 1 there too, :func:`is_free`; the window is the world's no-progress one,
+  ``World.hold_distance``: 6 m, a stop sign's 10 m stop window, 15 m before a red light and behind a stopped
+  lead, which move on by themselves; ``hold_distance`` = 6 m for inputs without one): the paper's "free"
+  would let a car park anywhere before a light, stop sign or queue within D = 30 m without the "not moving"
+  penalty, and SAC did (red team R1: standing 14-28 m before a stop sign until the time cap, ~1.4 per step, no risk).
   The expert stands 3-4 m before its stand point (town03, 60 vehicles, 4 seeds: p95 4.0 m at red lights and
   junction yields, 3.0 m behind a stopped lead), CAL's rule agent 2.0 m before red lights and 5.0 m behind a
-  stopped lead (p95); 6 m leaves room for both. The no-progress *counter* is the world's
-  (``World.no_progress_steps``, suspended while any constraint is active); the red team's R1 asks the world
-  to suspend it only near the stand point as well.
+  stopped lead (p95); 6 m leaves room for both. At red lights and in queues SAC on noisy observations stood
+  8-13 m short (the light distance it sees has a 4.5 m std), a legal wait that 6 m turned into "no progress"
+  (benchmarks/no_progress_causes.py), hence 15 m there. The no-progress *counter* is the world's
+  (``World.no_progress_steps``), suspended within the same windows, so I_free and the counter agree.
 - ``R_rule``'s ``d(t)``: the distance of that same active stopping constraint. **Deviation:** R_rule
   (penalty and bonus) applies only to the paper's rule constraints -- red light, stop sign, pedestrian
   (``RULE_KINDS``) -- not to ``VEHICLE`` (a stopped / slow lead, a queue) or ``JUNCTION_YIELD``, which
@@ -120,7 +123,9 @@ class RewardConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.confi
     stop_match_distance: float = 2.0  # m: same kind and stand point within this = the same stop
     # v_des / v_max
     stop_decel: float = 2.0  # m/s^2 of the stopping profile that caps v_des near a constraint
-    hold_distance: float = 6.0  # m: a stopping constraint farther than this does not make I_free 0, deviation
+    # m: a stopping constraint farther than this does not make I_free 0 (deviation); the env passes the world's
+    # window per constraint instead (RewardInputs.hold_window), so this applies to inputs without one
+    hold_distance: float = 6.0
     min_v_max: float = 1.0  # floor of v_max (the lane speed limit), m/s
     # R_event (one-time rewards, Table III)
     red_light_violation: float = -100.0
@@ -177,6 +182,10 @@ class RewardInputs:
     progress_delta: float  # m of route progress during this control step (>= 0)
     constraint_distance: float | None  # m to where the car must stand for the active stopping constraint
     constraint_kind: str | None = None  # its ConstraintKind value (required with a distance)
+    # m: the world's no-progress hold window for that constraint (World.hold_distance: 15 m at red lights and
+    # behind a lead, a stop sign's 10 m, else 6 m), so I_free and the no-progress counter agree; None:
+    # RewardConfig.hold_distance (hand-built inputs)
+    hold_window: float | None = None
     stop_sign_distance: float | None = None  # m to the stop line of the next stop sign within D (done or not)
     constraint_observable: bool = True  # the observation shows that constraint (False: only I_free uses it)
     bonus_steps_used: int = 0  # full-stop bonus steps already paid for the stop being made (StopBonusLedger)
@@ -247,9 +256,11 @@ def smooth_reward(cfg: RewardConfig, steer: float, prev_steer: float, relative_a
     return cfg.w_sm1 * abs(steer - prev_steer) + cfg.w_sm2 * dtheta
 
 
-def is_free(cfg: RewardConfig, constraint_distance: float | None) -> bool:
-    """I_free: nothing holds the car here -- no active stopping constraint, or one farther than ``hold_distance``."""
-    return constraint_distance is None or float(constraint_distance) > cfg.hold_distance
+def is_free(cfg: RewardConfig, constraint_distance: float | None, hold_window: float | None = None) -> bool:
+    """I_free: nothing holds the car here -- no active stopping constraint, or one farther than its hold window
+    (``hold_window``, the world's for that constraint; ``cfg.hold_distance`` when None)."""
+    hold = cfg.hold_distance if hold_window is None else float(hold_window)
+    return constraint_distance is None or float(constraint_distance) > hold
 
 
 def progress_reward(cfg: RewardConfig, delta_k: float, free: bool) -> float:
@@ -367,7 +378,8 @@ def compute_reward(cfg: RewardConfig, x: RewardInputs, stop: FullStop | None = N
         lane=lane_reward(cfg, x.lateral_distance, x.relative_angle),
         speed=speed_reward(cfg, x.speed, v_des, vmax),
         smooth=smooth_reward(cfg, x.steer, x.prev_steer, x.relative_angle, x.prev_relative_angle),
-        prog=progress_reward(cfg, waypoint_increment(cfg, x.progress_delta), is_free(cfg, x.constraint_distance)),
+        prog=progress_reward(cfg, waypoint_increment(cfg, x.progress_delta),
+                             is_free(cfg, x.constraint_distance, x.hold_window)),
         rule=rule_reward(cfg, kind, distance, x.speed, vmax, stop, x.bonus_steps_used),
         event=event_reward(cfg, x.termination, x.destinations),
     )

@@ -75,15 +75,22 @@ class WorldConfig(DictConfig):
     # average >= 0.5 m/s whenever nothing holds it (creeping at 0.1 m/s for ever is "no progress").
     no_progress_min_advance: float = 2.5
     # m: a stopping constraint suspends the no-progress counter only while the car stands within this of
-    # where it must stand. Farther back nothing holds it: SAC learnt to park 14-28 m before a stop sign until
-    # the time cap (red team R1). The expert stands 3-4 m short (p95), CAL's rule agent 2-5 m; the reward's
-    # I_free uses the same 6 m (policy.reward.RewardConfig.hold_distance).
+    # where it must stand (pedestrians, junction yields; red lights and queues have their own windows below).
+    # Farther back nothing holds it: SAC learnt to park 14-28 m before a stop sign until the time cap (red team
+    # R1). The expert stands 3-4 m short (p95), CAL's rule agent 2-5 m. The reward's I_free uses the same
+    # windows (World.hold_distance, passed as policy.reward.RewardInputs.hold_window).
     no_progress_hold_distance: float = 6.0
-    # m: the same window for a red light, when given (None: no_progress_hold_distance). A red light turns green
-    # by itself, so a wider window cannot be parked in for ever as a stop sign's could (Roach treats a red light
-    # within 18 m as "not a free road"); SAC on noisy observations stands 8-13 m short of the 6 m window
-    # (benchmarks/no_progress_causes.py). An option for evaluation sensitivity runs; the default is unchanged.
-    no_progress_light_hold_distance: float | None = None
+    # m: the window for a red light (None: no_progress_hold_distance). A red light turns green by itself, so a
+    # wider window cannot be parked in for ever as a stop sign's could (Roach treats a red light within 18 m as
+    # "not a free road"). At 6 m, 98 of SAC's 104 no_progress endings on noisy observations were waits 7.6-13.5 m
+    # short of a red light (benchmarks/no_progress_causes.py): -50 for a legal wait the observation's 4.5 m
+    # distance noise makes a sensible hedge. 15 m since 2026-12-24 (6 m before; grids run at 6 m record None).
+    no_progress_light_hold_distance: float | None = 15.0
+    # m: the window behind a stopped or slow lead vehicle (a queue; None: no_progress_hold_distance). A lead
+    # moves on by itself too; when it does the constraint goes and the counter runs again. 50 of the 140
+    # no_progress endings of SAC on ground truth were waits a median 11 m behind a stopped lead. 15 m since
+    # 2026-12-24 (6 m before).
+    no_progress_queue_hold_distance: float | None = 15.0
 
     def __post_init__(self) -> None:
         if not 0.0 < self.dt <= 0.2:
@@ -99,9 +106,10 @@ class WorldConfig(DictConfig):
         if not self.no_progress_hold_distance >= 0:
             raise ValueError("WorldConfig.no_progress_hold_distance must be >= 0 m, "
                              f"got {self.no_progress_hold_distance}")
-        if self.no_progress_light_hold_distance is not None and not self.no_progress_light_hold_distance >= 0:
-            raise ValueError("WorldConfig.no_progress_light_hold_distance must be >= 0 m or None, "
-                             f"got {self.no_progress_light_hold_distance}")
+        for name in ("no_progress_light_hold_distance", "no_progress_queue_hold_distance"):
+            value = getattr(self, name)
+            if value is not None and not value >= 0:
+                raise ValueError(f"WorldConfig.{name} must be >= 0 m or None, got {value}")
         if self.max_pedestrians < 0:
             raise ValueError(f"WorldConfig.max_pedestrians must be >= 0, got {self.max_pedestrians}")
 
@@ -369,18 +377,25 @@ class World:
             self._no_progress = 0
         else:
             constraint = self.stopping_constraint()
-            if constraint is None or constraint.distance > self._hold_distance(constraint.kind):
+            if constraint is None or constraint.distance > self.hold_distance(constraint.kind):
                 self._no_progress += 1
 
-    def _hold_distance(self, kind: str) -> float:
-        """How far before a constraint a stalled car still counts as held by it: ``no_progress_hold_distance``,
-        and for a stop sign at least the window in which its stop counts (events.STOP_SIGN_WINDOW, 10 m): a
-        car creeping up to a stop sign 7-10 m out, where the world accepts its stop, is approaching it, not
-        stalling (SAC crept in from 10 m and stood ~7.9 m out; the counter had run since 10 m, so the episode
-        ended 0-5 s after a stop the world counted, and it never learnt to drive off)."""
-        hold = self.config.no_progress_hold_distance
-        if kind == ConstraintKind.RED_LIGHT and self.config.no_progress_light_hold_distance is not None:
-            return self.config.no_progress_light_hold_distance
+    def hold_distance(self, kind: str) -> float:
+        """How far before a constraint of this kind a stalled car still counts as held by it (m).
+
+        ``no_progress_light_hold_distance`` for a red light, ``no_progress_queue_hold_distance`` behind a lead
+        vehicle (each ``no_progress_hold_distance`` when None), for a stop sign at least the window in which
+        its stop counts (events.STOP_SIGN_WINDOW, 10 m: a car creeping up to a stop sign 7-10 m out, where the
+        world accepts its stop, is approaching it, not stalling; SAC crept in from 10 m and stood ~7.9 m out,
+        the counter had run since 10 m, so the episode ended 0-5 s after a stop the world counted), else
+        ``no_progress_hold_distance``. The no-progress counter and the reward's I_free both use it.
+        """
+        cfg = self.config
+        hold = cfg.no_progress_hold_distance
+        if kind == ConstraintKind.RED_LIGHT:
+            return hold if cfg.no_progress_light_hold_distance is None else cfg.no_progress_light_hold_distance
+        if kind == ConstraintKind.VEHICLE:
+            return hold if cfg.no_progress_queue_hold_distance is None else cfg.no_progress_queue_hold_distance
         return max(hold, STOP_SIGN_WINDOW) if kind == ConstraintKind.STOP_SIGN else hold
 
     # ------------------------------------------------------------------ ego bookkeeping
@@ -443,8 +458,8 @@ class World:
         ``WorldConfig.no_progress_min_advance`` defaults to 2.5 m: with the env's limit of 50 steps
         a car that nothing holds must average 0.5 m/s, so creeping (0.1-0.4 m/s) ends the episode
         like standing does. Not counted while :meth:`stopping_constraint` holds the car (red light, stop sign,
-        pedestrian, a queue, a junction yield) *and* the car stands within ``no_progress_hold_distance`` (6 m)
-        of where it must stand (a stop sign: within its 10 m stop window, :meth:`_hold_distance`): parking
+        pedestrian, a queue, a junction yield) *and* the car stands within :meth:`hold_distance` of where it
+        must stand (6 m; 15 m at red lights and behind a lead vehicle; a stop sign's 10 m stop window): parking
         farther back counts; reset by ``reset``, ``set_route`` and ``place_ego``.
 
         Counting needs the oracle at every stalled control step, so a world only counts once this

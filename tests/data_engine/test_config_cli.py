@@ -18,6 +18,7 @@ class _Inner:
     widths: tuple[int, ...] = option((4, 4), "widths", sep=",")
     path: str | None = option(None, "a path")
     on: bool = option(True, "switch", cli="--switch")
+    hold: float | None = option(15.0, "an optional number with a default")
 
 
 @dataclass(frozen=True)
@@ -44,3 +45,11 @@ def test_types_and_prefixes() -> None:
 def test_bad_values_are_argparse_errors(argv: list[str]) -> None:
     with pytest.raises(argparse.ArgumentError):
         _parse(*argv)
+
+
+def test_an_optional_scalar_with_a_default_takes_none() -> None:
+    """``--no-progress-light-hold none``: an ``X | None`` field whose default is not None can be set to None."""
+    assert _parse("--hold", "none")[0].hold is None
+    assert _parse("--hold", "7.5")[0].hold == 7.5 and _parse()[0].hold == 15.0
+    with pytest.raises(argparse.ArgumentError):
+        _parse("--hold", "far")

@@ -1,13 +1,14 @@
 import csv
 import json
+import shutil
 
 import pytest
 
 from evaluation.cli import main
-from evaluation.config import EvalConfig, episode_seed
+from evaluation.config import LEGACY_VALUES, EvalConfig, episode_seed
 from evaluation.records import COLUMNS, WALL_COLUMNS, episode_filename
 from evaluation.routes import make_routes
-from evaluation.runner import EvalInputError, merge, run
+from evaluation.runner import EvalInputError, merge, read_config_json, run
 
 CONTRACT = ["town", "route_id", "density", "repeat", "seed", "agent", "termination", "distance_m",
             "route_completion", "avg_speed_kmh", "collision_speed_kmh"]
@@ -100,6 +101,24 @@ def test_resume_reruns_only_missing_episodes(routes, first_run, tmp_path):
     assert without_wall(rows(partial)) == without_wall(rows(out))
     with pytest.raises(EvalInputError, match="seed changed"):
         run(cfg(routes, partial, resume=True, seed=5), progress=False)
+
+
+def test_a_grid_from_before_the_hold_windows_reads_as_6_m_and_is_not_resumed_at_15_m(routes, first_run, tmp_path):
+    """Configs written before the red-light / queue hold windows existed ran the general 6 m window: they read as
+    None (evaluation.config.LEGACY_VALUES), not as today's 15 m defaults, so a resume cannot mix the two."""
+    out, _ = first_run
+    old = tmp_path / "old"
+    shutil.copytree(out, old)
+    raw = json.loads((old / "config.json").read_text())
+    assert raw["no_progress_light_hold"] == 15.0 and raw["no_progress_queue_hold"] == 15.0
+    for key in LEGACY_VALUES:
+        del raw[key]
+    (old / "config.json").write_text(json.dumps(raw))
+    legacy, _ = read_config_json(old / "config.json")
+    assert legacy.no_progress_light_hold is None and legacy.no_progress_queue_hold is None
+    with pytest.raises(EvalInputError, match="no_progress_light_hold, no_progress_queue_hold changed"):
+        run(cfg(routes, old, resume=True), progress=False)
+    run(cfg(routes, old, resume=True, no_progress_light_hold=None, no_progress_queue_hold=None), progress=False)
 
 
 def test_shards_merge_to_the_full_grid(routes, first_run, tmp_path):

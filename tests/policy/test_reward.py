@@ -105,6 +105,17 @@ def test_a_far_constraint_does_not_excuse_standing() -> None:
     assert is_free(RewardConfig(hold_distance=20.0), 18.0) is False
 
 
+def test_the_hold_window_of_the_inputs_overrides_hold_distance() -> None:
+    """The env passes the world's window per constraint (15 m at red lights / in queues), so I_free agrees with
+    the no-progress counter: standing 10 m before a red light is waiting, 18 m is still "not moving"."""
+    assert is_free(CFG, 10.0, hold_window=15.0) is False and is_free(CFG, 18.0, hold_window=15.0) is True
+    assert is_free(CFG, 10.0, hold_window=None) is True  # the 6 m fallback
+    for distance, prog in ((10.0, 0.0), (18.0, -0.4)):
+        terms = compute_reward(CFG, _inputs(constraint_distance=distance, constraint_kind="red_light", speed=0.0,
+                                            progress_delta=0.0, hold_window=15.0))
+        assert terms.prog == pytest.approx(prog), distance
+
+
 def _rule(kind: str | None, d: float | None, v: float, vmax: float = 10.0, cfg: RewardConfig = CFG,
           used: int = 0, stop_sign: float | None = None) -> float:
     stop = full_stop(cfg, kind, d, stop_sign, v)

@@ -166,6 +166,23 @@ def test_parking_far_before_a_stop_sign_is_not_moving() -> None:
     assert c.kind == "red_light" and 3.5 < c.distance < 4.5 and info["reward_prog"] == 0.0
 
 
+def test_a_red_light_wait_10_m_short_is_held_by_the_counter_and_the_reward_alike() -> None:
+    """A red light turns green by itself: within its 15 m window standing is waiting for the world's no-progress
+    counter *and* for I_free (RewardInputs.hold_window = World.hold_distance); 18 m short is "not moving"."""
+    env = make()
+    for gap, prog, counted in ((10.0, 0.0, False), (18.0, -0.4, True)):
+        _at_line(env, light=True, gap=gap)
+        world = env.world
+        start = world.no_progress_steps
+        for _ in range(20):
+            _, _, terminated, truncated, info = env.step(BRAKE)
+            assert not (terminated or truncated)
+        c = world.stopping_constraint()
+        assert c.kind == "red_light" and abs(c.distance - gap) < 1.0 and world.ego.speed < 0.01
+        assert info["reward_prog"] == pytest.approx(prog), gap
+        assert (world.no_progress_steps > start + 5) is counted, gap
+
+
 def _aff(**overrides: float) -> Affordances:
     base = dict(lateral_distance=0.0, relative_angle=0.0, vehicle_distance=30.0, traffic_light_distance=30.0,
                 stop_sign_distance=30.0, pedestrian_distance=30.0, red_light=0, stop_sign=0, hazard_stop=0,

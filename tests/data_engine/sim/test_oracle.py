@@ -167,14 +167,15 @@ def test_no_progress_counts_when_parked_far_behind_what_holds_the_car():
     assert world.no_progress_steps == 60
 
 
-def test_a_wider_red_light_hold_window_is_an_option_and_the_default_is_unchanged():
-    """SAC on noisy observations stands 8-13 m before red lights, outside the 6 m window (no_progress_causes.py);
-    ``no_progress_light_hold_distance`` widens the window for red lights only (they turn green by themselves)."""
+def test_red_lights_hold_within_15_m_and_none_restores_the_6_m_window():
+    """SAC on noisy observations stood 8-13 m before red lights, outside the old 6 m window, and each wait ended
+    in no_progress (benchmarks/no_progress_causes.py); a red light turns green by itself, so 15 m is the default
+    and ``None`` the general 6 m window (grids before 2026-12-24)."""
+    assert WorldConfig().no_progress_light_hold_distance == 15.0
     results = {}
     for hold in (None, 15.0):
         world, conn = _world(light=True)
-        if hold is not None:
-            world.config = replace(world.config, no_progress_light_hold_distance=hold)
+        world.config = replace(world.config, no_progress_light_hold_distance=hold)
         line_s = world.route.lane_entry_s[1]
         world.place_ego(line_s - 10.0 - world.ego.cfg.length / 2)  # 10 m short of the stop line
         _set_signal(world, conn, "r")
@@ -184,7 +185,27 @@ def test_a_wider_red_light_hold_window_is_an_option_and_the_default_is_unchanged
             _set_signal(world, conn, "r")
         c = world.stopping_constraint()
         assert c is not None and c.kind == ConstraintKind.RED_LIGHT and 6.0 < c.distance < 15.0
+        assert world.hold_distance(c.kind) == (6.0 if hold is None else 15.0)
         results[hold] = world.no_progress_steps
     assert results == {None: 30, 15.0: 0}
     with pytest.raises(ValueError, match="no_progress_light_hold_distance"):
         WorldConfig(no_progress_light_hold_distance=-1.0)
+
+
+def test_a_queue_holds_within_15_m_behind_a_stopped_lead_and_none_restores_6_m():
+    """50 of SAC's 140 no_progress endings on ground truth were waits ~11 m behind a stopped lead: a lead moves on
+    by itself, so the queue window is 15 m too (``no_progress_queue_hold_distance``); 20 m back still counts."""
+    assert WorldConfig().no_progress_queue_hold_distance == 15.0
+    results = {}
+    for hold in (None, 15.0):
+        world = _queue_world(14.0)
+        world.config = replace(world.config, no_progress_queue_hold_distance=hold)
+        assert world.no_progress_steps == 0
+        for _ in range(40 * world.config.control_interval):
+            world.step(HOLD)
+        c = world.stopping_constraint()
+        assert c is not None and c.kind == ConstraintKind.VEHICLE and 6.0 < c.distance < 15.0
+        results[hold] = world.no_progress_steps
+    assert results == {None: 40, 15.0: 0}
+    with pytest.raises(ValueError, match="no_progress_queue_hold_distance"):
+        WorldConfig(no_progress_queue_hold_distance=-0.5)
