@@ -28,6 +28,12 @@ def _count(value: object) -> float:
     return float(value or 0.0)
 
 
+def grid_label(d: Path) -> str:
+    """A grid's directory below ``reports/driving/`` (``rule-noisy``, ``hold-6m/rule-noisy``): variants stay apart."""
+    parts = d.parts
+    return "/".join(parts[len(parts) - parts[::-1].index("driving"):]) if "driving" in parts else d.name
+
+
 def driving_table(dirs: list[Path], density: int, source_column: bool = False) -> str:
     """One Markdown table; ``source_column`` adds a column naming each row's ``eval_info.json`` and git SHA."""
     runs = []
@@ -35,7 +41,7 @@ def driving_table(dirs: list[Path], density: int, source_column: bool = False) -
         info = json.loads((d / "eval_info.json").read_text())
         config = json.loads((d / "config.json").read_text())
         sha = str(config.get("provenance", {}).get("git_sha", ""))[:7]
-        src = f" | `{d.name}/eval_info.json` @ {sha or 'unknown'}" if source_column else ""
+        src = f" | `{grid_label(d)}/eval_info.json` @ {sha or 'unknown'}" if source_column else ""
         # A SAC row is named by its directory (sac-ground_truth, sac_sparse-noisy ...): the agent field is a path.
         name = d.name if str(config["agent"]).startswith("sac:") else config["agent"]
         runs.append((f"{name} ({config['observation']}, {sha})", info["aggregated"], src))

@@ -19,7 +19,13 @@
 #               repeat (~7 control steps/s per worker: rendering + perception), and compare-sources
 #               (same policy, same seeds, noisy vs predicted: how far the error model is from the model).
 #
+# DENSE / SPARSE name the two training runs (RUNS/DENSE, RUNS/SPARSE); their grids are named after them with
+# "-" -> "_" (sac-noisy -> REPORTS/driving/sac_noisy-noisy ...), their reports REPORTS/policy/DENSE-dense and
+# REPORTS/policy/DENSE-sparse.
+#
 #   bash benchmarks/policy_paper_experiment.sh                       # main + eval (+ predicted with PERCEPTION)
+#   DENSE=sac-noisy-2 SPARSE=sac_sparse-noisy-2 ERROR_MODEL=reports/perception-offsets-heldout/error_model.json \
+#     PERCEPTION=runs/perception-offsets/best.pt bash benchmarks/policy_paper_experiment.sh   # a second main run
 #   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | eval | sparse | predicted
 #   STEPS=3000 LEARNING_STARTS=500 RUNS=/tmp/p/runs REPORTS=/tmp/p/reports REPEATS=1 DENSITIES=20 \
 #     TOWNS=town01 bash benchmarks/policy_paper_experiment.sh        # smoke test in minutes
@@ -43,6 +49,10 @@ DENSITIES=${DENSITIES:-"20 40 60"}
 REPEATS=${REPEATS:-3}
 WORKERS=${WORKERS:-2}
 STAGE=${STAGE:-all}
+DENSE=${DENSE:-sac-noisy}
+SPARSE=${SPARSE:-sac_sparse-noisy}
+dense=${DENSE//-/_}
+sparse=${SPARSE//-/_}
 export HF_HUB_OFFLINE=1 MPLBACKEND=Agg JAX_PLATFORMS=cpu
 [ -f "$ERROR_MODEL" ] || { echo "error: $ERROR_MODEL missing (benchmarks/perception_paper_experiment.sh STAGE=main fits it)" >&2; exit 2; }
 read -r -a towns <<< "$TOWNS"
@@ -79,28 +89,28 @@ grid() {  # grid OUT AGENT OBSERVATION EXTRA...
 }
 
 if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
-  train sac-noisy
-  publish sac-noisy sac-noisy-dense
+  train "$DENSE"
+  publish "$DENSE" "$DENSE-dense"
 fi
 if [ "$STAGE" = all ] || [ "$STAGE" = eval ]; then
-  sac="sac:$RUNS/sac-noisy/final.zip"
-  grid "$REPORTS/driving/sac_noisy-noisy" "$sac" noisy
-  grid "$REPORTS/driving/sac_noisy-ground_truth" "$sac" ground_truth
+  sac="sac:$RUNS/$DENSE/final.zip"
+  grid "$REPORTS/driving/$dense-noisy" "$sac" noisy
+  grid "$REPORTS/driving/$dense-ground_truth" "$sac" ground_truth
   grid "$REPORTS/driving/rule-noisy" rule noisy
-  grid "$REPORTS/driving/sac_noisy_shield-noisy" "$sac" noisy --safety-wrapper
-  "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-noisy-60" \
-    --names rule-noisy sac_noisy-noisy sac_noisy_shield-noisy sac_noisy-ground_truth -- \
-    "$REPORTS/driving/rule-noisy" "$REPORTS/driving/sac_noisy-noisy" "$REPORTS/driving/sac_noisy_shield-noisy" \
-    "$REPORTS/driving/sac_noisy-ground_truth" > /dev/null
+  grid "$REPORTS/driving/${dense}_shield-noisy" "$sac" noisy --safety-wrapper
+  "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-$dense-60" \
+    --names rule-noisy "$dense-noisy" "${dense}_shield-noisy" "$dense-ground_truth" -- \
+    "$REPORTS/driving/rule-noisy" "$REPORTS/driving/$dense-noisy" "$REPORTS/driving/${dense}_shield-noisy" \
+    "$REPORTS/driving/$dense-ground_truth" > /dev/null
 fi
 if [ "$STAGE" = sparse ]; then
-  train sac_sparse-noisy --reward sparse
-  publish sac_sparse-noisy sac-noisy-sparse
-  "$BIN/mtarl-policy" plot --run "dense=$RUNS/sac-noisy" --run "sparse=$RUNS/sac_sparse-noisy" \
-    --out "$REPORTS/policy/sac-noisy-sparse/reward_curves_dense_vs_sparse.png"
-  grid "$REPORTS/driving/sac_sparse-noisy" "sac:$RUNS/sac_sparse-noisy/final.zip" noisy
-  "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-sparse-60" \
-    --names sac_noisy-noisy sac_sparse-noisy -- "$REPORTS/driving/sac_noisy-noisy" "$REPORTS/driving/sac_sparse-noisy" \
+  train "$SPARSE" --reward sparse
+  publish "$SPARSE" "$DENSE-sparse"
+  "$BIN/mtarl-policy" plot --run "dense=$RUNS/$DENSE" --run "sparse=$RUNS/$SPARSE" \
+    --out "$REPORTS/policy/$DENSE-sparse/reward_curves_dense_vs_sparse.png"
+  grid "$REPORTS/driving/$sparse-noisy" "sac:$RUNS/$SPARSE/final.zip" noisy
+  "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-$sparse-60" \
+    --names "$dense-noisy" "$sparse-noisy" -- "$REPORTS/driving/$dense-noisy" "$REPORTS/driving/$sparse-noisy" \
     > /dev/null  # Table VII: dense vs sparse shaping, same budget, same observations
 fi
 if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; then
@@ -108,11 +118,11 @@ if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; 
   densities=(60)
   REPEATS=1
   grid "$REPORTS/driving/rule-predicted" rule predicted
-  grid "$REPORTS/driving/sac_noisy-predicted" "sac:$RUNS/sac-noisy/final.zip" predicted
-  grid "$REPORTS/driving/sac_noisy_shield-predicted" "sac:$RUNS/sac-noisy/final.zip" predicted --safety-wrapper
-  "$BIN/mtarl-policy" compare-sources --agent "sac:$RUNS/sac-noisy/final.zip" --town town03 --vehicles 60 \
+  grid "$REPORTS/driving/$dense-predicted" "sac:$RUNS/$DENSE/final.zip" predicted
+  grid "$REPORTS/driving/${dense}_shield-predicted" "sac:$RUNS/$DENSE/final.zip" predicted --safety-wrapper
+  "$BIN/mtarl-policy" compare-sources --agent "sac:$RUNS/$DENSE/final.zip" --town town03 --vehicles 60 \
     --error-model "$ERROR_MODEL" --perception-checkpoint "$PERCEPTION" --episodes 5 --max-steps 1000 \
-    --out "$REPORTS/policy/noisy_vs_predicted-sac_noisy.json"
+    --out "$REPORTS/policy/noisy_vs_predicted-$dense.json"
 fi
 exit
 }

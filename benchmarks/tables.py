@@ -690,19 +690,38 @@ def driving_perception(results: Path) -> list[str]:
     return _driving_grids(dirs, note, "How the episodes of each whole grid ended:")
 
 
-LIGHT_HOLD_DIRS = tuple(f"reports/driving/light-hold-15/{d}" for d in ("rule-noisy", "sac_noisy-noisy",
-                                                                        "sac_noisy-ground_truth"))
+# The no-progress hold window (issue 10): 6 m everywhere (the grids before 2026-12-24, reports/driving/hold-6m/),
+# 15 m at red lights only (the sensitivity run, light-hold-15/), 15 m at red lights and in queues (the default now).
+HOLD_AGENTS = ("rule-noisy", "sac_noisy-noisy", "sac_noisy-ground_truth")
+HOLD_VARIANTS = ("reports/driving/hold-6m", "reports/driving/light-hold-15", "reports/driving")
 
 
 def driving_light_hold(results: Path) -> list[str]:
-    """The same agents with the no-progress hold window at red lights widened to 15 m (a sensitivity run)."""
-    dirs = [ROOT / d for d in LIGHT_HOLD_DIRS]
+    """The same agents and seeds under the three no-progress hold windows, side by side."""
+    dirs = [ROOT / v / a for a in HOLD_AGENTS for v in HOLD_VARIANTS]
     _require(dirs)
-    return _driving_grids(dirs, "(`--no-progress-light-hold 15`, density 60, 3 repeats):", None)
+    return _driving_grids(dirs, "(density 60, 3 repeats; per agent: `hold-6m/` the 6 m window everywhere, "
+                          "`light-hold-15/` 15 m at red lights only, top level 15 m at red lights and behind a "
+                          "stopped lead, the default since 2026-12-24):", None)
+
+
+# The 6 m-window grids of agents that were not rerun at the new default (the ground-truth SAC runs' models were
+# lost with their machine), beside the baselines of the same window.
+HOLD_6M_DIRS = ("expert-ground_truth", "rule-ground_truth", "sac-ground_truth", "sac_500k-ground_truth",
+                "sac_850k-ground_truth", "sac_1m-ground_truth", "sac_shield-ground_truth")
+
+
+def driving_hold_6m(results: Path) -> list[str]:
+    dirs = [ROOT / "reports/driving/hold-6m" / d for d in HOLD_6M_DIRS]
+    _require(dirs)
+    return _driving_grids(dirs, "(the 6 m no-progress window before 2026-12-24; density 60, 3 repeats):",
+                          "How the episodes of each whole grid ended:")
 
 
 def termination_table(dirs: list[Path]) -> list[str]:
     """Episode ends per agent over the whole grid, and the summed episode wall time (not the grid's clock time)."""
+    from driving_tables import grid_label
+
     runs = []
     for d in dirs:
         info = json.loads((d / "eval_info.json").read_text())
@@ -719,12 +738,12 @@ def termination_table(dirs: list[Path]) -> list[str]:
         sha = str(info.get("provenance", {}).get("git_sha", ""))[:7] or "unknown"
         rows.append(
             [
-                d.name,  # <agent>-<observation>: one agent's grids on several sources stay apart
+                grid_label(d),  # [variant/]<agent>-<observation>: grids of one agent stay apart
                 str(len(episodes)),
                 *(str(counts.get(k, 0)) for k in kinds),
                 f"{wall:,.0f} s",
                 num(steps / wall if wall else None, 0),
-                f"`{d.name}/eval_info.json` @ {sha}",
+                f"`{grid_label(d)}/eval_info.json` @ {sha}",
             ]
         )
     return table(["agent", "episodes", *kinds, "episode wall time", "control steps/s per worker", "source"], rows)
@@ -816,7 +835,10 @@ SECTIONS: dict[str, Section] = {
     "eval_speed": Section(eval_speed, "benchmarks/eval_speed.py"),
     "driving": Section(driving, "mtarl-eval (see the Driving section)"),
     "driving_perception": Section(driving_perception, "bash benchmarks/policy_paper_experiment.sh (eval, predicted)"),
-    "driving_light_hold": Section(driving_light_hold, "mtarl-eval run ... --no-progress-light-hold 15"),
+    "driving_light_hold": Section(driving_light_hold, "mtarl-eval run ... [--no-progress-light-hold none "
+                                  "--no-progress-queue-hold none]"),
+    "driving_hold_6m": Section(driving_hold_6m, "mtarl-eval run ... --no-progress-light-hold none "
+                               "--no-progress-queue-hold none"),
     "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
     "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),
