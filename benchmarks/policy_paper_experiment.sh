@@ -7,7 +7,7 @@
 #               60 vehicles, pedestrians, dense reward, STEPS env steps. --train-freq 8 keeps one update per
 #               env step in bursts (1.2-1.6x the env steps/s of train_freq 1 with SBX, BENCHMARKS.md): 1M steps
 #               in ~1.7 h of the machine alone, so the run fits one 3-hour session. The run's config,
-#               progress.csv, reward curve and learning-curve table go to REPORTS/policy/sac-noisy-dense.
+#               progress.csv, reward curve and learning-curve table go to REPORTS/policy/DENSE.
 #   2. eval     the full grid (Town01/02/03 x 10 routes x 20/40/60 vehicles x 3 repeats) of the trained
 #               policy on `noisy` (without and with the safety wrapper) and on `ground_truth`, and of the
 #               rule agent on `noisy`
@@ -19,13 +19,13 @@
 #               repeat (~7 control steps/s per worker: rendering + perception), and compare-sources
 #               (same policy, same seeds, noisy vs predicted: how far the error model is from the model).
 #
-# DENSE / SPARSE name the two training runs (RUNS/DENSE, RUNS/SPARSE); their grids are named after them with
-# "-" -> "_" (sac-noisy -> REPORTS/driving/sac_noisy-noisy ...), their reports REPORTS/policy/DENSE-dense and
-# REPORTS/policy/DENSE-sparse.
+# DENSE / SPARSE name the two training runs (RUNS/DENSE, RUNS/SPARSE; default sac-dense, sac-sparse); their
+# grids are named after them with "-" -> "_" (sac-dense -> REPORTS/driving/sac_dense-noisy ...), their reports
+# REPORTS/policy/DENSE and REPORTS/policy/SPARSE. The first main run (2026-12-24 morning, 6 m hold window, the
+# error model of perception-main) was DENSE=sac-noisy: reports/policy/sac-noisy-dense, reports/driving/hold-6m/.
 #
 #   bash benchmarks/policy_paper_experiment.sh                       # main + eval (+ predicted with PERCEPTION)
-#   DENSE=sac-noisy-2 SPARSE=sac_sparse-noisy-2 ERROR_MODEL=reports/perception-offsets-heldout/error_model.json \
-#     PERCEPTION=runs/perception-offsets/best.pt bash benchmarks/policy_paper_experiment.sh   # a second main run
+#   PERCEPTION=runs/perception-offsets/best.pt STAGE=predicted bash benchmarks/policy_paper_experiment.sh
 #   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | eval | sparse | predicted
 #   STEPS=3000 LEARNING_STARTS=500 RUNS=/tmp/p/runs REPORTS=/tmp/p/reports REPEATS=1 DENSITIES=20 \
 #     TOWNS=town01 bash benchmarks/policy_paper_experiment.sh        # smoke test in minutes
@@ -37,7 +37,9 @@ cd "$(dirname "$0")/.."
 BIN=${BIN:-.venv/bin}
 RUNS=${RUNS:-runs}
 REPORTS=${REPORTS:-reports}
-ERROR_MODEL=${ERROR_MODEL:-reports/perception-main-heldout/error_model.json}
+# The perception run the policy works with: the lane-offset data's main run (lateral slope 0.72 against 0.08
+# for perception-main, whose policy grids are in reports/driving/hold-6m/ and hold-15/).
+ERROR_MODEL=${ERROR_MODEL:-reports/perception-offsets-heldout/error_model.json}
 PERCEPTION=${PERCEPTION:-}
 STEPS=${STEPS:-1000000}
 LEARNING_STARTS=${LEARNING_STARTS:-50000}
@@ -49,8 +51,8 @@ DENSITIES=${DENSITIES:-"20 40 60"}
 REPEATS=${REPEATS:-3}
 WORKERS=${WORKERS:-2}
 STAGE=${STAGE:-all}
-DENSE=${DENSE:-sac-noisy}
-SPARSE=${SPARSE:-sac_sparse-noisy}
+DENSE=${DENSE:-sac-dense}
+SPARSE=${SPARSE:-sac-sparse}
 dense=${DENSE//-/_}
 sparse=${SPARSE//-/_}
 export HF_HUB_OFFLINE=1 MPLBACKEND=Agg JAX_PLATFORMS=cpu
@@ -90,7 +92,7 @@ grid() {  # grid OUT AGENT OBSERVATION EXTRA...
 
 if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
   train "$DENSE"
-  publish "$DENSE" "$DENSE-dense"
+  publish "$DENSE" "$DENSE"
 fi
 if [ "$STAGE" = all ] || [ "$STAGE" = eval ]; then
   sac="sac:$RUNS/$DENSE/final.zip"
@@ -105,9 +107,9 @@ if [ "$STAGE" = all ] || [ "$STAGE" = eval ]; then
 fi
 if [ "$STAGE" = sparse ]; then
   train "$SPARSE" --reward sparse
-  publish "$SPARSE" "$DENSE-sparse"
+  publish "$SPARSE" "$SPARSE"
   "$BIN/mtarl-policy" plot --run "dense=$RUNS/$DENSE" --run "sparse=$RUNS/$SPARSE" \
-    --out "$REPORTS/policy/$DENSE-sparse/reward_curves_dense_vs_sparse.png"
+    --out "$REPORTS/policy/$SPARSE/reward_curves_dense_vs_sparse.png"
   grid "$REPORTS/driving/$sparse-noisy" "sac:$RUNS/$SPARSE/final.zip" noisy
   "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-$sparse-60" \
     --names "$dense-noisy" "$sparse-noisy" -- "$REPORTS/driving/$dense-noisy" "$REPORTS/driving/$sparse-noisy" \
