@@ -44,6 +44,8 @@ def driving_table(dirs: list[Path], density: int, source_column: bool = False) -
         src = f" | `{grid_label(d)}/eval_info.json` @ {sha or 'unknown'}" if source_column else ""
         # A SAC row is named by its directory (sac-ground_truth, sac_sparse-noisy ...): the agent field is a path.
         name = d.name if str(config["agent"]).startswith("sac:") else config["agent"]
+        variant = grid_label(d).rpartition("/")[0]  # hold-6m, light-hold-15 ...: the same agent's grids stay apart
+        name = f"{variant}/{name}" if variant else name
         runs.append((f"{name} ({config['observation']}, {sha})", info["aggregated"], src))
     towns = sorted({t for _, agg, _ in runs for t in agg})
     extra = (" | source", "|---") if source_column else ("", "")

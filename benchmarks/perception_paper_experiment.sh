@@ -21,6 +21,8 @@
 #   STAGE=data bash benchmarks/perception_paper_experiment.sh      # one stage: data | main | ablation | ab
 #   PLAN=perception/plans/paper-session-offsets.json DATA=data/paper-session-offsets MAIN=perception-offsets \
 #     MAIN_EPOCHS=5 STAGE=main bash benchmarks/perception_paper_experiment.sh   # the lane-offset data's main run
+#   PLAN=... DATA=data/paper-session-offsets MAIN=perception-offsets-image_only MAIN_VARIANT=image_only \
+#     MAIN_EPOCHS=5 STAGE=main bash benchmarks/perception_paper_experiment.sh   # image-only at the same budget
 #   PLAN=perception/plans/smoke.json TINY=1 DATA=/tmp/smoke RUNS=/tmp/smoke/runs REPORTS=/tmp/smoke/reports \
 #     BUDGET=2 MAIN_EPOCHS=1 bash benchmarks/perception_paper_experiment.sh   # smoke test in minutes
 # Disk: the preprocessed caches are ~117 KB/frame for the cpu default (8.6 GB for the pool), ~270 KB/frame
@@ -36,12 +38,14 @@ RUNS=${RUNS:-runs}
 REPORTS=${REPORTS:-reports}
 CACHE=${CACHE:-$DATA/cache}
 MAIN=${MAIN:-perception-main}  # the main run's name: RUNS/MAIN, REPORTS/MAIN-heldout, REPORTS/MAIN-<town>
+MAIN_VARIANT=${MAIN_VARIANT:-transfuser}  # the main run's variant (image_only: the abstract's image-only baseline)
 MAIN_EPOCHS=${MAIN_EPOCHS:-20}  # an upper bound (and the cosine schedule's length); --patience stops earlier
 PATIENCE=${PATIENCE:-2}
 BUDGET=${BUDGET:-3000}          # steps of every equal-budget run (the earlier ablation used 400)
 LEADING=${LEADING:-"transfuser geometric"}
 STAGE=${STAGE:-all}
 TINY=${TINY:-}
+CROSS=${CROSS:-}  # STAGE=cross: the run whose checkpoint is benchmarked on this data's held-out subset
 export HF_HUB_OFFLINE=1 MPLBACKEND=Agg
 SPLIT=$DATA/split.json
 tiny_flag=()
@@ -84,12 +88,24 @@ compare() {  # compare OUT REPORT...
 
 # --- 2. main run -----------------------------------------------------------------------------------------
 if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
-  train "$MAIN" --variant transfuser --epochs "$MAIN_EPOCHS" --patience "$PATIENCE"
+  train "$MAIN" --variant "$MAIN_VARIANT" --epochs "$MAIN_EPOCHS" --patience "$PATIENCE"
   bench "$MAIN"
   # The policy's noisy observations: the error model fitted from the held-out predictions, written into the
   # report (a few KB, committed with it) so the SAC main run does not need the checkpoint, which is never committed.
   [ -f "$REPORTS/$MAIN-heldout/error_model.json" ] || "$BIN/mtarl-policy" fit-error-model \
     --predictions "$REPORTS/$MAIN-heldout" --out "$REPORTS/$MAIN-heldout/error_model.json"
+fi
+
+# --- 2b. another run's checkpoint on this data's held-out test subset (an A/B on the same frames) ----------
+#   PLAN=perception/plans/paper-session-offsets.json DATA=data/paper-session-offsets MAIN=perception-offsets \
+#     CROSS=perception-main STAGE=cross bash benchmarks/perception_paper_experiment.sh
+#   -> REPORTS/perception-main-on-perception-offsets-heldout
+if [ "$STAGE" = cross ]; then
+  [ -f "$RUNS/$CROSS/best.pt" ] || { echo "error: CROSS=$CROSS: $RUNS/$CROSS/best.pt missing" >&2; exit 2; }
+  out=$REPORTS/$CROSS-on-$MAIN-heldout
+  [ -f "$out/metrics.json" ] || "$BIN/mtarl-perception" benchmark --checkpoint "$RUNS/$CROSS/best.pt" \
+    --data "${DIRS[@]}" --split "$SPLIT" --subset test --out "$out" --cache-dir "$CACHE" --num-workers 2 > /dev/null
+  compare "$REPORTS/perception-$CROSS-vs-$MAIN-heldout" "$out" "$REPORTS/$MAIN-heldout"
 fi
 
 # --- 3. equal-budget ablation (Table III) ----------------------------------------------------------------

@@ -14,8 +14,8 @@
 #               (REPORTS/driving/{sac_noisy-noisy,sac_noisy_shield-noisy,sac_noisy-ground_truth,rule-noisy}:
 #               <agent>-<observation>, the agent named after its training run); compare-noisy-60 beside them.
 #   3. sparse   Table VII: the same run with --reward sparse (R_rule dropped), same budget, and its grid.
-#   4. predicted (needs PERCEPTION, a perception checkpoint on this machine) the paper's setting: SAC (also
-#               with the safety wrapper) and the rule agent on `predicted` observations, density 60, one
+#   4. predicted (needs PERCEPTION, a perception checkpoint on this machine) the paper's setting: SAC, the rule
+#               agent and SAC with the safety wrapper on `predicted` observations, density 60, one
 #               repeat (~7 control steps/s per worker: rendering + perception), and compare-sources
 #               (same policy, same seeds, noisy vs predicted: how far the error model is from the model).
 #
@@ -41,6 +41,10 @@ REPORTS=${REPORTS:-reports}
 # for perception-main, whose policy grids are in reports/driving/hold-6m/ and hold-15/).
 ERROR_MODEL=${ERROR_MODEL:-reports/perception-offsets-heldout/error_model.json}
 PERCEPTION=${PERCEPTION:-}
+# STAGE=predicted: where its grids go, and whether to stop after SAC's and the rule agent's (no shield grid, no
+# compare-sources): PREDICTED_OUT=reports/driving/image_only PREDICTED_SAC_ONLY=1 for another perception model.
+PREDICTED_OUT=${PREDICTED_OUT:-$REPORTS/driving}
+PREDICTED_SAC_ONLY=${PREDICTED_SAC_ONLY:-}
 STEPS=${STEPS:-1000000}
 LEARNING_STARTS=${LEARNING_STARTS:-50000}
 TRAIN_FREQ=${TRAIN_FREQ:-8}
@@ -119,9 +123,10 @@ if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; 
   [ -f "$PERCEPTION" ] || { echo "error: PERCEPTION=$PERCEPTION is not a perception checkpoint" >&2; exit 2; }
   densities=(60)
   REPEATS=1
-  grid "$REPORTS/driving/rule-predicted" rule predicted
-  grid "$REPORTS/driving/$dense-predicted" "sac:$RUNS/$DENSE/final.zip" predicted
-  grid "$REPORTS/driving/${dense}_shield-predicted" "sac:$RUNS/$DENSE/final.zip" predicted --safety-wrapper
+  grid "$PREDICTED_OUT/$dense-predicted" "sac:$RUNS/$DENSE/final.zip" predicted
+  grid "$PREDICTED_OUT/rule-predicted" rule predicted
+  [ -n "$PREDICTED_SAC_ONLY" ] && exit
+  grid "$PREDICTED_OUT/${dense}_shield-predicted" "sac:$RUNS/$DENSE/final.zip" predicted --safety-wrapper
   "$BIN/mtarl-policy" compare-sources --agent "sac:$RUNS/$DENSE/final.zip" --town town03 --vehicles 60 \
     --error-model "$ERROR_MODEL" --perception-checkpoint "$PERCEPTION" --episodes 5 --max-steps 1000 \
     --out "$REPORTS/policy/noisy_vs_predicted-$dense.json"

@@ -665,15 +665,16 @@ def driving(results: Path) -> list[str]:
 
 
 # Perception in the loop (issue 10): agents on noisy / predicted observations, the same agent on ground truth.
+# The top-level grids: 15 m hold windows, the error model of perception-offsets, SAC runs sac-dense / sac-sparse.
 PERCEPTION_LOOP_DIRS = (
     "reports/driving/rule-noisy",
     "reports/driving/rule-predicted",
-    "reports/driving/sac_noisy-ground_truth",
-    "reports/driving/sac_noisy-noisy",
-    "reports/driving/sac_noisy_shield-noisy",
+    "reports/driving/sac_dense-ground_truth",
+    "reports/driving/sac_dense-noisy",
+    "reports/driving/sac_dense_shield-noisy",
     "reports/driving/sac_sparse-noisy",
-    "reports/driving/sac_noisy-predicted",
-    "reports/driving/sac_noisy_shield-predicted",
+    "reports/driving/sac_dense-predicted",
+    "reports/driving/sac_dense_shield-predicted",
 )
 
 
@@ -684,25 +685,33 @@ def driving_perception(results: Path) -> list[str]:
         raise MissingResult(", ".join(f"{d}/eval_info.json" for d in PERCEPTION_LOOP_DIRS))
     absent = [Path(d).name for d in PERCEPTION_LOOP_DIRS if not (ROOT / d / "eval_info.json").is_file()]
     note = ("(density 60; `noisy` grids have 3 repeats, `predicted` grids 1, so their ± is 0). Directory = "
-            "`<agent>-<observation>`; `sac_noisy` is SAC trained on `noisy` observations "
-            "(`reports/policy/sac-noisy-dense/`), `_shield` with the safety wrapper."
+            "`<agent>-<observation>`; `sac_dense` / `sac_sparse` are SAC trained on `noisy` observations with "
+            "the dense / sparse reward (`reports/policy/sac-dense/`, `reports/policy/sac-sparse/`), `_shield` "
+            "with the safety wrapper."
             + (f" Not run yet: {', '.join(f'`{a}`' for a in absent)}." if absent else ""))
     return _driving_grids(dirs, note, "How the episodes of each whole grid ended:")
 
 
-# The no-progress hold window (issue 10): 6 m everywhere (the grids before 2026-12-24, reports/driving/hold-6m/),
-# 15 m at red lights only (the sensitivity run, light-hold-15/), 15 m at red lights and in queues (the default now).
-HOLD_AGENTS = ("rule-noisy", "sac_noisy-noisy", "sac_noisy-ground_truth")
-HOLD_VARIANTS = ("reports/driving/hold-6m", "reports/driving/light-hold-15", "reports/driving")
+# The no-progress hold window (issue 10), one agent and one error model (perception-main's) under three windows:
+# 6 m everywhere (the grids before 2026-12-24, hold-6m/), 15 m at red lights only (the sensitivity run,
+# light-hold-15/), 15 m at red lights and behind a stopped lead (the default now, hold-15/). The noisy-trained
+# SAC of the morning of 2026-12-24 (reports/policy/sac-noisy-dense/); its model was lost with its machine before
+# its ground-truth grid at 15 / 15 m ran.
+HOLD_GRIDS = (
+    "hold-6m/rule-noisy", "light-hold-15/rule-noisy", "hold-15/rule-noisy",
+    "hold-6m/sac_noisy-noisy", "light-hold-15/sac_noisy-noisy", "hold-15/sac_noisy-noisy",
+    "hold-6m/sac_noisy-ground_truth", "light-hold-15/sac_noisy-ground_truth",
+)
 
 
 def driving_light_hold(results: Path) -> list[str]:
     """The same agents and seeds under the three no-progress hold windows, side by side."""
-    dirs = [ROOT / v / a for a in HOLD_AGENTS for v in HOLD_VARIANTS]
+    dirs = [ROOT / "reports/driving" / g for g in HOLD_GRIDS]
     _require(dirs)
     return _driving_grids(dirs, "(density 60, 3 repeats; per agent: `hold-6m/` the 6 m window everywhere, "
-                          "`light-hold-15/` 15 m at red lights only, top level 15 m at red lights and behind a "
-                          "stopped lead, the default since 2026-12-24):", None)
+                          "`light-hold-15/` 15 m at red lights only, `hold-15/` 15 m at red lights and behind a "
+                          "stopped lead, the default since 2026-12-24; all with the error model of "
+                          "perception-main):", None)
 
 
 # The 6 m-window grids of agents that were not rerun at the new default (the ground-truth SAC runs' models were
