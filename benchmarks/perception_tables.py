@@ -61,6 +61,35 @@ def main_table(reports: Path, run: str, tests: list[str]) -> str:
     return "\n".join(lines)
 
 
+def pose_table(reports: Path, reports_dirs: list[str]) -> str:
+    """Lateral offset and heading: how much of the truth each run's head follows (slope of pred on true), from
+    the ``predictions.parquet`` of each report (``perception.breakdown.pose_scores``, so reports benchmarked
+    before ``by_pose`` existed get the same figures)."""
+    import numpy as np
+    import pyarrow.parquet as pq
+
+    from data_engine.affordances import AFFORDANCE_NAMES
+    from perception.breakdown import pose_scores
+
+    lines = ["| report | frames | lateral MAE m | mean abs true | mean abs pred | lateral slope | heading MAE "
+             "| heading slope | lateral MAE, true offset 0.5-1 m |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for name in reports_dirs:
+        path = reports / name / "predictions.parquet"
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: missing (mtarl-perception benchmark writes it)")
+        table = pq.read_table(path)
+        true = np.stack([table[f"true.{a}"].to_numpy() for a in AFFORDANCE_NAMES], axis=1)
+        pred = np.stack([table[f"pred.{a}"].to_numpy() for a in AFFORDANCE_NAMES], axis=1)
+        scores = pose_scores(true, pred)
+        lat, ang = scores["lateral_distance"][0], scores["relative_angle"][0]
+        wide = next((r for r in scores["lateral_distance"] if r["group"] == "0.5–1"), None)
+        wide_mae = f"{_fmt(wide['mae'], 3)} (n={wide['n']})" if wide else "n/a"
+        lines.append(f"| `{name}` | {lat['n']} | {_fmt(lat['mae'], 3)} | {_fmt(lat['mean_abs_true'], 3)} | "
+                     f"{_fmt(lat['mean_abs_pred'], 3)} | {_fmt(lat['slope'], 2)} | {_fmt(ang['mae'], 3)} | "
+                     f"{_fmt(ang['slope'], 2)} | {wide_mae} |")
+    return "\n".join(lines)
+
+
 def ablation_table(reports: Path, tests: list[str]) -> str:
     cols = [("iou.red_light", "red IoU", 1), ("iou.stop_sign", "stop IoU", 1), ("iou.hazard_stop", "hazard IoU", 1),
             ("mae.lateral_distance", "lateral", 3), ("mae.relative_angle", "angle", 3),

@@ -14,6 +14,8 @@
 #               (REPORTS/driving/{sac_noisy-noisy,sac_noisy_shield-noisy,sac_noisy-ground_truth,rule-noisy}:
 #               <agent>-<observation>, the agent named after its training run); compare-noisy-60 beside them.
 #   3. sparse   Table VII: the same run with --reward sparse (R_rule dropped), same budget, and its grid.
+#   netgen     (STAGE=netgen only) zero-shot on the SUMO net netgen07: expert, rule and the main SAC run on
+#               ground truth, rule and SAC on noisy, 90 episodes each, REPORTS/driving/netgen07/.
 #   4. predicted (needs PERCEPTION, a perception checkpoint on this machine) the paper's setting: SAC, the rule
 #               agent and SAC with the safety wrapper on `predicted` observations, density 60, one
 #               repeat (~7 control steps/s per worker: rendering + perception), and compare-sources
@@ -26,7 +28,7 @@
 #
 #   bash benchmarks/policy_paper_experiment.sh                       # main + eval (+ predicted with PERCEPTION)
 #   PERCEPTION=runs/perception-offsets/best.pt STAGE=predicted bash benchmarks/policy_paper_experiment.sh
-#   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | eval | sparse | predicted
+#   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | eval | sparse | netgen | predicted
 #   STEPS=3000 LEARNING_STARTS=500 RUNS=/tmp/p/runs REPORTS=/tmp/p/reports REPEATS=1 DENSITIES=20 \
 #     TOWNS=town01 bash benchmarks/policy_paper_experiment.sh        # smoke test in minutes
 # The whole script is one { ... } block: bash parses it before running any of it, so editing this file while a
@@ -118,6 +120,20 @@ if [ "$STAGE" = sparse ]; then
   "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-$sparse-60" \
     --names "$dense-noisy" "$sparse-noisy" -- "$REPORTS/driving/$dense-noisy" "$REPORTS/driving/$sparse-noisy" \
     > /dev/null  # Table VII: dense vs sparse shaping, same budget, same observations
+fi
+if [ "$STAGE" = netgen ]; then  # zero-shot: the SUMO net netgen07 (never trained on), the expert, rule and SAC
+  towns=(netgen07)
+  net=$REPORTS/driving/netgen07
+  sac="sac:$RUNS/$DENSE/final.zip"
+  grid "$net/expert-ground_truth" expert ground_truth
+  grid "$net/rule-ground_truth" rule ground_truth
+  grid "$net/$dense-ground_truth" "$sac" ground_truth
+  grid "$net/rule-noisy" rule noisy
+  grid "$net/$dense-noisy" "$sac" noisy
+  "$BIN/mtarl-eval" compare --density 60 --out "$net/compare-60" \
+    --names expert-ground_truth rule-ground_truth "$dense-ground_truth" rule-noisy "$dense-noisy" -- \
+    "$net/expert-ground_truth" "$net/rule-ground_truth" "$net/$dense-ground_truth" "$net/rule-noisy" \
+    "$net/$dense-noisy" > /dev/null
 fi
 if { [ "$STAGE" = all ] && [ -n "$PERCEPTION" ]; } || [ "$STAGE" = predicted ]; then
   [ -f "$PERCEPTION" ] || { echo "error: PERCEPTION=$PERCEPTION is not a perception checkpoint" >&2; exit 2; }

@@ -763,10 +763,14 @@ PERCEPTION_TESTS = ("town01", "town02", "town03-test", "procedural7-test")
 ABLATION_VARIANTS = ("transfuser", "latent", "geometric", "image_only")
 
 
-def _perception_sources(files: list[Path], pattern: str) -> list[str]:
+def _require_files(files: list[Path]) -> None:
     missing = [f for f in files if not f.is_file()]
     if missing:
         raise MissingResult(", ".join(str(f.relative_to(ROOT)) for f in missing))
+
+
+def _perception_sources(files: list[Path], pattern: str) -> list[str]:
+    _require_files(files)
     shas = {sha_of(json.loads(f.read_text())) for f in files}
     sha = ", ".join(sorted(shas)) if shas != {"unknown"} else "git SHA not recorded in these reports"
     return [f"Source: `{pattern}` ({len(files)} files; {sha}), through `benchmarks/perception_tables.py`."]
@@ -785,13 +789,13 @@ MAIN_RUN = "perception-main"
 MAIN_TESTS = ("heldout", "procedural91", "procedural92", "netgen07")  # benchmarks/perception_paper_experiment.sh
 
 
-def perception_main(results: Path) -> list[str]:
+def perception_main(results: Path, run: str = MAIN_RUN) -> list[str]:
     """Issue 12's main run: the held-out test subset (paper-comparable) and the zero-shot towns."""
     from perception_tables import main_table
 
     reports = ROOT / "reports"
-    files = [reports / f"{MAIN_RUN}-{t}" / "metrics.json" for t in MAIN_TESTS]
-    sources = _perception_sources(files, f"reports/{MAIN_RUN}-{{test}}/metrics.json")
+    files = [reports / f"{run}-{t}" / "metrics.json" for t in MAIN_TESTS]
+    sources = _perception_sources(files, f"reports/{run}-{{test}}/metrics.json")
     heldout = json.loads(files[0].read_text())
     train_cfg = heldout.get("train_config", {})
     fingerprint = heldout.get("data_fingerprint", {})
@@ -808,11 +812,26 @@ def perception_main(results: Path) -> list[str]:
         f"{train_cfg.get('preset', '?')}, at most {train_cfg.get('epochs', '?')} epochs, patience "
         f"{train_cfg.get('patience', '?')}, batch {train_cfg.get('batch_size', '?')}, lr {train_cfg.get('lr', '?')}).",
         "",
-        main_table(reports, MAIN_RUN, list(MAIN_TESTS)),
+        main_table(reports, run, list(MAIN_TESTS)),
         "",
         *sources,
     ]
     return lines
+
+
+OFFSETS_RUN = "perception-offsets"  # the lane-offset data's main run (perception/plans/paper-session-offsets.json)
+
+
+def perception_offsets(results: Path) -> list[str]:
+    """The lane-offset data's main run, and how much of the lateral offset each main run's head follows."""
+    from perception_tables import pose_table
+
+    reports = ROOT / "reports"
+    pose = [f"{MAIN_RUN}-heldout", f"{OFFSETS_RUN}-heldout"]
+    _require_files([reports / d / "predictions.parquet" for d in pose])
+    return [*perception_main(results, OFFSETS_RUN), "", "Lateral offset and heading on each run's own held-out "
+            "subset (`predictions.parquet`; slope of prediction on truth: 1 follows it, 0 ignores it):", "",
+            pose_table(reports, pose)]
 
 
 def perception_ablation(results: Path) -> list[str]:
@@ -848,6 +867,9 @@ SECTIONS: dict[str, Section] = {
                                   "--no-progress-queue-hold none]"),
     "driving_hold_6m": Section(driving_hold_6m, "mtarl-eval run ... --no-progress-light-hold none "
                                "--no-progress-queue-hold none"),
+    "perception_offsets": Section(perception_offsets, "PLAN=perception/plans/paper-session-offsets.json "
+                                  "DATA=data/paper-session-offsets MAIN=perception-offsets MAIN_EPOCHS=5 STAGE=main "
+                                  "bash benchmarks/perception_paper_experiment.sh"),
     "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
     "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),
