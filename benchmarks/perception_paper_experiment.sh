@@ -23,6 +23,8 @@
 #     MAIN_EPOCHS=5 STAGE=main bash benchmarks/perception_paper_experiment.sh   # the lane-offset data's main run
 #   PLAN=... DATA=data/paper-session-offsets MAIN=perception-offsets-image_only MAIN_VARIANT=image_only \
 #     MAIN_EPOCHS=5 STAGE=main bash benchmarks/perception_paper_experiment.sh   # image-only at the same budget
+#   PLAN=... DATA=data/paper-session-offsets MAIN=perception-offsets-signal64 MAIN_EXTRA="--signal-view-height 64" \
+#     MAIN_EPOCHS=5 STAGE=main bash benchmarks/perception_paper_experiment.sh   # the signal-view strip, same budget
 #   PLAN=perception/plans/smoke.json TINY=1 DATA=/tmp/smoke RUNS=/tmp/smoke/runs REPORTS=/tmp/smoke/reports \
 #     BUDGET=2 MAIN_EPOCHS=1 bash benchmarks/perception_paper_experiment.sh   # smoke test in minutes
 # Disk: the preprocessed caches are ~117 KB/frame for the cpu default (8.6 GB for the pool), ~270 KB/frame
@@ -39,6 +41,7 @@ REPORTS=${REPORTS:-reports}
 CACHE=${CACHE:-$DATA/cache}
 MAIN=${MAIN:-perception-main}  # the main run's name: RUNS/MAIN, REPORTS/MAIN-heldout, REPORTS/MAIN-<town>
 MAIN_VARIANT=${MAIN_VARIANT:-transfuser}  # the main run's variant (image_only: the abstract's image-only baseline)
+read -r -a MAIN_EXTRA <<< "${MAIN_EXTRA:-}"  # more train flags of the main run (e.g. --signal-view-height 64)
 MAIN_EPOCHS=${MAIN_EPOCHS:-20}  # an upper bound (and the cosine schedule's length); --patience stops earlier
 PATIENCE=${PATIENCE:-2}
 BUDGET=${BUDGET:-3000}          # steps of every equal-budget run (the earlier ablation used 400)
@@ -88,7 +91,7 @@ compare() {  # compare OUT REPORT...
 
 # --- 2. main run -----------------------------------------------------------------------------------------
 if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
-  train "$MAIN" --variant "$MAIN_VARIANT" --epochs "$MAIN_EPOCHS" --patience "$PATIENCE"
+  train "$MAIN" --variant "$MAIN_VARIANT" --epochs "$MAIN_EPOCHS" --patience "$PATIENCE" "${MAIN_EXTRA[@]}"
   bench "$MAIN"
   # The policy's noisy observations: the error model fitted from the held-out predictions, written into the
   # report (a few KB, committed with it) so the SAC main run does not need the checkpoint, which is never committed.
