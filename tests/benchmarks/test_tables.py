@@ -228,3 +228,31 @@ def test_commands_are_relative_to_the_checkout_they_were_recorded_in() -> None:
                           "--tmp /tmp/scratch/z.json"}
     assert tables.command_of(payload) == (".venv/bin/python benchmarks/policy_speed.py --out benchmarks/results/x.json "
                                           "--log=benchmarks/results/y.log --tmp /tmp/scratch/z.json")
+
+
+def test_pose_table_reads_the_slope_of_prediction_on_truth(tmp_path: Path) -> None:
+    """A head that follows the offset has slope ~1, one that ignores it ~0, from each report's predictions."""
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    from perception_tables import pose_table
+
+    from data_engine.affordances import AFFORDANCE_NAMES
+
+    rng = np.random.default_rng(0)
+    true_lateral = rng.uniform(-0.9, 0.9, 200)
+    for name, pred_lateral in (("follows-heldout", true_lateral), ("ignores-heldout", 0.02 * true_lateral)):
+        columns = {}
+        for a in AFFORDANCE_NAMES:
+            truth = true_lateral if a == "lateral_distance" else rng.uniform(0, 1, 200)
+            columns[f"true.{a}"] = truth
+            columns[f"pred.{a}"] = pred_lateral if a == "lateral_distance" else truth
+        (tmp_path / name).mkdir()
+        pq.write_table(pa.table(columns), tmp_path / name / "predictions.parquet")
+    rows = {line.split("|")[1].strip(): line.split("|") for line in
+            pose_table(tmp_path, ["follows-heldout", "ignores-heldout"]).splitlines()[2:]}
+    assert float(rows["`follows-heldout`"][6]) == pytest.approx(1.0)
+    assert float(rows["`ignores-heldout`"][6]) == pytest.approx(0.02)
+    assert float(rows["`follows-heldout`"][3]) == pytest.approx(0.0)  # lateral MAE
+    with pytest.raises(FileNotFoundError, match=r"predictions\.parquet"):
+        pose_table(tmp_path, ["missing-heldout"])
