@@ -671,6 +671,7 @@ PERCEPTION_LOOP_DIRS = (
     "reports/driving/rule-predicted",
     "reports/driving/sac_dense-ground_truth",
     "reports/driving/sac_dense-noisy",
+    "reports/driving/sac_dense_700k-noisy",
     "reports/driving/sac_dense_shield-noisy",
     "reports/driving/sac_sparse-noisy",
     "reports/driving/sac_dense-predicted",
@@ -686,8 +687,9 @@ def driving_perception(results: Path) -> list[str]:
     absent = [Path(d).name for d in PERCEPTION_LOOP_DIRS if not (ROOT / d / "eval_info.json").is_file()]
     note = ("(density 60; `noisy` grids have 3 repeats, `predicted` grids 1, so their ± is 0). Directory = "
             "`<agent>-<observation>`; `sac_dense` / `sac_sparse` are SAC trained on `noisy` observations with "
-            "the dense / sparse reward (`reports/policy/sac-dense/`, `reports/policy/sac-sparse/`), `_shield` "
-            "with the safety wrapper."
+            "the dense / sparse reward (`reports/policy/sac-dense/`, `reports/policy/sac-sparse/`; `sac_dense` = "
+            "its final 1M-step model, `sac_dense_700k` = the end of its best training window, chosen from the "
+            "training curve), `_shield` with the safety wrapper."
             + (f" Not run yet: {', '.join(f'`{a}`' for a in absent)}." if absent else ""))
     return _driving_grids(dirs, note, "How the episodes of each whole grid ended:")
 
