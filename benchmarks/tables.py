@@ -716,6 +716,18 @@ def driving_light_hold(results: Path) -> list[str]:
                           "perception-main):", None)
 
 
+# Zero-shot on the SUMO net netgen07 (never trained on): policy_paper_experiment.sh STAGE=netgen.
+NETGEN_DIRS = ("expert-ground_truth", "rule-ground_truth", "sac_dense-ground_truth", "rule-noisy", "sac_dense-noisy")
+
+
+def driving_netgen(results: Path) -> list[str]:
+    dirs = [ROOT / "reports/driving/netgen07" / d for d in NETGEN_DIRS]
+    _require(dirs)
+    return _driving_grids(dirs, "(netgen07's 10 shipped routes x 20 / 40 / 60 vehicles x 3 repeats = 90 episodes per "
+                          "agent; density 60 below; current hold windows; `noisy` with the lane-offset error model):",
+                          "How the episodes of each whole grid ended:")
+
+
 # The 6 m-window grids of agents that were not rerun at the new default (the ground-truth SAC runs' models were
 # lost with their machine), beside the baselines of the same window.
 HOLD_6M_DIRS = ("expert-ground_truth", "rule-ground_truth", "sac-ground_truth", "sac_500k-ground_truth",
@@ -867,6 +879,7 @@ SECTIONS: dict[str, Section] = {
     "driving_perception": Section(driving_perception, "bash benchmarks/policy_paper_experiment.sh (eval, predicted)"),
     "driving_light_hold": Section(driving_light_hold, "mtarl-eval run ... [--no-progress-light-hold none "
                                   "--no-progress-queue-hold none]"),
+    "driving_netgen": Section(driving_netgen, "STAGE=netgen bash benchmarks/policy_paper_experiment.sh"),
     "driving_hold_6m": Section(driving_hold_6m, "mtarl-eval run ... --no-progress-light-hold none "
                                "--no-progress-queue-hold none"),
     "perception_offsets": Section(perception_offsets, "PLAN=perception/plans/paper-session-offsets.json "
