@@ -9,6 +9,7 @@ from typing import Any
 
 from data_engine.config_cli import option
 from data_engine.config_io import config_from_dict
+from data_engine.sim.world import WorldConfig
 
 OBSERVATIONS = ("ground_truth", "noisy", "predicted")
 AGENT_KINDS = ("expert", "rule", "random")
@@ -73,9 +74,11 @@ class EvalConfig:
     # standing this close to a red light's / a stopped lead's stand point is waiting, not "no progress".
     # None: the general 6 m window, the only one before 2026-12-24 (read_config_json maps older configs to it).
     no_progress_light_hold: float | None = option(
-        15.0, "m: standing this close to a red light's stand point is waiting, not 'no progress' (none: 6 m)")
+        WorldConfig.no_progress_light_hold_distance,
+        "m: standing this close to a red light's stand point is waiting, not 'no progress' (none: 6 m)")
     no_progress_queue_hold: float | None = option(
-        15.0, "m: standing this close behind a stopped lead vehicle is waiting, not 'no progress' (none: 6 m)")
+        WorldConfig.no_progress_queue_hold_distance,
+        "m: standing this close behind a stopped lead vehicle is waiting, not 'no progress' (none: 6 m)")
     trajectory_stride: int = option(5, "ego x, y, speed kept every N control steps (plots)")
     workers: int = option(1, "worker processes (episodes in parallel)")
     # torch intra-op threads per worker (SAC / perception in the loop). 1: the grid is parallel over

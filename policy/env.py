@@ -138,10 +138,12 @@ class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
     # this close to a red light's / a stopped lead's stand point is waiting, not "no progress", for the
     # counter and the reward's I_free alike. None: the world's general 6 m window (runs before 2026-12-24).
     no_progress_light_hold: float | None = option(
-        15.0, "m before a red light's stand point within which standing is waiting, not 'no progress' "
-              "(none: the 6 m window of pedestrians and junction yields)")
+        WorldConfig.no_progress_light_hold_distance,
+        "m before a red light's stand point within which standing is waiting, not 'no progress' "
+        "(none: the 6 m window of pedestrians and junction yields)")
     no_progress_queue_hold: float | None = option(
-        15.0, "m behind a stopped lead vehicle within which standing is waiting, not 'no progress' (none: 6 m)")
+        WorldConfig.no_progress_queue_hold_distance,
+        "m behind a stopped lead vehicle within which standing is waiting, not 'no progress' (none: 6 m)")
     # the CLI's --reward sets reward.shaping (nested configs have no options of their own)
     reward: RewardConfig = field(default_factory=RewardConfig)
     safety_wrapper: bool = option(False, "brake for observed red lights / stops / hazards")
