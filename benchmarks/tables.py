@@ -696,7 +696,7 @@ def driving_perception(results: Path) -> list[str]:
 
 # The no-progress hold window (issue 10), one agent and one error model (perception-main's) under three windows:
 # 6 m everywhere (the grids before 2026-12-24, hold-6m/), 15 m at red lights only (the sensitivity run,
-# light-hold-15/), 15 m at red lights and behind a stopped lead (the default now, hold-15/). The noisy-trained
+# light-hold-15/), 15 m at red lights and behind a stopped lead (the default on 2026-12-24, hold-15/). The noisy-trained
 # SAC of the morning of 2026-12-24 (reports/policy/sac-noisy-dense/); its model was lost with its machine before
 # its ground-truth grid at 15 / 15 m ran.
 HOLD_GRIDS = (
@@ -712,8 +712,27 @@ def driving_light_hold(results: Path) -> list[str]:
     _require(dirs)
     return _driving_grids(dirs, "(density 60, 3 repeats; per agent: `hold-6m/` the 6 m window everywhere, "
                           "`light-hold-15/` 15 m at red lights only, `hold-15/` 15 m at red lights and behind a "
-                          "stopped lead, the default since 2026-12-24; all with the error model of "
+                          "stopped lead, the default on 2026-12-24 (now: 30 m at red lights); all with the error model of "
                           "perception-main):", None)
+
+
+# The red-light window of the afternoon of 2026-12-24 (15 m; 15 m behind a stopped lead, as now): the main run's
+# grids as they were before the window became the lookahead D (evening), moved to hold-15-offsets/ (and netgen07's
+# SAC on noisy to netgen07/hold-15/). Only no_progress episodes can differ between the two windows (the counter is
+# the only thing the window changes, and a wider one counts a subset of the steps).
+HOLD_15_OFFSETS_DIRS = (
+    "hold-15-offsets/rule-noisy", "hold-15-offsets/sac_dense-noisy", "hold-15-offsets/sac_dense_700k-noisy",
+    "hold-15-offsets/sac_dense_shield-noisy", "hold-15-offsets/sac_dense-ground_truth",
+    "netgen07/hold-15/rule-noisy", "netgen07/hold-15/sac_dense-noisy",
+)
+
+
+def driving_hold_15_offsets(results: Path) -> list[str]:
+    dirs = [ROOT / "reports/driving" / g for g in HOLD_15_OFFSETS_DIRS]
+    _require(dirs)
+    return _driving_grids(dirs, "(density 60, 3 repeats; `--no-progress-light-hold 15`: the red-light window of the "
+                          "afternoon of 2026-12-24, the main run's grids as first reported; `noisy` with the "
+                          "lane-offset error model):", "How the episodes of each whole grid ended:")
 
 
 # Zero-shot on the SUMO net netgen07 (never trained on): policy_paper_experiment.sh STAGE=netgen.
@@ -880,6 +899,7 @@ SECTIONS: dict[str, Section] = {
     "driving_light_hold": Section(driving_light_hold, "mtarl-eval run ... [--no-progress-light-hold none "
                                   "--no-progress-queue-hold none]"),
     "driving_netgen": Section(driving_netgen, "STAGE=netgen bash benchmarks/policy_paper_experiment.sh"),
+    "driving_hold_15_offsets": Section(driving_hold_15_offsets, "mtarl-eval run ... --no-progress-light-hold 15"),
     "driving_hold_6m": Section(driving_hold_6m, "mtarl-eval run ... --no-progress-light-hold none "
                                "--no-progress-queue-hold none"),
     "perception_offsets": Section(perception_offsets, "PLAN=perception/plans/paper-session-offsets.json "

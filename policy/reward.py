@@ -32,15 +32,17 @@ Values the paper leaves open, and what we chose (also in the README):
   so standing still at a red light, a stop line, behind a stopped queue or for a pedestrian is not
   punished as "not moving". **Deviation: a constraint farther than its hold window does not
   excuse standing** (``I_free`` = 1 there too, :func:`is_free`; the window is the world's no-progress one,
-  ``World.hold_distance``: 6 m, a stop sign's 10 m stop window, 15 m before a red light and behind a stopped
-  lead, which move on by themselves; ``hold_distance`` = 6 m for inputs without one): the paper's "free"
+  ``World.hold_distance``: 6 m, a stop sign's 10 m stop window, 15 m behind a stopped lead and D = 30 m before
+  a red light, which move on by themselves; ``hold_distance`` = 6 m for inputs without one): the paper's "free"
   would let a car park anywhere before a light, stop sign or queue within D = 30 m without the "not moving"
   penalty, and SAC did (red team R1: standing 14-28 m before a stop sign until the time cap, ~1.4 per step, no risk).
   The expert stands 3-4 m before its stand point (town03, 60 vehicles, 4 seeds: p95 4.0 m at red lights and
   junction yields, 3.0 m behind a stopped lead), CAL's rule agent 2.0 m before red lights and 5.0 m behind a
   stopped lead (p95); 6 m leaves room for both. At red lights and in queues SAC on noisy observations stood
   8-13 m short (the light distance it sees has a 4.5 m std), a legal wait that 6 m turned into "no progress"
-  (benchmarks/no_progress_causes.py), hence 15 m there. The no-progress *counter* is the world's
+  (benchmarks/no_progress_causes.py), hence 15 m behind a lead; a red light holds over the whole lookahead D
+  (30 m: it turns green by itself, so no window can hide a car that never moves; the retrained SAC stood 15-24 m
+  short). The no-progress *counter* is the world's
   (``World.no_progress_steps``), suspended within the same windows, so I_free and the counter agree.
 - ``R_rule``'s ``d(t)``: the distance of that same active stopping constraint. **Deviation:** R_rule
   (penalty and bonus) applies only to the paper's rule constraints -- red light, stop sign, pedestrian
@@ -182,7 +184,7 @@ class RewardInputs:
     progress_delta: float  # m of route progress during this control step (>= 0)
     constraint_distance: float | None  # m to where the car must stand for the active stopping constraint
     constraint_kind: str | None = None  # its ConstraintKind value (required with a distance)
-    # m: the world's no-progress hold window for that constraint (World.hold_distance: 15 m at red lights and
+    # m: the world's no-progress hold window for that constraint (World.hold_distance: D = 30 m at red lights, 15 m
     # behind a lead, a stop sign's 10 m, else 6 m), so I_free and the no-progress counter agree; None:
     # RewardConfig.hold_distance (hand-built inputs)
     hold_window: float | None = None

@@ -80,12 +80,15 @@ class WorldConfig(DictConfig):
     # R1). The expert stands 3-4 m short (p95), CAL's rule agent 2-5 m. The reward's I_free uses the same
     # windows (World.hold_distance, passed as policy.reward.RewardInputs.hold_window).
     no_progress_hold_distance: float = 6.0
-    # m: the window for a red light (None: no_progress_hold_distance). A red light turns green by itself, so a
-    # wider window cannot be parked in for ever as a stop sign's could (Roach treats a red light within 18 m as
-    # "not a free road"). At 6 m, 98 of SAC's 104 no_progress endings on noisy observations were waits 7.6-13.5 m
-    # short of a red light (benchmarks/no_progress_causes.py): -50 for a legal wait the observation's 4.5 m
-    # distance noise makes a sensible hedge. 15 m since 2026-12-24 (6 m before; grids run at 6 m record None).
-    no_progress_light_hold_distance: float | None = 15.0
+    # m: the window for a red light (None: no_progress_hold_distance): the whole affordance lookahead D, i.e. a
+    # red light the observation shows holds the counter wherever the car waits for it. A red light turns green by
+    # itself, and then the constraint goes and the counter runs again, so no window can hide a car that never
+    # moves (a stop sign's could: red team R1); the leaderboard's "blocked" (90-180 s standing) never fires
+    # during a red phase either. Each narrower window ended legal waits as no_progress: at 6 m 98 of SAC's 104
+    # no_progress endings on noisy observations were waits 7.6-13.5 m short (benchmarks/no_progress_causes.py),
+    # at 15 m 40 of the retrained SAC's 44 on ground truth were waits 15-24 m short. 6 m until 2026-12-24
+    # (grids record None), 15 m on 2026-12-24, D since 2026-12-24 evening.
+    no_progress_light_hold_distance: float | None = LOOKAHEAD_DISTANCE
     # m: the window behind a stopped or slow lead vehicle (a queue; None: no_progress_hold_distance). A lead
     # moves on by itself too; when it does the constraint goes and the counter runs again. 50 of the 140
     # no_progress endings of SAC on ground truth were waits a median 11 m behind a stopped lead. 15 m since
@@ -459,7 +462,7 @@ class World:
         a car that nothing holds must average 0.5 m/s, so creeping (0.1-0.4 m/s) ends the episode
         like standing does. Not counted while :meth:`stopping_constraint` holds the car (red light, stop sign,
         pedestrian, a queue, a junction yield) *and* the car stands within :meth:`hold_distance` of where it
-        must stand (6 m; 15 m at red lights and behind a lead vehicle; a stop sign's 10 m stop window): parking
+        must stand (6 m; D = 30 m at red lights, 15 m behind a lead vehicle; a stop sign's 10 m stop window): parking
         farther back counts; reset by ``reset``, ``set_route`` and ``place_ego``.
 
         Counting needs the oracle at every stalled control step, so a world only counts once this

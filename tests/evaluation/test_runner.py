@@ -103,14 +103,14 @@ def test_resume_reruns_only_missing_episodes(routes, first_run, tmp_path):
         run(cfg(routes, partial, resume=True, seed=5), progress=False)
 
 
-def test_a_grid_from_before_the_hold_windows_reads_as_6_m_and_is_not_resumed_at_15_m(routes, first_run, tmp_path):
+def test_a_grid_from_before_the_hold_windows_reads_as_6_m_and_is_not_resumed_at_today_s(routes, first_run, tmp_path):
     """Configs written before the red-light / queue hold windows existed ran the general 6 m window: they read as
-    None (evaluation.config.LEGACY_VALUES), not as today's 15 m defaults, so a resume cannot mix the two."""
+    None (evaluation.config.LEGACY_VALUES), not as today's defaults (30 / 15 m), so a resume cannot mix the two."""
     out, _ = first_run
     old = tmp_path / "old"
     shutil.copytree(out, old)
     raw = json.loads((old / "config.json").read_text())
-    assert raw["no_progress_light_hold"] == 15.0 and raw["no_progress_queue_hold"] == 15.0
+    assert raw["no_progress_light_hold"] == 30.0 and raw["no_progress_queue_hold"] == 15.0
     for key in LEGACY_VALUES:
         del raw[key]
     (old / "config.json").write_text(json.dumps(raw))

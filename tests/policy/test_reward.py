@@ -106,8 +106,8 @@ def test_a_far_constraint_does_not_excuse_standing() -> None:
 
 
 def test_the_hold_window_of_the_inputs_overrides_hold_distance() -> None:
-    """The env passes the world's window per constraint (15 m at red lights / in queues), so I_free agrees with
-    the no-progress counter: standing 10 m before a red light is waiting, 18 m is still "not moving"."""
+    """The env passes the world's window per constraint (e.g. 15 m), so I_free agrees with the no-progress
+    counter: standing 10 m before that constraint is waiting, 18 m is still "not moving"."""
     assert is_free(CFG, 10.0, hold_window=15.0) is False and is_free(CFG, 18.0, hold_window=15.0) is True
     assert is_free(CFG, 10.0, hold_window=None) is True  # the 6 m fallback
     for distance, prog in ((10.0, 0.0), (18.0, -0.4)):

@@ -166,21 +166,38 @@ def test_parking_far_before_a_stop_sign_is_not_moving() -> None:
     assert c.kind == "red_light" and 3.5 < c.distance < 4.5 and info["reward_prog"] == 0.0
 
 
-def test_a_red_light_wait_10_m_short_is_held_by_the_counter_and_the_reward_alike() -> None:
-    """A red light turns green by itself: within its 15 m window standing is waiting for the world's no-progress
-    counter *and* for I_free (RewardInputs.hold_window = World.hold_distance); 18 m short is "not moving"."""
+def test_a_red_light_wait_is_held_by_the_counter_and_the_reward_alike() -> None:
+    """A red light turns green by itself: within its window (the lookahead D by default) standing is waiting for
+    the world's no-progress counter *and* for I_free (RewardInputs.hold_window = World.hold_distance); with the
+    15 m window of 2026-12-24 (``no_progress_light_hold=15``) 18 m short is "not moving" for both."""
+    for hold, cases in ((None, ((10.0, 0.0, False), (18.0, 0.0, False), (26.0, 0.0, False))),
+                        (15.0, ((10.0, 0.0, False), (18.0, -0.4, True)))):
+        env = make() if hold is None else make(no_progress_light_hold=hold)
+        for gap, prog, counted in cases:
+            _at_line(env, light=True, gap=gap)
+            world = env.world
+            start = world.no_progress_steps
+            for _ in range(20):
+                _, _, terminated, truncated, info = env.step(BRAKE)
+                assert not (terminated or truncated)
+            c = world.stopping_constraint()
+            assert c.kind == "red_light" and abs(c.distance - gap) < 1.0 and world.ego.speed < 0.01
+            assert info["reward_prog"] == pytest.approx(prog), (hold, gap)
+            assert (world.no_progress_steps > start + 5) is counted, (hold, gap)
+
+
+def test_waiting_far_back_at_a_red_light_earns_less_than_waiting_at_the_line() -> None:
+    """With the red-light window over the whole lookahead, standing 26 m short is not "not moving", yet it must not
+    pay: v_des there is ~10 m/s (the stopping profile), so R_speed is low, while at the line v_des is ~0 and
+    tracking it pays (no incentive to stop far back and wait out the phase)."""
     env = make()
-    for gap, prog, counted in ((10.0, 0.0, False), (18.0, -0.4, True)):
+    means = {}
+    for gap in (3.0, 26.0):
         _at_line(env, light=True, gap=gap)
-        world = env.world
-        start = world.no_progress_steps
-        for _ in range(20):
-            _, _, terminated, truncated, info = env.step(BRAKE)
-            assert not (terminated or truncated)
-        c = world.stopping_constraint()
-        assert c.kind == "red_light" and abs(c.distance - gap) < 1.0 and world.ego.speed < 0.01
-        assert info["reward_prog"] == pytest.approx(prog), gap
-        assert (world.no_progress_steps > start + 5) is counted, gap
+        rewards = [env.step(BRAKE)[1] for _ in range(20)][-10:]
+        assert env.world.stopping_constraint().kind == "red_light" and env.world.ego.speed < 0.01
+        means[gap] = sum(rewards) / len(rewards)
+    assert means[26.0] < means[3.0] - 0.2, means
 
 
 def _aff(**overrides: float) -> Affordances:

@@ -6,6 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from data_engine.affordances import LOOKAHEAD_DISTANCE
 from data_engine.sim.oracle import ConstraintKind, StoppingConstraint
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import WorldConfig
@@ -167,27 +168,30 @@ def test_no_progress_counts_when_parked_far_behind_what_holds_the_car():
     assert world.no_progress_steps == 60
 
 
-def test_red_lights_hold_within_15_m_and_none_restores_the_6_m_window():
-    """SAC on noisy observations stood 8-13 m before red lights, outside the old 6 m window, and each wait ended
-    in no_progress (benchmarks/no_progress_causes.py); a red light turns green by itself, so 15 m is the default
-    and ``None`` the general 6 m window (grids before 2026-12-24)."""
-    assert WorldConfig().no_progress_light_hold_distance == 15.0
+def test_red_lights_hold_over_the_lookahead_and_narrower_windows_stay_selectable():
+    """A red light turns green by itself, so it holds the no-progress counter wherever the car waits for it within
+    the lookahead D (the default): SAC stood 8-13 m short on noisy observations (the 6 m window ended each wait as
+    no_progress) and, retrained, 15-24 m short (the 15 m window of 2026-12-24 did the same). ``None`` is the general
+    6 m window (grids before 2026-12-24); 15.0 reproduces that day's window."""
+    assert WorldConfig().no_progress_light_hold_distance == LOOKAHEAD_DISTANCE == 30.0
     results = {}
-    for hold in (None, 15.0):
-        world, conn = _world(light=True)
-        world.config = replace(world.config, no_progress_light_hold_distance=hold)
-        line_s = world.route.lane_entry_s[1]
-        world.place_ego(line_s - 10.0 - world.ego.cfg.length / 2)  # 10 m short of the stop line
-        _set_signal(world, conn, "r")
-        assert world.no_progress_steps == 0
-        for _ in range(30 * world.config.control_interval):
-            world.step(HOLD)
+    for hold in (None, 15.0, LOOKAHEAD_DISTANCE):
+        for short in (10.0, 20.0):
+            world, conn = _world(light=True)
+            world.config = replace(world.config, no_progress_light_hold_distance=hold)
+            line_s = world.route.lane_entry_s[1]
+            world.place_ego(line_s - short - world.ego.cfg.length / 2)  # this far short of the stop line
             _set_signal(world, conn, "r")
-        c = world.stopping_constraint()
-        assert c is not None and c.kind == ConstraintKind.RED_LIGHT and 6.0 < c.distance < 15.0
-        assert world.hold_distance(c.kind) == (6.0 if hold is None else 15.0)
-        results[hold] = world.no_progress_steps
-    assert results == {None: 30, 15.0: 0}
+            assert world.no_progress_steps == 0
+            for _ in range(30 * world.config.control_interval):
+                world.step(HOLD)
+                _set_signal(world, conn, "r")
+            c = world.stopping_constraint()
+            assert c is not None and c.kind == ConstraintKind.RED_LIGHT and short - 4.0 < c.distance < short + 1.0
+            assert world.hold_distance(c.kind) == (6.0 if hold is None else hold)
+            results[hold, short] = world.no_progress_steps
+    assert results == {(None, 10.0): 30, (None, 20.0): 30, (15.0, 10.0): 0, (15.0, 20.0): 30,
+                       (LOOKAHEAD_DISTANCE, 10.0): 0, (LOOKAHEAD_DISTANCE, 20.0): 0}
     with pytest.raises(ValueError, match="no_progress_light_hold_distance"):
         WorldConfig(no_progress_light_hold_distance=-1.0)
 
