@@ -4,10 +4,11 @@ replay is the same episode) and records the world's stopping constraint when the
     .venv/bin/python benchmarks/no_progress_causes.py reports/driving/sac_noisy-noisy
 
 writes ``<grid>/no_progress_causes.json``: per episode the constraint kind (``red_light``, ``vehicle``, ... or
-``none``), its distance from where the car must stand (the world suspends the counter only within
-``WorldConfig.no_progress_hold_distance``, 6 m; a stop sign within 10 m) and the flags of the observation the
-agent acted on then, plus a summary. The replay runs the evaluation's own episode loop (``run_episode``).
-Needs the grid's ``episodes/`` records and its agent (a SAC checkpoint on this machine).
+``none``), its distance from where the car must stand (the world suspends the counter only within that
+constraint's window, ``World.hold_distance``: the lookahead D = 30 m at a red light, 15 m behind a stopped lead,
+10 m at a stop sign, 6 m otherwise; the grid's config.json says which windows it ran with) and the flags of the
+observation the agent acted on then, plus a summary. The replay runs the evaluation's own episode loop
+(``run_episode``). Needs the grid's ``episodes/`` records and its agent (a SAC checkpoint on this machine).
 """
 
 from __future__ import annotations

@@ -712,8 +712,8 @@ def driving_light_hold(results: Path) -> list[str]:
     _require(dirs)
     return _driving_grids(dirs, "(density 60, 3 repeats; per agent: `hold-6m/` the 6 m window everywhere, "
                           "`light-hold-15/` 15 m at red lights only, `hold-15/` 15 m at red lights and behind a "
-                          "stopped lead, the default on 2026-12-24 (now: 30 m at red lights); all with the error model of "
-                          "perception-main):", None)
+                          "stopped lead, the default on 2026-12-24 (now: 30 m at red lights); all with the error "
+                          "model of perception-main):", None)
 
 
 # The red-light window of the afternoon of 2026-12-24 (15 m; 15 m behind a stopped lead, as now): the main run's
