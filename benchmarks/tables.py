@@ -822,12 +822,12 @@ MAIN_RUN = "perception-main"
 MAIN_TESTS = ("heldout", "procedural91", "procedural92", "netgen07")  # benchmarks/perception_paper_experiment.sh
 
 
-def perception_main(results: Path, run: str = MAIN_RUN) -> list[str]:
+def perception_main(results: Path, run: str = MAIN_RUN, tests: tuple[str, ...] = MAIN_TESTS) -> list[str]:
     """Issue 12's main run: the held-out test subset (paper-comparable) and the zero-shot towns."""
     from perception_tables import main_table
 
     reports = ROOT / "reports"
-    files = [reports / f"{run}-{t}" / "metrics.json" for t in MAIN_TESTS]
+    files = [reports / f"{run}-{t}" / "metrics.json" for t in tests]
     sources = _perception_sources(files, f"reports/{run}-{{test}}/metrics.json")
     heldout = json.loads(files[0].read_text())
     train_cfg = heldout.get("train_config", {})
@@ -845,7 +845,7 @@ def perception_main(results: Path, run: str = MAIN_RUN) -> list[str]:
         f"{train_cfg.get('preset', '?')}, at most {train_cfg.get('epochs', '?')} epochs, patience "
         f"{train_cfg.get('patience', '?')}, batch {train_cfg.get('batch_size', '?')}, lr {train_cfg.get('lr', '?')}).",
         "",
-        main_table(reports, run, list(MAIN_TESTS)),
+        main_table(reports, run, list(tests)),
         "",
         *sources,
     ]
@@ -865,6 +865,12 @@ def perception_offsets(results: Path) -> list[str]:
     return [*perception_main(results, OFFSETS_RUN), "", "Lateral offset and heading on each run's own held-out "
             "subset (`predictions.parquet`; slope of prediction on truth: 1 follows it, 0 ignores it):", "",
             pose_table(reports, pose)]
+
+
+def perception_offsets_rebuild(results: Path) -> list[str]:
+    """The lane-offset run retrained from the committed plan after its machine was lost (its checkpoint is the one
+    the `predicted` grids use): the same command on regenerated data, benchmarked on the held-out subset."""
+    return perception_main(results, f"{OFFSETS_RUN}-rebuild", ("heldout",))
 
 
 def perception_ablation(results: Path) -> list[str]:
@@ -905,6 +911,10 @@ SECTIONS: dict[str, Section] = {
     "perception_offsets": Section(perception_offsets, "PLAN=perception/plans/paper-session-offsets.json "
                                   "DATA=data/paper-session-offsets MAIN=perception-offsets MAIN_EPOCHS=5 STAGE=main "
                                   "bash benchmarks/perception_paper_experiment.sh"),
+    "perception_offsets_rebuild": Section(perception_offsets_rebuild, "mtarl-perception benchmark --checkpoint "
+                                          "runs/perception-offsets/best.pt --data data/paper-session-offsets/* "
+                                          "--split data/paper-session-offsets/split.json --subset test "
+                                          "--out reports/perception-offsets-rebuild-heldout"),
     "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
     "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),
