@@ -653,6 +653,13 @@ def _require(dirs: list[Path]) -> None:
         raise MissingResult(", ".join(f"{d.relative_to(ROOT)}/eval_info.json" for d in missing))
 
 
+def _grids_under(names: tuple[str, ...], note: str, ended: str | None, base: str = "reports/driving") -> list[str]:
+    """``_driving_grids`` of the grids ``base/<name>`` (all required)."""
+    dirs = [ROOT / base / name for name in names]
+    _require(dirs)
+    return _driving_grids(dirs, note, ended)
+
+
 def driving(results: Path) -> list[str]:
     dirs = [ROOT / d for d in DRIVING_DIRS]
     _require(dirs)
@@ -708,12 +715,10 @@ HOLD_GRIDS = (
 
 def driving_light_hold(results: Path) -> list[str]:
     """The same agents and seeds under the three no-progress hold windows, side by side."""
-    dirs = [ROOT / "reports/driving" / g for g in HOLD_GRIDS]
-    _require(dirs)
-    return _driving_grids(dirs, "(density 60, 3 repeats; per agent: `hold-6m/` the 6 m window everywhere, "
-                          "`light-hold-15/` 15 m at red lights only, `hold-15/` 15 m at red lights and behind a "
-                          "stopped lead, the default on 2026-12-24 (now: 30 m at red lights); all with the error "
-                          "model of perception-main):", None)
+    return _grids_under(HOLD_GRIDS, "(density 60, 3 repeats; per agent: `hold-6m/` the 6 m window everywhere, "
+                        "`light-hold-15/` 15 m at red lights only, `hold-15/` 15 m at red lights and behind a "
+                        "stopped lead, the default on 2026-12-24 (now: 30 m at red lights); all with the error "
+                        "model of perception-main):", None)
 
 
 # The red-light window of the afternoon of 2026-12-24 (15 m; 15 m behind a stopped lead, as now): the main run's
@@ -728,11 +733,9 @@ HOLD_15_OFFSETS_DIRS = (
 
 
 def driving_hold_15_offsets(results: Path) -> list[str]:
-    dirs = [ROOT / "reports/driving" / g for g in HOLD_15_OFFSETS_DIRS]
-    _require(dirs)
-    return _driving_grids(dirs, "(density 60, 3 repeats; `--no-progress-light-hold 15`: the red-light window of the "
-                          "afternoon of 2026-12-24, the main run's grids as first reported; `noisy` with the "
-                          "lane-offset error model):", "How the episodes of each whole grid ended:")
+    return _grids_under(HOLD_15_OFFSETS_DIRS, "(density 60, 3 repeats; `--no-progress-light-hold 15`: the red-light "
+                        "window of the afternoon of 2026-12-24, the main run's grids as first reported; `noisy` with "
+                        "the lane-offset error model):", "How the episodes of each whole grid ended:")
 
 
 # Zero-shot on the SUMO net netgen07 (never trained on): policy_paper_experiment.sh STAGE=netgen.
@@ -740,11 +743,9 @@ NETGEN_DIRS = ("expert-ground_truth", "rule-ground_truth", "sac_dense-ground_tru
 
 
 def driving_netgen(results: Path) -> list[str]:
-    dirs = [ROOT / "reports/driving/netgen07" / d for d in NETGEN_DIRS]
-    _require(dirs)
-    return _driving_grids(dirs, "(netgen07's 10 shipped routes x 20 / 40 / 60 vehicles x 3 repeats = 90 episodes per "
-                          "agent; density 60 below; current hold windows; `noisy` with the lane-offset error model):",
-                          "How the episodes of each whole grid ended:")
+    return _grids_under(NETGEN_DIRS, "(netgen07's 10 shipped routes x 20 / 40 / 60 vehicles x 3 repeats = 90 "
+                        "episodes per agent; density 60 below; current hold windows; `noisy` with the lane-offset "
+                        "error model):", "How the episodes of each whole grid ended:", base="reports/driving/netgen07")
 
 
 # The 6 m-window grids of agents that were not rerun at the new default (the ground-truth SAC runs' models were
@@ -754,10 +755,8 @@ HOLD_6M_DIRS = ("expert-ground_truth", "rule-ground_truth", "sac-ground_truth", 
 
 
 def driving_hold_6m(results: Path) -> list[str]:
-    dirs = [ROOT / "reports/driving/hold-6m" / d for d in HOLD_6M_DIRS]
-    _require(dirs)
-    return _driving_grids(dirs, "(the 6 m no-progress window before 2026-12-24; density 60, 3 repeats):",
-                          "How the episodes of each whole grid ended:")
+    return _grids_under(HOLD_6M_DIRS, "(the 6 m no-progress window before 2026-12-24; density 60, 3 repeats):",
+                        "How the episodes of each whole grid ended:", base="reports/driving/hold-6m")
 
 
 def termination_table(dirs: list[Path]) -> list[str]:
