@@ -156,6 +156,11 @@ class TrainConfig(DictConfig):
     cache_dir: str | None = option(None, "on-disk cache of preprocessed tensors")
     ce_weight: float = option(1.0, "lambda of each categorical (CE) head")
     mse_weight: float = option(1.0, "lambda of each regression (MSE) head")
+    # The lane heads' labels vary little in normalised units (x / 2 m, x / (pi/4)): at lambda 1 they made ~5 % of
+    # the loss and the held-out lateral prediction shrank to a quarter of the truth (slope 0.26, perception-offsets
+    # rebuild), which drove both agents off the lane on predicted observations.
+    lane_weight: float = option(1.0, "extra factor on the lateral_distance and relative_angle MSE heads "
+                                     "(times --mse-weight)")
     positive_class_weight: float | None = option(
         None, "CE weight of class 1 (not given: inverse frequency of the training set, clipped to [1, 10])")
     resume: bool = option(False, "continue the run in --out from its last.pt")
@@ -196,6 +201,8 @@ class TrainConfig(DictConfig):
             raise ValueError(f"TrainConfig.patience must be >= 1 epochs (or None), got {self.patience}")
         if not 0.0 <= self.augment_strength < 1.0:
             raise ValueError(f"TrainConfig.augment_strength must be in [0, 1), got {self.augment_strength}")
+        if not self.lane_weight > 0:
+            raise ValueError(f"TrainConfig.lane_weight must be > 0, got {self.lane_weight}")
 
     def model_config(self) -> ModelConfig:
         return ModelConfig.from_preset(self.preset, self.variant, **self.model_overrides)

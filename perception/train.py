@@ -29,19 +29,25 @@ from perception.config import ModelConfig, TrainConfig  # TrainConfig: here for 
 
 logger = logging.getLogger(__name__)
 CHECKPOINT_FORMAT = "mtarl-perception/1"
+LANE_HEADS = ("lateral_distance", "relative_angle")  # weighted by TrainConfig.lane_weight
 
 
 # ---------------------------------------------------------------------- loss
 def affordance_loss(outputs: dict, target: torch.Tensor, class_weights: dict[str, torch.Tensor],
-                    ce_weight: float = 1.0, mse_weight: float = 1.0) -> tuple[torch.Tensor, dict[str, float]]:
-    """sum_c lambda_c CE + sum_r lambda_r MSE over the 9 heads (targets normalised, spec order)."""
+                    ce_weight: float = 1.0, mse_weight: float = 1.0,
+                    lane_weight: float = 1.0) -> tuple[torch.Tensor, dict[str, float]]:
+    """sum_c lambda_c CE + sum_r lambda_r MSE over the 9 heads (targets normalised, spec order).
+
+    lambda_r is ``mse_weight``, times ``lane_weight`` for the two lane heads (``LANE_HEADS``).
+    """
     parts: dict[str, torch.Tensor] = {}
     for name in CATEGORICAL_NAMES:
         y = target[:, AFFORDANCE_INDEX[name]].round().long()
         parts[name] = ce_weight * F.cross_entropy(outputs["logits"][name].float(), y, weight=class_weights.get(name))
     for name in REGRESSION_NAMES:
         y = target[:, AFFORDANCE_INDEX[name]]
-        parts[name] = mse_weight * F.mse_loss(outputs["regression"][name].float(), y)
+        weight = mse_weight * (lane_weight if name in LANE_HEADS else 1.0)
+        parts[name] = weight * F.mse_loss(outputs["regression"][name].float(), y)
     total = torch.stack(list(parts.values())).sum()
     return total, {k: float(v.detach()) for k, v in parts.items()}
 
@@ -196,7 +202,7 @@ def evaluate_loss(model, loader, class_weights, cfg: TrainConfig, device) -> flo
             out = model(batch["image"].to(device), batch["bev"].to(device))
             loss, _ = affordance_loss(out, batch["target"].to(device), {k: v.to(device) for k, v in
                                                                       class_weights.items()}, cfg.ce_weight,
-                                      cfg.mse_weight)
+                                      cfg.mse_weight, cfg.lane_weight)
             total += float(loss) * len(batch["target"])
             n += len(batch["target"])
     _set_train_mode(model, cfg.freeze_batchnorm)
@@ -322,7 +328,7 @@ def train(cfg: TrainConfig) -> dict:
                 with autocast:
                     outputs = model(images.to(device), batch["bev"].to(device))
                     loss, parts = affordance_loss(outputs, batch["target"].to(device), weights_dev, cfg.ce_weight,
-                                                  cfg.mse_weight)
+                                                  cfg.mse_weight, cfg.lane_weight)
                 optimizer.zero_grad(set_to_none=True)
                 loss.backward()
                 torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)

@@ -274,3 +274,23 @@ def test_patience_stops_a_run_that_no_longer_improves_and_resume_keeps_it_stoppe
     assert load_checkpoint(tmp_path / "run" / "best.pt")["step"] == steps_per_epoch
     again = train(dataclasses.replace(cfg, resume=True))
     assert again["stopped_early"] and again["steps"] == 2 * steps_per_epoch and again["losses"] == []
+
+
+def test_lane_weight_scales_only_the_two_lane_heads():
+    from data_engine.affordances import CATEGORICAL_NAMES, REGRESSION_NAMES
+    from perception.train import LANE_HEADS, affordance_loss
+
+    generator = torch.Generator().manual_seed(0)
+    batch = 8
+    outputs = {"logits": {n: torch.randn(batch, 2, generator=generator) for n in CATEGORICAL_NAMES},
+               "regression": {n: torch.randn(batch, generator=generator) for n in REGRESSION_NAMES}}
+    target = torch.rand(batch, len(CATEGORICAL_NAMES) + len(REGRESSION_NAMES), generator=generator)
+    base_total, base = affordance_loss(outputs, target, {}, lane_weight=1.0)
+    total, weighted = affordance_loss(outputs, target, {}, lane_weight=10.0)
+    assert set(LANE_HEADS) == {"lateral_distance", "relative_angle"}
+    for name, value in weighted.items():
+        factor = 10.0 if name in LANE_HEADS else 1.0
+        assert value == pytest.approx(factor * base[name], rel=1e-6), name
+    assert float(total) == pytest.approx(float(base_total) + 9.0 * sum(base[n] for n in LANE_HEADS), rel=1e-5)
+    with pytest.raises(ValueError, match="lane_weight"):
+        TrainConfig(data=("x",), out="y", lane_weight=0.0)
