@@ -58,6 +58,10 @@ class ExpertConfig(DictConfig):
     offset_hold: tuple[float, float] = (2.0, 6.0)  # s at the offset before returning to the centre
     offset_slew: float = 0.4  # m/s: how fast the tracked offset moves toward its target
     offset_lane_margin: float = 0.1  # m kept between the car's side and its lane's edge
+    # Reaction time at a light that turns green, drawn per wait (s; (0, 0): none, no draw). Without it every frame
+    # of a car standing at a light is a red one, and the perception learned "standing at the line -> red" (49 %
+    # of held-out green frames with the car still were called red), which then held the agents at green lights.
+    green_start_delay: tuple[float, float] = (0.0, 0.0)
     pedestrian_caution: float = 4.5  # m from the route centre: walkers this close ahead are yielded to
     replan_min_length: float = 250.0
     replan: bool = True  # False: never replace the route (fixed evaluation routes) ...
@@ -77,6 +81,10 @@ class ExpertConfig(DictConfig):
             raise ValueError(f"ExpertConfig.noise_duration must be (low, high) with 0 < low <= high, got {lo, hi}")
         if self.offset_rate < 0:
             raise ValueError(f"ExpertConfig.offset_rate must be >= 0, got {self.offset_rate}")
+        lo, hi = self.green_start_delay
+        if not 0.0 <= lo <= hi <= 4.0:
+            raise ValueError(f"ExpertConfig.green_start_delay must be 0 <= low <= high <= 4 s (the env's no-progress "
+                             f"limit is 5 s), got {self.green_start_delay}")
         for name in ("offset_range", "offset_hold"):
             lo, hi = getattr(self, name)
             if not 0 <= lo <= hi:
@@ -103,6 +111,9 @@ class ExpertDriver:
         self._offset_target = 0.0
         self._offset_left = 0.0  # s the target is held
         self.offset_events = 0
+        self._held_at_light: int | None = None  # connector of the light the car stands at (red)
+        self._green_wait: float | None = None  # s of reaction time left once that light turned green
+        self.green_waits = 0
 
     # ------------------------------------------------------------------ control
     def act(self, dt: float) -> tuple[EgoControl, EgoControl]:
@@ -191,6 +202,18 @@ class ExpertDriver:
             committed = self._yellow is not None and self._yellow == (connector, True)
             if not committed:
                 obstacles.append((max(stop_line, 0.0), 0.0))
+                if v < STOP_SPEED and cfg.green_start_delay[1] > 0:
+                    self._held_at_light, self._green_wait = connector, None
+        elif self._held_at_light is not None:
+            # The light the car stood at turned green: stay a drawn reaction time, then go.
+            if self._green_wait is None:
+                self._green_wait = float(self.rng.uniform(*cfg.green_start_delay))
+                self.green_waits += 1
+            if self._green_wait > 0.0 and world.next_connector() == self._held_at_light:
+                obstacles.append((0.0, 0.0))
+                self._green_wait -= dt
+            else:
+                self._held_at_light = self._green_wait = None
         if aff.stop_sign and aff.stop_sign_distance < D:
             obstacles.append((max(aff.stop_sign_distance - cfg.stop_margin, 0.0), 0.0))
             self._stopped_for = 0.0

@@ -134,3 +134,41 @@ def test_lane_offset_config_is_validated_and_off_by_default():
         ExpertConfig(offset_range=(1.0, 0.5))
     with pytest.raises(ValueError, match="offset_slew"):
         ExpertConfig(offset_slew=0.0)
+
+
+def _green_still_steps(delay: tuple[float, float], seed: int = 3, steps: int = 1200) -> tuple[int, int, ExpertDriver]:
+    """(control steps standing at a green light, steps standing at a red one) of an expert on light routes."""
+    world = World.from_config(WorldConfig(town="town01", traffic=TrafficConfig(num_vehicles=0)))
+    expert = ExpertDriver(world, ExpertConfig(noise_rate=0.0, via_stop_sign_probability=0.0,
+                                              via_traffic_light_probability=1.0, green_start_delay=delay))
+    expert.reset(np.random.default_rng(seed))
+    world.reset(seed, route=expert.plan_route())
+    green_still = red_still = 0
+    max_no_progress = 0
+    for _ in range(steps):
+        control = expert.act(1.0 / world.config.control_hz)[1]
+        for _ in range(world.config.control_interval):
+            world.step(control)
+        aff = world.affordances()
+        if world.ego.speed < 0.1 and aff.traffic_light_distance < 10.0:
+            green_still += int(not aff.red_light)
+            red_still += int(aff.red_light)
+        max_no_progress = max(max_no_progress, world.no_progress_steps)
+    assert max_no_progress < NO_PROGRESS_LIMIT, f"{max_no_progress} steps without progress"
+    return green_still, red_still, expert
+
+
+def test_green_start_delay_puts_frames_of_a_car_standing_at_a_green_light_into_the_data():
+    """Without a reaction time, a car standing at a light is (almost) always at a red one; the perception learned
+    that shortcut. With it, every wait that ends at a green light adds ~delay x 10 standing green frames."""
+    green_off, red_off, expert_off = _green_still_steps((0.0, 0.0))
+    green_on, red_on, expert_on = _green_still_steps((2.0, 2.0))
+    assert red_off > 50 and red_on > 50, "no red-light wait in the run: pick another seed"
+    assert expert_off.green_waits == 0
+    assert expert_on.green_waits >= 1
+    assert green_off <= 3 * max(expert_on.green_waits, 1)  # the start-up steps only
+    assert green_on >= green_off + 15 * expert_on.green_waits
+    with pytest.raises(ValueError, match="green_start_delay"):
+        ExpertConfig(green_start_delay=(2.0, 1.0))
+    with pytest.raises(ValueError, match="green_start_delay"):
+        ExpertConfig(green_start_delay=(0.0, 6.0))
