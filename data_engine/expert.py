@@ -52,6 +52,10 @@ class ExpertConfig(DictConfig):
     noise_steer: tuple[float, float] = (0.06, 0.2)  # at <= 5 m/s; scaled by 5 / v above (same lateral effect)
     noise_long: float = 0.3
     noise_junction_margin: float = 20.0
+    # Steering-only perturbations started per second while on a junction connector (0: none, no draw). The rule
+    # agent on predicted observations left its lane in turns, states the centred expert never shows the perception;
+    # the longitudinal part stays clean so stop-line behaviour is unchanged.
+    junction_noise_rate: float = 0.0
     offset_rate: float = 0.0  # lane-offset excursions started per second (0: none)
     offset_junction_margin: float = 8.0  # m: none starts, and a running one ends, this close to a junction
     offset_range: tuple[float, float] = (0.3, 1.0)  # m, |target offset| drawn in it, then clamped to the lane
@@ -76,6 +80,8 @@ class ExpertConfig(DictConfig):
             raise ValueError(f"ExpertConfig.speed_factor must be in (0, 1.2], got {self.speed_factor}")
         if self.noise_rate < 0:
             raise ValueError(f"ExpertConfig.noise_rate must be >= 0, got {self.noise_rate}")
+        if self.junction_noise_rate < 0:
+            raise ValueError(f"ExpertConfig.junction_noise_rate must be >= 0, got {self.junction_noise_rate}")
         lo, hi = self.noise_duration
         if not 0 < lo <= hi:
             raise ValueError(f"ExpertConfig.noise_duration must be (low, high) with 0 < low <= high, got {lo, hi}")
@@ -107,6 +113,7 @@ class ExpertDriver:
         self._yellow: tuple[int, bool] | None = None  # (connector, go) latched at the first yellow seen
         self.replans = 0
         self.noise_events = 0
+        self.junction_noise_events = 0
         self._offset = 0.0  # m, + left: the lateral offset the executed steering tracks now
         self._offset_target = 0.0
         self._offset_left = 0.0  # s the target is held
@@ -252,6 +259,13 @@ class ExpertDriver:
                 self._noise = (sign * scale * float(self.rng.uniform(*cfg.noise_steer)),
                                float(self.rng.uniform(-cfg.noise_long, cfg.noise_long)))
                 self.noise_events += 1
+        if (self._noise_left <= 0.0 and cfg.junction_noise_rate > 0 and self.world.affordances().in_junction
+                and self.rng.random() < cfg.junction_noise_rate * dt):
+            self._noise_left = float(self.rng.uniform(*cfg.noise_duration))
+            sign = 1.0 if self.rng.random() < 0.5 else -1.0
+            scale = min(1.0, 5.0 / max(self.world.ego.speed, 1.0))
+            self._noise = (sign * scale * float(self.rng.uniform(*cfg.noise_steer)), 0.0)
+            self.junction_noise_events += 1
         if self._noise_left <= 0.0:
             return clean
         self._noise_left -= dt

@@ -103,7 +103,9 @@ class EpisodeRunner:
         return {"episode": spec.episode, "town": spec.town, "vehicles": spec.vehicles, "seed": spec.seed,
                 "frames": cfg.frames_per_episode, "events": events, "weather": rig.weather.as_dict(),
                 "distance_m": round(world.odometer - distance0, 2), "replans": expert.replans,
-                "noise_events": expert.noise_events, "world": world.config.to_dict(),
+                "noise_events": expert.noise_events, "junction_noise_events": expert.junction_noise_events,
+                "offset_events": expert.offset_events, "green_waits": expert.green_waits,
+                "world": world.config.to_dict(),
                 # The scenario mix is documented as probability bands: record what each plan forced.
                 "scenario": list(expert.scenario_log), "scenario_fallbacks": int(expert.scenario_fallbacks)}
 

@@ -172,3 +172,32 @@ def test_green_start_delay_puts_frames_of_a_car_standing_at_a_green_light_into_t
         ExpertConfig(green_start_delay=(2.0, 1.0))
     with pytest.raises(ValueError, match="green_start_delay"):
         ExpertConfig(green_start_delay=(0.0, 6.0))
+
+
+def _lateral_in_junctions(rate: float, seed: int = 5, steps: int = 1500) -> tuple[np.ndarray, list, ExpertDriver]:
+    world = World.from_config(WorldConfig(town="town01", traffic=TrafficConfig(num_vehicles=0)))
+    expert = ExpertDriver(world, ExpertConfig(noise_rate=0.0, junction_noise_rate=rate))
+    expert.reset(np.random.default_rng(seed))
+    world.reset(seed, route=expert.plan_route())
+    lateral, events = [], []
+    for _ in range(steps):
+        control = expert.act(1.0 / world.config.control_hz)[1]
+        for _ in range(world.config.control_interval):
+            events.extend(e for e in world.step(control).events if e.kind != EventKind.DESTINATION)
+        aff = world.affordances()
+        if aff.in_junction:
+            lateral.append(abs(aff.lateral_distance))
+    return np.array(lateral), events, expert
+
+
+def test_junction_noise_perturbs_the_steering_inside_junctions_without_events():
+    """Ordinary perturbations never start near a junction; the rule agent on predicted observations left its lane
+    in turns, so ``junction_noise_rate`` adds steering-only perturbations on connectors (offsets there)."""
+    clean, events_clean, expert_clean = _lateral_in_junctions(0.0)
+    noisy, events, expert = _lateral_in_junctions(1.0)
+    assert expert_clean.junction_noise_events == 0 and expert.junction_noise_events >= 5
+    assert events_clean == [] and events == [], events or events_clean
+    assert len(clean) > 50 and len(noisy) > 50
+    assert np.quantile(noisy, 0.99) > np.quantile(clean, 0.99) + 0.1  # seed 5: 0.69 m vs 0.50 m
+    with pytest.raises(ValueError, match="junction_noise_rate"):
+        ExpertConfig(junction_noise_rate=-1.0)
