@@ -90,6 +90,36 @@ def pose_table(reports: Path, reports_dirs: list[str]) -> str:
     return "\n".join(lines)
 
 
+STANDING_SPEED = 0.5  # m/s: below it a frame counts as the car standing
+
+
+def light_table(reports: Path, reports_dirs: list[str]) -> str:
+    """The red flag at visible lights, split by whether the car stands: how often a green light is called red
+    (the shortcut "standing at the line -> red" shows as a high rate when standing) and how often a red one is
+    seen, from each report's ``predictions.parquet`` (``light_state``, ``speed``, ``true.*`` / ``pred.*``)."""
+    import numpy as np
+    import pyarrow.parquet as pq
+
+    def rate(mask, called):
+        n = int(mask.sum())
+        return f"{100.0 * float(called[mask].mean()):.1f} % (n={n})" if n else "n/a"
+
+    lines = ["| report | green called red, standing | green called red, moving | red seen, standing | "
+             "red seen, moving |", "|---|---:|---:|---:|---:|"]
+    for name in reports_dirs:
+        path = reports / name / "predictions.parquet"
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: missing (mtarl-perception benchmark writes it)")
+        table = pq.read_table(path, columns=["light_state", "speed", "pred.red_light"])
+        state = np.asarray(table["light_state"].to_pylist())
+        standing = table["speed"].to_numpy() < STANDING_SPEED
+        called = table["pred.red_light"].to_numpy() >= 0.5
+        green, red = state == "green", state == "red_or_yellow"
+        lines.append(f"| `{name}` | {rate(green & standing, called)} | {rate(green & ~standing, called)} | "
+                     f"{rate(red & standing, called)} | {rate(red & ~standing, called)} |")
+    return "\n".join(lines)
+
+
 def ablation_table(reports: Path, tests: list[str]) -> str:
     cols = [("iou.red_light", "red IoU", 1), ("iou.stop_sign", "stop IoU", 1), ("iou.hazard_stop", "hazard IoU", 1),
             ("mae.lateral_distance", "lateral", 3), ("mae.relative_angle", "angle", 3),

@@ -50,3 +50,19 @@ def test_image_ab_table_reads_the_distance_breakdown(tables, tmp_path):
     assert "| heldout | ab-signal-view64 | 65.0 | 90.0 | 60.0 | 20.0 | 2.00 | 70.0 |" in text
     prov = tables.provenance_table(tmp_path, ["ab-signal-view64-heldout", "missing"])
     assert "| ab-signal-view64-heldout | abababababab | dddddddddddd | eeeeeeeeeeee (test) | cccccccccccc |" in prov
+
+
+def test_light_table_splits_green_and_red_frames_by_standing(tables, tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    (tmp_path / "run-heldout").mkdir()
+    pq.write_table(pa.table({
+        "light_state": ["green", "green", "green", "red_or_yellow", "red_or_yellow", "none"],
+        "speed": [0.0, 0.1, 5.0, 0.0, 6.0, 0.0],
+        "pred.red_light": [1.0, 0.0, 0.0, 1.0, 0.0, 1.0]}), tmp_path / "run-heldout" / "predictions.parquet")
+    text = tables.light_table(tmp_path, ["run-heldout"])
+    row = text.splitlines()[-1]
+    assert row == "| `run-heldout` | 50.0 % (n=2) | 0.0 % (n=1) | 100.0 % (n=1) | 0.0 % (n=1) |"
+    with pytest.raises(FileNotFoundError, match=r"predictions\.parquet"):
+        tables.light_table(tmp_path, ["missing"])
