@@ -872,6 +872,23 @@ def perception_offsets_rebuild(results: Path) -> list[str]:
     return perception_main(results, f"{OFFSETS_RUN}-rebuild", ("heldout",))
 
 
+LANE_SIGNAL_RUN = "perception-offsets-lane10-signal64"  # --lane-weight 10 --signal-view-height 64, same budget
+
+
+def perception_lane_signal(results: Path) -> list[str]:
+    """The rebuilt lane-offset run's recipe with the lane heads weighted 10x and the signal-view strip: its Table I
+    layout, then the lane heads' slope and the red flag at lights against the rebuild, on the same held-out
+    frames (one run each: an A/B of the two changes together, not of each)."""
+    from perception_tables import light_table, pose_table
+
+    reports = ROOT / "reports"
+    pair = [f"{OFFSETS_RUN}-rebuild-heldout", f"{LANE_SIGNAL_RUN}-heldout"]
+    _require_files([reports / d / "predictions.parquet" for d in pair])
+    return [*perception_main(results, LANE_SIGNAL_RUN), "", "Lane heads on the same held-out frames (slope of "
+            "prediction on truth: 1 follows it, 0 ignores it):", "", pose_table(reports, pair), "",
+            "The red flag at visible lights on the same frames (standing: < 0.5 m/s):", "", light_table(reports, pair)]
+
+
 def perception_ablation(results: Path) -> list[str]:
     from perception_tables import ablation_table
 
@@ -914,6 +931,10 @@ SECTIONS: dict[str, Section] = {
                                           "runs/perception-offsets/best.pt --data data/paper-session-offsets/* "
                                           "--split data/paper-session-offsets/split.json --subset test "
                                           "--out reports/perception-offsets-rebuild-heldout"),
+    "perception_lane_signal": Section(perception_lane_signal, "PLAN=perception/plans/paper-session-offsets.json "
+                                      "DATA=data/paper-session-offsets MAIN=perception-offsets-lane10-signal64 "
+                                      "MAIN_EXTRA='--lane-weight 10 --signal-view-height 64' MAIN_EPOCHS=5 STAGE=main "
+                                      "bash benchmarks/perception_paper_experiment.sh"),
     "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
     "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),
