@@ -61,12 +61,21 @@ def main_table(reports: Path, run: str, tests: list[str]) -> str:
     return "\n".join(lines)
 
 
+def _predictions(reports: Path, name: str, columns: list[str] | None = None):
+    """A report's ``predictions.parquet`` as a pyarrow table (``columns``: only those)."""
+    import pyarrow.parquet as pq
+
+    path = reports / name / "predictions.parquet"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: missing (mtarl-perception benchmark writes it)")
+    return pq.read_table(path, columns=columns)
+
+
 def pose_table(reports: Path, reports_dirs: list[str]) -> str:
     """Lateral offset and heading: how much of the truth each run's head follows (slope of pred on true), from
     the ``predictions.parquet`` of each report (``perception.breakdown.pose_scores``, so reports benchmarked
     before ``by_pose`` existed get the same figures)."""
     import numpy as np
-    import pyarrow.parquet as pq
 
     from data_engine.affordances import AFFORDANCE_NAMES
     from perception.breakdown import pose_scores
@@ -74,10 +83,7 @@ def pose_table(reports: Path, reports_dirs: list[str]) -> str:
     lines = ["| report | frames | lateral MAE m | mean abs true | mean abs pred | lateral slope | heading MAE "
              "| heading slope | lateral MAE, true offset 0.5-1 m |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name in reports_dirs:
-        path = reports / name / "predictions.parquet"
-        if not path.is_file():
-            raise FileNotFoundError(f"{path}: missing (mtarl-perception benchmark writes it)")
-        table = pq.read_table(path)
+        table = _predictions(reports, name)
         true = np.stack([table[f"true.{a}"].to_numpy() for a in AFFORDANCE_NAMES], axis=1)
         pred = np.stack([table[f"pred.{a}"].to_numpy() for a in AFFORDANCE_NAMES], axis=1)
         scores = pose_scores(true, pred)
@@ -98,7 +104,6 @@ def light_table(reports: Path, reports_dirs: list[str]) -> str:
     (the shortcut "standing at the line -> red" shows as a high rate when standing) and how often a red one is
     seen, from each report's ``predictions.parquet`` (``light_state``, ``speed``, ``true.*`` / ``pred.*``)."""
     import numpy as np
-    import pyarrow.parquet as pq
 
     def rate(mask, called):
         n = int(mask.sum())
@@ -107,10 +112,7 @@ def light_table(reports: Path, reports_dirs: list[str]) -> str:
     lines = ["| report | green called red, standing | green called red, moving | red seen, standing | "
              "red seen, moving |", "|---|---:|---:|---:|---:|"]
     for name in reports_dirs:
-        path = reports / name / "predictions.parquet"
-        if not path.is_file():
-            raise FileNotFoundError(f"{path}: missing (mtarl-perception benchmark writes it)")
-        table = pq.read_table(path, columns=["light_state", "speed", "pred.red_light"])
+        table = _predictions(reports, name, ["light_state", "speed", "pred.red_light"])
         state = np.asarray(table["light_state"].to_pylist())
         standing = table["speed"].to_numpy() < STANDING_SPEED
         called = table["pred.red_light"].to_numpy() >= 0.5

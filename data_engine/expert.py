@@ -253,23 +253,25 @@ class ExpertDriver:
         if self._noise_left <= 0.0 and cfg.noise_rate > 0 and self.rng.random() < cfg.noise_rate * dt:
             junction = self.world.next_connector_distance(cfg.noise_junction_margin)
             if junction is None and not self.world.affordances().in_junction:
-                self._noise_left = float(self.rng.uniform(*cfg.noise_duration))
-                sign = 1.0 if self.rng.random() < 0.5 else -1.0
-                scale = min(1.0, 5.0 / max(self.world.ego.speed, 1.0))
-                self._noise = (sign * scale * float(self.rng.uniform(*cfg.noise_steer)),
-                               float(self.rng.uniform(-cfg.noise_long, cfg.noise_long)))
+                self._start_perturbation(longitudinal=True)
                 self.noise_events += 1
         if (self._noise_left <= 0.0 and cfg.junction_noise_rate > 0 and self.world.affordances().in_junction
                 and self.rng.random() < cfg.junction_noise_rate * dt):
-            self._noise_left = float(self.rng.uniform(*cfg.noise_duration))
-            sign = 1.0 if self.rng.random() < 0.5 else -1.0
-            scale = min(1.0, 5.0 / max(self.world.ego.speed, 1.0))
-            self._noise = (sign * scale * float(self.rng.uniform(*cfg.noise_steer)), 0.0)
+            self._start_perturbation(longitudinal=False)
             self.junction_noise_events += 1
         if self._noise_left <= 0.0:
             return clean
         self._noise_left -= dt
         return EgoControl(clean.steer + self._noise[0], clean.long + self._noise[1]).clipped()
+
+    def _start_perturbation(self, longitudinal: bool) -> None:
+        """Draw a perturbation's duration, steering (scaled by 5 / v) and, if ``longitudinal``, its long offset."""
+        cfg = self.config
+        self._noise_left = float(self.rng.uniform(*cfg.noise_duration))
+        sign = 1.0 if self.rng.random() < 0.5 else -1.0
+        scale = min(1.0, 5.0 / max(self.world.ego.speed, 1.0))
+        steer = sign * scale * float(self.rng.uniform(*cfg.noise_steer))
+        self._noise = (steer, float(self.rng.uniform(-cfg.noise_long, cfg.noise_long)) if longitudinal else 0.0)
 
     @property
     def perturbing(self) -> bool:
