@@ -332,7 +332,7 @@ def make_routes(town: str, count: int = 10, seed: int = 0, out: str | Path | Non
         "town": town_field,
         "label": label,
         "net_sha256": net_sha256(town, net),
-        "planner": {"lane_change_length": planner.lane_change_length},
+        "planner": {"lane_change_length": planner.lane_change_length, "smoothing_sigma": planner.smoothing_sigma},
         "selection": {"seed": seed, "count": count, "target_length_m": target,
                       "length_tolerance": list(LENGTH_TOLERANCE), "min_speed_limit_mps": MIN_SPEED_LIMIT,
                       "rule": "seeded candidates start->via->goal cut to the target length; >= 1 signalised "

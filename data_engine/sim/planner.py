@@ -24,6 +24,64 @@ class RoadOption(IntEnum):
     CHANGELANERIGHT = 6
 
 
+#: Gaussian sigma (m of arc length) that rounds the route's corners (0 keeps the raw polygon).
+ROUTE_SMOOTHING_SIGMA = 1.5
+#: A point is dropped when the step to it turns more than 90 deg from the route's running direction.
+BACKWARD_COS = 0.0
+
+
+def forward_points(points: np.ndarray, min_cos: float = BACKWARD_COS) -> np.ndarray:
+    """Mask of the points that keep a polyline going forward.
+
+    A point is kept when the step from the last kept point is longer than 1 mm and turns less than
+    ``arccos(min_cos)`` from the last kept step; so a piece that doubles back (a reversed SUMO
+    joint lane) is skipped until the polyline passes the point where it turned. The first point is
+    always kept. Sequential by nature (each decision depends on the last kept point), so a loop.
+    """
+    points = np.asarray(points, dtype=np.float64)
+    keep = np.zeros(len(points), dtype=bool)
+    if len(points) == 0:
+        return keep
+    keep[0] = True
+    last_x, last_y = float(points[0, 0]), float(points[0, 1])
+    dir_x = dir_y = 0.0
+    have_dir = False
+    for k, (x, y) in enumerate(points[1:].tolist(), start=1):
+        dx, dy = x - last_x, y - last_y
+        step = math.hypot(dx, dy)
+        if step <= 1e-3 or (have_dir and dx * dir_x + dy * dir_y < min_cos * step):
+            continue
+        keep[k] = True
+        dir_x, dir_y, have_dir = dx / step, dy / step, True
+        last_x, last_y = x, y
+    return keep
+
+
+def smooth_polyline(xy: np.ndarray, sigma: float) -> np.ndarray:
+    """Gaussian smoothing of a polyline with ~1 m spacing (``sigma`` in metres ~ vertices).
+
+    Odd reflection at both ends keeps the end points and a straight end straight; the end points
+    are pinned, so consecutive routes (:meth:`RoutePlanner.extend_route`) still meet.
+    """
+    xy = np.asarray(xy, dtype=np.float64)
+    if sigma <= 0.0 or len(xy) < 3:
+        return xy.copy()
+    radius = math.ceil(3.0 * sigma)
+    weights = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
+    weights /= weights.sum()
+    reach = min(radius, len(xy) - 1)
+    head = 2.0 * xy[0] - xy[reach:0:-1]
+    tail = 2.0 * xy[-1] - xy[-2:-2 - reach:-1]
+    padded = np.vstack([head, xy, tail])
+    if reach < radius:  # very short routes: hold the reflected ends
+        padded = np.vstack([np.repeat(padded[:1], radius - reach, axis=0), padded,
+                            np.repeat(padded[-1:], radius - reach, axis=0)])
+    out = np.stack([np.convolve(padded[:, 0], weights, mode="valid"),
+                    np.convolve(padded[:, 1], weights, mode="valid")], axis=1)
+    out[0], out[-1] = xy[0], xy[-1]
+    return out
+
+
 class RouteError(RuntimeError):
     """No connected route exists between the requested lanes."""
 
@@ -84,9 +142,13 @@ def _turn_angle(network: RoadNetwork, lane_index: int) -> float:
 class RoutePlanner:
     """Plans lane-level routes and turns them into dense waypoints with commands."""
 
-    def __init__(self, network: RoadNetwork, lane_change_length: float = 12.0) -> None:
+    def __init__(self, network: RoadNetwork, lane_change_length: float = 12.0,
+                 smoothing_sigma: float = ROUTE_SMOOTHING_SIGMA) -> None:
+        if smoothing_sigma < 0.0:
+            raise ValueError(f"smoothing_sigma must be >= 0 m, got {smoothing_sigma}")
         self.network = network
         self.lane_change_length = lane_change_length
+        self.smoothing_sigma = smoothing_sigma
 
     def plan(self, start_lane: int, goal_lane: int, start_s: float = 0.0, goal_s: float | None = None) -> Route:
         path = self.network.shortest_lane_path(start_lane, goal_lane)
@@ -150,12 +212,17 @@ class RoutePlanner:
             i += 1
         pts = np.concatenate(segments)
         tags = np.concatenate(lane_tags)
-        # Exact lane entry distances from the raw polyline (resampling keeps arc length), so even
-        # zero-length SUMO joint lanes that get no waypoint of their own have their entry.
-        raw_cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-        entry = raw_cum[np.minimum(first_point, len(pts) - 1)]
-        keep = np.ones(len(pts), dtype=bool)
-        keep[1:] = np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-3
+        # Some SUMO joint lanes run backwards (netconvert's links between overlapping OpenDRIVE
+        # roads, e.g. Town03 :38.12_0_1 runs 7.7 m north between two southbound lanes): no car
+        # can drive that, so the route skips every point behind its running direction.
+        keep = forward_points(pts)
+        # Lane entry distances along the kept polyline: a lane entered at a dropped or duplicate
+        # point (zero-length SUMO joint lanes, skipped backward lanes) is entered where the route is.
+        seg = np.zeros(len(pts))
+        kept_idx = np.flatnonzero(keep)
+        seg[kept_idx[1:]] = np.linalg.norm(np.diff(pts[kept_idx], axis=0), axis=1)
+        kept_cum = np.cumsum(seg)
+        entry = kept_cum[np.minimum(first_point, len(pts) - 1)]
         pts, tags = pts[keep], tags[keep]
         if len(pts) < 2:
             pts = np.vstack([pts, pts[-1:] + 1e-3])
@@ -165,6 +232,15 @@ class RoutePlanner:
         cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
         idx = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(tags) - 1)
         lane_at = tags[idx]
+        # SUMO connector shapes are coarse polygons (a turn in 3-5 straight pieces), so the route's
+        # heading, and with it the relative_angle label, stepped by up to 0.45 rad at their
+        # vertices; CARLA's waypoints follow OpenDRIVE arcs. A Gaussian along arc length rounds the
+        # corners (<= 0.3 m off the polygon at sigma 1.5 m) and keeps straight pieces and both ends.
+        if self.smoothing_sigma > 0.0:
+            xy = smooth_polyline(xy, self.smoothing_sigma)
+            s_smooth = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
+            entry = np.interp(entry, s, s_smooth)
+            s = s_smooth
         d = np.diff(xy, axis=0)
         heading = np.arctan2(d[:, 1], d[:, 0])
         heading = np.concatenate([heading, heading[-1:]])
