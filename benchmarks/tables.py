@@ -508,6 +508,30 @@ def perception_lamp_pixels(results: Path) -> list[str]:
     return lines
 
 
+def route_geometry(results: Path) -> list[str]:
+    name = "route_geometry.json"
+    p = load(results, name)
+    src = source(name, p)
+    rows = []
+    for town, entry in p["towns"].items():
+        for kind, label in (("raw_polygon", "raw lane polygon"), ("default", f"rounded, sigma {p['smoothing_sigma_m']} m"),
+                            ("shipped_routes", "shipped route file")):
+            f = entry.get(kind)
+            if f is None:
+                continue
+            rows.append([town, label, str(f["routes"]), num(f["km"]), str(f["routes_through_reversed_joints"]),
+                         num(f["steps_over_0.2_rad_per_km"]), num(f["steps_over_0.1_rad_per_km"]),
+                         num(f["max_step_rad"], 2), str(f["reversals_left"]),
+                         num(f.get("max_off_raw_polygon_m"), 2) if "max_off_raw_polygon_m" in f else "—", src])
+    lines = run_lines(name, p)
+    lines += [f"{p['routes_per_town']} seeded random routes of >= {p['min_length_m']:.0f} m per town (seed {p['seed']}) "
+              "and the shipped evaluation routes; heading steps between consecutive ~1 m route segments.", ""]
+    lines += table(["town", "route", "routes", "km", "through reversed joints", "steps > 0.2 rad / km",
+                    "steps > 0.1 rad / km", "max step rad", "reversals left", "max off polygon m", "source"], rows,
+                   align="|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    return lines
+
+
 def policy_speed(results: Path) -> list[str]:
     found = {}
     for name in POLICY_FILES:
@@ -914,6 +938,7 @@ SECTIONS: dict[str, Section] = {
     "profile_datagen": Section(profile_datagen, "benchmarks/profile_breakdown.py --what world camera datagen"),
     "perception_speed": Section(perception_speed, "benchmarks/perception_speed.py"),
     "perception_lamp_pixels": Section(perception_lamp_pixels, "benchmarks/perception_lamp_pixels.py"),
+    "route_geometry": Section(route_geometry, "benchmarks/route_geometry.py"),
     "policy_speed": Section(policy_speed, "benchmarks/policy_speed.py"),
     "eval_speed": Section(eval_speed, "benchmarks/eval_speed.py"),
     "driving": Section(driving, "mtarl-eval (see the Driving section)"),
