@@ -4,9 +4,9 @@ The world measures ``relative_angle`` (and ``lateral_distance``) against the seg
 polyline the ego is on, so every heading step between consecutive 1 m route segments is a step in the
 label that no camera image shows. For ``--routes`` seeded random routes per town this script counts
 the heading steps above 0.1 / 0.2 rad per km, the largest step, the reversed SUMO joint lanes the
-routes pass (the planner skips them; steps above 2 rad left: reversals) and how far the route lies from the raw lane polygon, for the raw polygon
-(``smoothing_sigma`` 0: the planner before the fix) against the default planner in the same run, and
-the same figures over the shipped evaluation route files.
+routes pass (the planner skips them; steps above 2 rad left: reversals) and how far the route lies
+from the raw lane polygon, for the raw polygon (``smoothing_sigma`` 0: the planner before the fix)
+against the default planner in the same run, and the same figures over the shipped route files.
 
     .venv/bin/python benchmarks/route_geometry.py
 """

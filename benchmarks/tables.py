@@ -514,8 +514,9 @@ def route_geometry(results: Path) -> list[str]:
     src = source(name, p)
     rows = []
     for town, entry in p["towns"].items():
-        for kind, label in (("raw_polygon", "raw lane polygon"), ("default", f"rounded, sigma {p['smoothing_sigma_m']} m"),
-                            ("shipped_routes", "shipped route file")):
+        labels = (("raw_polygon", "raw lane polygon"), ("default", f"rounded, sigma {p['smoothing_sigma_m']} m"),
+                  ("shipped_routes", "shipped route file"))
+        for kind, label in labels:
             f = entry.get(kind)
             if f is None:
                 continue
@@ -524,8 +525,9 @@ def route_geometry(results: Path) -> list[str]:
                          num(f["max_step_rad"], 2), str(f["reversals_left"]),
                          num(f.get("max_off_raw_polygon_m"), 2) if "max_off_raw_polygon_m" in f else "—", src])
     lines = run_lines(name, p)
-    lines += [f"{p['routes_per_town']} seeded random routes of >= {p['min_length_m']:.0f} m per town (seed {p['seed']}) "
-              "and the shipped evaluation routes; heading steps between consecutive ~1 m route segments.", ""]
+    lines += [f"{p['routes_per_town']} seeded random routes of >= {p['min_length_m']:.0f} m per town "
+              f"(seed {p['seed']}) and the shipped evaluation routes; heading steps between consecutive ~1 m route "
+              "segments.", ""]
     lines += table(["town", "route", "routes", "km", "through reversed joints", "steps > 0.2 rad / km",
                     "steps > 0.1 rad / km", "max step rad", "reversals left", "max off polygon m", "source"], rows,
                    align="|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
@@ -783,6 +785,25 @@ def driving_hold_6m(results: Path) -> list[str]:
                         "How the episodes of each whole grid ended:", base="reports/driving/hold-6m")
 
 
+# The grids run before the route geometry fix of 2026-12-24 (d27eb07: reversed SUMO joint lanes skipped, corners
+# rounded; every route_sha256 changed), moved from the top level to routes-v1/ when the top level was rerun.
+ROUTES_V1_DIRS = (
+    "expert-ground_truth", "rule-ground_truth", "random-ground_truth", "sac_dense-ground_truth", "rule-noisy",
+    "sac_dense-noisy", "sac_dense_700k-noisy", "sac_dense_shield-noisy", "sac_sparse-noisy", "sac_dense-predicted",
+    "rule-predicted", "sac_dense_shield-predicted", "lane10_signal64/sac_dense-predicted",
+    "lane10_signal64/rule-predicted", "netgen07/expert-ground_truth", "netgen07/rule-ground_truth",
+    "netgen07/sac_dense-ground_truth", "netgen07/rule-noisy", "netgen07/sac_dense-noisy",
+)
+
+
+def driving_routes_v1(results: Path) -> list[str]:
+    return _grids_under(ROUTES_V1_DIRS, "(the route files before the route geometry fix of 2026-12-24; density 60; "
+                        "ground truth / noisy 3 repeats, predicted 1; `noisy` with the lane-offset error model, "
+                        "`predicted` with the rebuilt perception-offsets checkpoint, `lane10_signal64/` with the "
+                        "lane-weighted one; the netgen07 rows are that town's, the rest Town01-03):",
+                        "How the episodes of each whole grid ended:", base="reports/driving/routes-v1")
+
+
 def termination_table(dirs: list[Path]) -> list[str]:
     """Episode ends per agent over the whole grid, and the summed episode wall time (not the grid's clock time)."""
     from driving_tables import grid_label
@@ -947,6 +968,7 @@ SECTIONS: dict[str, Section] = {
                                   "--no-progress-queue-hold none]"),
     "driving_netgen": Section(driving_netgen, "STAGE=netgen bash benchmarks/policy_paper_experiment.sh"),
     "driving_hold_15_offsets": Section(driving_hold_15_offsets, "mtarl-eval run ... --no-progress-light-hold 15"),
+    "driving_routes_v1": Section(driving_routes_v1, "(the grids before d27eb07, moved to reports/driving/routes-v1/)"),
     "driving_hold_6m": Section(driving_hold_6m, "mtarl-eval run ... --no-progress-light-hold none "
                                "--no-progress-queue-hold none"),
     "perception_offsets": Section(perception_offsets, "PLAN=perception/plans/paper-session-offsets.json "
