@@ -70,6 +70,17 @@ FAKES: dict[str, dict] = {
                         "figures": {"evaluation_control_steps_per_s": 930.0,
                                     "world_step_alone_control_steps_per_s": 1130.0, "ratio_eval_to_world": 0.823,
                                     "all_replays_reproduce_the_state": True}, "predicted": None},
+    "route_geometry.json": {"seed": 0, "routes_per_town": 2, "min_length_m": 200.0, "smoothing_sigma_m": 1.5,
+                            "towns": {"town03": {
+                                "raw_polygon": {"routes": 2, "km": 0.5, "reversed_joint_lanes_passed": 1,
+                                                "routes_through_reversed_joints": 1, "steps_over_0.1_rad_per_km": 40.0,
+                                                "steps_over_0.2_rad_per_km": 14.0, "max_step_rad": 0.586,
+                                                "reversals_left": 0},
+                                "default": {"routes": 2, "km": 0.5, "reversed_joint_lanes_passed": 1,
+                                            "routes_through_reversed_joints": 1, "steps_over_0.1_rad_per_km": 22.0,
+                                            "steps_over_0.2_rad_per_km": 0.0, "max_step_rad": 0.153,
+                                            "reversals_left": 0, "max_off_raw_polygon_m": 0.26,
+                                            "p99_off_raw_polygon_m": 0.18}}}},
 }
 
 SPEED_SECTIONS = ["world_speed", "profile_world", "sensor_speed", "profile_camera", "lidar_speed", "datagen_speed",
@@ -110,6 +121,12 @@ def test_every_speed_section_renders_its_figures_with_sources(results: Path, nam
     assert "No result file" not in text
     assert len(data) >= 1 and len(last_cells) > len(data), text
     assert all(cell.endswith("` @ abc1234") and cell.startswith("`") for cell in data), text
+
+
+def test_route_geometry_rows_come_from_the_file(results: Path) -> None:
+    text = tables.render_section("route_geometry", results)
+    assert "| town03 | raw lane polygon | 2 | 0.5 | 1 | 14.0 | 40.0 | 0.59 | 0 | — | `route_geometry.json` @ abc1234 |" in text
+    assert "| town03 | rounded, sigma 1.5 m | 2 | 0.5 | 1 | 0.0 | 22.0 | 0.15 | 0 | 0.26 |" in text
 
 
 def test_section_figures_are_computed_from_the_files(results: Path) -> None:
