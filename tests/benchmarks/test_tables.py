@@ -125,7 +125,8 @@ def test_every_speed_section_renders_its_figures_with_sources(results: Path, nam
 
 def test_route_geometry_rows_come_from_the_file(results: Path) -> None:
     text = tables.render_section("route_geometry", results)
-    assert "| town03 | raw lane polygon | 2 | 0.5 | 1 | 14.0 | 40.0 | 0.59 | 0 | — | `route_geometry.json` @ abc1234" in text
+    raw_row = "| town03 | raw lane polygon | 2 | 0.5 | 1 | 14.0 | 40.0 | 0.59 | 0 | — | `route_geometry.json` @ abc1234"
+    assert raw_row in text
     assert "| town03 | rounded, sigma 1.5 m | 2 | 0.5 | 1 | 0.0 | 22.0 | 0.15 | 0 | 0.26 |" in text
 
 
