@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 TWO_PI = 2.0 * np.pi
@@ -130,3 +132,87 @@ def segments_min_distance(a: np.ndarray, b: np.ndarray) -> float:
     """Minimum distance between two densely sampled polylines (vertex-to-vertex)."""
     d = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2)
     return float(d.min())
+
+
+#: A point is dropped when the step to it turns more than 90 deg from the route's running direction.
+BACKWARD_COS = 0.0
+
+
+#: m of polyline a skipped (backward) piece may span before it counts as a real sharp turn and is kept.
+MAX_BACKWARD_SKIP = 25.0
+
+
+def forward_points(points: np.ndarray, min_cos: float = BACKWARD_COS, initial_heading: float | None = None,
+                   max_skip: float = MAX_BACKWARD_SKIP) -> np.ndarray:
+    """Mask of the points that keep a polyline going forward.
+
+    A point is kept when the step from the last kept point is longer than 1 mm and turns less than
+    ``arccos(min_cos)`` from the last kept step (from ``initial_heading`` before the first step, when
+    given); so a piece that doubles back (a reversed SUMO joint lane) is skipped until the polyline
+    passes the point where it turned. A skipped piece longer than ``max_skip`` m (along the polyline)
+    is a real turn (a hairpin drawn with one sharp vertex, a turnaround) and is kept after all. The
+    first point is always kept. Sequential by nature (each decision depends on the last kept point),
+    so a loop.
+    """
+    points = np.asarray(points, dtype=np.float64)
+    keep = np.zeros(len(points), dtype=bool)
+    if len(points) == 0:
+        return keep
+    keep[0] = True
+    last_x, last_y = float(points[0, 0]), float(points[0, 1])
+    prev_x, prev_y = last_x, last_y
+    have_dir = initial_heading is not None
+    dir_x, dir_y = (0.0, 0.0) if initial_heading is None else (math.cos(initial_heading), math.sin(initial_heading))
+    pending: list[int] = []
+    skipped = 0.0
+    for k, (x, y) in enumerate(points[1:].tolist(), start=1):
+        raw_step = math.hypot(x - prev_x, y - prev_y)
+        prev_x, prev_y = x, y
+        dx, dy = x - last_x, y - last_y
+        step = math.hypot(dx, dy)
+        if step <= 1e-3:
+            continue
+        if have_dir and dx * dir_x + dy * dir_y < min_cos * step:
+            pending.append(k)
+            skipped += raw_step
+            if skipped <= max_skip:
+                continue
+            keep[pending] = True  # not a joint lane doubling back: the road really turns this way
+            before = points[pending[-2]] if len(pending) > 1 else (last_x, last_y)
+            dx, dy = x - float(before[0]), y - float(before[1])
+            step = math.hypot(dx, dy)
+            if step > 1e-9:
+                dir_x, dir_y = dx / step, dy / step
+            last_x, last_y = x, y
+            pending, skipped = [], 0.0
+            continue
+        keep[k] = True
+        dir_x, dir_y, have_dir = dx / step, dy / step, True
+        last_x, last_y = x, y
+        pending, skipped = [], 0.0
+    return keep
+
+
+def smooth_polyline(xy: np.ndarray, sigma: float) -> np.ndarray:
+    """Gaussian smoothing of a polyline with ~1 m spacing (``sigma`` in metres ~ vertices).
+
+    Odd reflection at both ends keeps the end points and a straight end straight; the end points
+    are pinned, so consecutive routes (the planner's ``extend_route``) still meet.
+    """
+    xy = np.asarray(xy, dtype=np.float64)
+    if sigma <= 0.0 or len(xy) < 3:
+        return xy.copy()
+    radius = math.ceil(3.0 * sigma)
+    weights = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
+    weights /= weights.sum()
+    reach = min(radius, len(xy) - 1)
+    head = 2.0 * xy[0] - xy[reach:0:-1]
+    tail = 2.0 * xy[-1] - xy[-2:-2 - reach:-1]
+    padded = np.vstack([head, xy, tail])
+    if reach < radius:  # very short routes: hold the reflected ends
+        padded = np.vstack([np.repeat(padded[:1], radius - reach, axis=0), padded,
+                            np.repeat(padded[-1:], radius - reach, axis=0)])
+    out = np.stack([np.convolve(padded[:, 0], weights, mode="valid"),
+                    np.convolve(padded[:, 1], weights, mode="valid")], axis=1)
+    out[0], out[-1] = xy[0], xy[-1]
+    return out

@@ -8,7 +8,7 @@ from enum import IntEnum
 
 import numpy as np
 
-from data_engine.sim.geometry import resample_polyline, wrap_angle
+from data_engine.sim.geometry import forward_points, resample_polyline, smooth_polyline, wrap_angle
 from data_engine.sim.road_network import LANE_CHANGE_JUNCTION_CLEARANCE, MIN_LANE_CHANGE_LENGTH, RoadNetwork
 
 
@@ -26,60 +26,6 @@ class RoadOption(IntEnum):
 
 #: Gaussian sigma (m of arc length) that rounds the route's corners (0 keeps the raw polygon).
 ROUTE_SMOOTHING_SIGMA = 1.5
-#: A point is dropped when the step to it turns more than 90 deg from the route's running direction.
-BACKWARD_COS = 0.0
-
-
-def forward_points(points: np.ndarray, min_cos: float = BACKWARD_COS) -> np.ndarray:
-    """Mask of the points that keep a polyline going forward.
-
-    A point is kept when the step from the last kept point is longer than 1 mm and turns less than
-    ``arccos(min_cos)`` from the last kept step; so a piece that doubles back (a reversed SUMO
-    joint lane) is skipped until the polyline passes the point where it turned. The first point is
-    always kept. Sequential by nature (each decision depends on the last kept point), so a loop.
-    """
-    points = np.asarray(points, dtype=np.float64)
-    keep = np.zeros(len(points), dtype=bool)
-    if len(points) == 0:
-        return keep
-    keep[0] = True
-    last_x, last_y = float(points[0, 0]), float(points[0, 1])
-    dir_x = dir_y = 0.0
-    have_dir = False
-    for k, (x, y) in enumerate(points[1:].tolist(), start=1):
-        dx, dy = x - last_x, y - last_y
-        step = math.hypot(dx, dy)
-        if step <= 1e-3 or (have_dir and dx * dir_x + dy * dir_y < min_cos * step):
-            continue
-        keep[k] = True
-        dir_x, dir_y, have_dir = dx / step, dy / step, True
-        last_x, last_y = x, y
-    return keep
-
-
-def smooth_polyline(xy: np.ndarray, sigma: float) -> np.ndarray:
-    """Gaussian smoothing of a polyline with ~1 m spacing (``sigma`` in metres ~ vertices).
-
-    Odd reflection at both ends keeps the end points and a straight end straight; the end points
-    are pinned, so consecutive routes (:meth:`RoutePlanner.extend_route`) still meet.
-    """
-    xy = np.asarray(xy, dtype=np.float64)
-    if sigma <= 0.0 or len(xy) < 3:
-        return xy.copy()
-    radius = math.ceil(3.0 * sigma)
-    weights = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
-    weights /= weights.sum()
-    reach = min(radius, len(xy) - 1)
-    head = 2.0 * xy[0] - xy[reach:0:-1]
-    tail = 2.0 * xy[-1] - xy[-2:-2 - reach:-1]
-    padded = np.vstack([head, xy, tail])
-    if reach < radius:  # very short routes: hold the reflected ends
-        padded = np.vstack([np.repeat(padded[:1], radius - reach, axis=0), padded,
-                            np.repeat(padded[-1:], radius - reach, axis=0)])
-    out = np.stack([np.convolve(padded[:, 0], weights, mode="valid"),
-                    np.convolve(padded[:, 1], weights, mode="valid")], axis=1)
-    out[0], out[-1] = xy[0], xy[-1]
-    return out
 
 
 class RouteError(RuntimeError):

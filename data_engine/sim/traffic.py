@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from data_engine.config_io import DictConfig
+from data_engine.sim.geometry import forward_points, wrap_angle
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 
 _PASSABLE = (int(Signal.NONE), int(Signal.GREEN), int(Signal.GREEN_MINOR), int(Signal.OFF))
@@ -192,6 +193,22 @@ VEHICLE_TYPES = np.array([  # length, width, height (m): compact, sedan, SUV, va
 VEHICLE_TYPE_PROB = np.array([0.25, 0.35, 0.2, 0.12, 0.08])
 
 
+def _reversed_joint_lanes(net: RoadNetwork) -> np.ndarray:
+    """Per lane: it starts more than 90 deg off the heading a predecessor ends with (both longer than 1 mm):
+    netconvert's joint lanes between overlapping OpenDRIVE roads that double back."""
+    out = np.zeros(len(net.lanes), dtype=bool)
+    for lane in net.lanes:
+        if lane.length <= 1e-3:
+            continue
+        start = float(net.wp_heading[lane.wp_start])
+        for p in lane.predecessors:
+            pred = net.lanes[p]
+            end = float(net.wp_heading[pred.wp_start + pred.wp_count - 1])
+            if pred.length > 1e-3 and abs(wrap_angle(start - end)) > 0.5 * math.pi:
+                out[lane.index] = True
+    return out
+
+
 class Traffic:
     """N background vehicles with IDM car following, signals, stop signs and junction yielding."""
 
@@ -204,6 +221,9 @@ class Traffic:
         self.row = np.zeros((n, ROW_CAPACITY), dtype=np.int64)
         self.row_len = np.zeros(n, dtype=np.int64)
         self.row_s = np.zeros((n, ROW_CAPACITY))  # metres along the row at each row waypoint
+        # Row waypoints behind the running direction (a reversed SUMO joint lane, see _assign_row), where the
+        # row holds the last point before it.
+        self.row_held = np.zeros((n, ROW_CAPACITY), dtype=bool)
         # Per vehicle: (lane, row index of the lane's first waypoint, row metres where the lane starts).
         self.row_lanes: list[list[tuple[int, int, float]]] = [[] for _ in range(n)]
         self.s = np.zeros(n)  # metres along the row (vehicle centre)
@@ -267,6 +287,7 @@ class Traffic:
         self._res_version = 0  # bumps on every grant / release, so denied requests are retried only then
         self._denied_version = np.full(n, -1, dtype=np.int64)
         self._seen_ego_claim = -1
+        self._reverses = _reversed_joint_lanes(network)
         self._spawn_lanes = np.array([ln.index for ln in network.lanes
                                       if ln.kind == LaneKind.DRIVING and ln.length >= 15.0 and ln.successors])
         self._conn_exit = np.array([ln.to_lane if ln.to_lane is not None else -1 for ln in network.lanes])
@@ -309,8 +330,11 @@ class Traffic:
             total += net.lanes[nxt].length
         return lanes
 
-    def _assign_row(self, i: int, lanes: list[int], first_offset: int = 0) -> None:
-        """Fill vehicle i's row with the waypoints of ``lanes`` (first lane from ``first_offset``)."""
+    def _assign_row(self, i: int, lanes: list[int], first_offset: int = 0,
+                    initial_heading: float | None = None) -> None:
+        """Fill vehicle i's row with the waypoints of ``lanes`` (first lane from ``first_offset``); ``initial_heading``:
+        the running direction at the first waypoint where that is not its lane's (a rebuilt row starting on a
+        joint lane that doubles back)."""
         net = self.net
         parts = []
         entries = []
@@ -328,11 +352,30 @@ class Traffic:
         self.dead_end[i] = len(entries) == len(lanes) and not net.lanes[last_lane].successors
         end_gid = int(net.lane_wp_start[last_lane] + net.lane_wp_count[last_lane])
         ids = np.concatenate([*parts, [end_gid]])
+        # Metres, exact even across zero-length SUMO joint lanes (index steps are not metres there).
+        steps = net.wp_spacing[ids[:-1]]
+        held = np.zeros(len(ids), dtype=bool)
+        if self._reverses[[ln for ln, *_ in entries]].any():
+            # Some SUMO joint lanes double back (Town03's :38.12_0_1 runs 7.7 m north between two southbound
+            # lanes; the planner's routes skip them too): the row holds its last point before such a piece
+            # until the road passes it again, so indices (and every lane offset) stay as they were.
+            pts = net.wp_xy[ids]
+            heading = float(net.wp_heading[ids[0]]) if initial_heading is None else initial_heading
+            keep = forward_points(pts, initial_heading=heading)
+            last = np.maximum.accumulate(np.where(keep, np.arange(len(ids)), 0))
+            held = ~keep & (np.linalg.norm(pts - pts[last], axis=1) > 1e-3)  # not the 1 mm duplicates
+            if held.any():
+                ids = ids.copy()
+                ids[held] = ids[last[held]]
+                touched = held[:-1] | held[1:]
+                steps = steps.copy()
+                steps[touched] = np.linalg.norm(net.wp_xy[ids[1:][touched]] - net.wp_xy[ids[:-1][touched]], axis=1)
         self.row[i, : len(ids)] = ids
         self.row[i, len(ids):] = end_gid
         self.row_len[i] = len(ids)
-        # Metres, exact even across zero-length SUMO joint lanes (index steps are not metres there).
-        cum = np.concatenate([[0.0], np.cumsum(net.wp_spacing[ids[:-1]])])
+        self.row_held[i, : len(ids)] = held
+        self.row_held[i, len(ids):] = False
+        cum = np.concatenate([[0.0], np.cumsum(steps)])
         self.row_s[i, : len(ids)] = cum
         self.row_s[i, len(ids):] = cum[-1] + 1e-3 * np.arange(1, ROW_CAPACITY - len(ids) + 1)
         fixed = []
@@ -401,6 +444,18 @@ class Traffic:
         """Rebuild the row from ROW_BACK waypoints behind the vehicle and append a random continuation."""
         entries = self.row_lanes[i]
         r0 = max(int(self.pos[i]) - ROW_BACK, 0)
+        heading = None
+        if self.row_held[i].any():
+            while r0 > 0 and self.row_held[i, r0]:  # start the new row before a held (reversed) piece, not in it
+                r0 -= 1
+            # The old row's running direction at r0 (towards its next point that is not held), for the new row's
+            # filter: r0 may lie on the reversed joint lane's first point, whose own heading points backwards.
+            n = int(self.row_len[i])
+            xy = self.net.wp_xy[self.row[i, r0:n]]
+            ahead = ~self.row_held[i, r0:n] & (np.linalg.norm(xy - xy[0], axis=1) > 1e-3)
+            if ahead.any():
+                d = xy[int(np.argmax(ahead))] - xy[0]
+                heading = math.atan2(float(d[1]), float(d[0]))
         keep_from = 0
         for k, (_, start, _) in enumerate(entries):
             if start <= r0:
@@ -412,7 +467,7 @@ class Traffic:
         self.s[i] -= shift
         self.held_end[i] = [end - shift for end in self.held_end[i]]
         self.release_s[i] -= shift
-        self._assign_row(i, kept + tail[1:], first_offset=offset)
+        self._assign_row(i, kept + tail[1:], first_offset=offset, initial_heading=heading)
         self._sync_pos(np.array([i]))
 
     def _sync_pos(self, which: np.ndarray) -> None:

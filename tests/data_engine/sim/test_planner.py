@@ -69,7 +69,7 @@ def _heading_steps(route) -> np.ndarray:
 
 
 def test_forward_points_skips_a_piece_that_doubles_back():
-    from data_engine.sim.planner import forward_points
+    from data_engine.sim.geometry import forward_points
 
     south = np.stack([np.zeros(11), np.linspace(10.0, 0.0, 11)], axis=1)  # y 10 -> 0
     back_north = np.stack([np.zeros(8), np.linspace(1.0, 8.0, 8)], axis=1)  # the reversed joint
@@ -81,10 +81,17 @@ def test_forward_points_skips_a_piece_that_doubles_back():
     assert keep[:11].all() and not keep[11:19].any()  # the duplicate and the reversed piece go
     assert kept[-1].tolist() == pts[-1].tolist() and kept[11][1] < 0.0  # rejoins past the turn point
     assert forward_points(south).all()
+    # A real hairpin drawn with one sharp vertex is not a joint lane doubling back: past max_skip m it is kept.
+    east = np.stack([np.arange(11.0), np.zeros(11)], axis=1)
+    west = np.stack([np.arange(9.5, -30.0, -1.0), np.full(40, 0.5)], axis=1)
+    hairpin = forward_points(np.vstack([east, west]), max_skip=25.0)
+    assert hairpin.all()
+    # The running direction can be given: a polyline that starts on the reversed piece.
+    assert not forward_points(np.vstack([back_north, on_south]), initial_heading=-np.pi / 2)[1:8].any()
 
 
 def test_smooth_polyline_keeps_ends_and_straight_pieces_and_rounds_corners():
-    from data_engine.sim.planner import smooth_polyline
+    from data_engine.sim.geometry import smooth_polyline
 
     straight = np.stack([np.arange(20.0), np.zeros(20)], axis=1)
     np.testing.assert_allclose(smooth_polyline(straight, 1.5), straight, atol=1e-12)

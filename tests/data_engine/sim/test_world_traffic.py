@@ -118,3 +118,40 @@ def test_reservations_belong_to_one_pass_of_a_row_that_loops():
     # Held for the first pass does not count as held for the second.
     tr.held[0], tr.held_end[0] = [conn], [first_start + net.lane_length[conn] + 0.5]
     assert tr._occurrence_held(0, conn, first_start) and not tr._occurrence_held(0, conn, second_start)
+
+
+def test_rows_hold_over_a_joint_lane_that_doubles_back():
+    """Town03's :38.12_0_1 runs 7.7 m north between two southbound lanes (-38_1 and -12_1 -> :1469_6_1):
+    cars used to drive it north and back (31 backward steps, 22 yaw flips of > 1 rad in 300 s at 60
+    vehicles). The row now holds the last point before the piece until the road passes it again."""
+    world = World.from_config(WorldConfig(town="town03", traffic=TrafficConfig(num_vehicles=1),
+                                          pedestrian_crossings_per_minute=0.0, ambient_pedestrians_per_minute=0.0))
+    world.reset(0)
+    tr, net = world.traffic, world.network
+    ids = ["-25_1", ":1469_1_1", "-38_1", ":38.12_0_1", "-12_1", ":1469_6_1", "-13_1"]
+    lanes = [net.lane_by_id[i] for i in ids]
+    tr._release_all(0)
+    tr._assign_row(0, lanes)
+    n = int(tr.row_len[0])
+    assert np.all(np.diff(tr.row_s[0, :n]) >= 0.0)
+    xy = net.wp_xy[tr.row[0, :n]]
+    step = np.diff(xy, axis=0)
+    assert np.all(step[:, 1] <= 1e-9)  # the row never goes north: southbound throughout
+    # Driven along the row, the car never moves against its heading nor turns by more than 1 rad at once.
+    tr.s[0] = 1.0
+    prev = None
+    end = tr.row_s[0, n - 1] - 1.0
+    for s in np.arange(1.0, end, 0.4):
+        tr.s[0] = s
+        tr._sync_pos(np.array([0]))
+        tr._compute_poses()
+        pose = (float(tr.x[0]), float(tr.y[0]), float(tr.yaw[0]))
+        if prev is not None:
+            along = (pose[0] - prev[0]) * np.cos(prev[2]) + (pose[1] - prev[1]) * np.sin(prev[2])
+            assert along > -0.02, s
+            assert abs(np.remainder(pose[2] - prev[2] + np.pi, 2 * np.pi) - np.pi) < 1.0, s
+        prev = pose
+    assert tr.row_held[0, :n].sum() >= 12  # the 7.7 m north and :1469_6_1's first metres
+    # Unchanged elsewhere: a row without such a lane holds nothing.
+    tr._assign_row(0, lanes[:2])
+    assert not tr.row_held[0].any()
