@@ -216,6 +216,9 @@ def _exit_when_orphaned(parent_pid: int, period_s: float = 1.0) -> None:
 def _worker_main(config: GenerateConfig, shards: list[ShardSpec], position: int, results: mp.queues.Queue,
                  parent_pid: int | None = None) -> None:
     logging.basicConfig(level=logging.WARNING)
+    # Stamp the code as this process imported it: the checkout may be committed to while a long generation
+    # runs, and code_version() is cached on its first call (else: at the first sidecar, minutes later).
+    data_engine.code_version()
     if parent_pid is not None:
         _exit_when_orphaned(parent_pid)
     _single_threaded_libraries()
@@ -257,6 +260,7 @@ def collect_results(results: QueueLike, procs: Sequence[_Process], expected: int
 
 def generate(config: GenerateConfig) -> dict:
     """Run (this slice of) a generation; returns the manifest."""
+    data_engine.code_version()  # the stamp of the code at the start (see _worker_main)
     out = Path(config.out)
     for town in config.towns:
         load_town(town)  # clear error for a bad --town before any process starts
