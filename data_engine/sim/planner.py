@@ -86,7 +86,12 @@ def _turn_angle(network: RoadNetwork, lane_index: int) -> float:
 
 
 class RoutePlanner:
-    """Plans lane-level routes and turns them into dense waypoints with commands."""
+    """Plans lane-level routes and turns them into dense waypoints with commands.
+
+    The waypoints follow the lanes' centre lines without the pieces that double back
+    (:func:`~data_engine.sim.geometry.forward_points`) and with their corners rounded by a Gaussian of
+    ``smoothing_sigma`` m along arc length (0: the raw lane polygon); both are part of a route's hash.
+    """
 
     def __init__(self, network: RoadNetwork, lane_change_length: float = 12.0,
                  smoothing_sigma: float = ROUTE_SMOOTHING_SIGMA) -> None:
