@@ -1,5 +1,6 @@
 import json
 
+import numpy as np
 import pytest
 
 from data_engine.sim.planner import RoutePlanner
@@ -104,6 +105,13 @@ def test_shipped_route_files_load_and_match_the_paper_lengths(town, length):
     net = load_town(town)  # no route takes a connector tighter than the car can turn (netgen07 has 12)
     assert all(net.connector_turn_radius(net.lane_by_id[lane]) >= DRIVABLE_TURN_RADIUS
                for s in rs.specs for lane in s.lanes)
+    # The geometry the heading label is measured against: no piece that doubles back (Town03's town03_00 drove
+    # 7.7 m north and back through :38.12_0_1), no heading step a camera could not show (up to 0.59 rad before).
+    for route in rs.routes:
+        d = np.diff(route.xy, axis=0)
+        heading = np.arctan2(d[:, 1], d[:, 0])
+        steps = np.abs(np.remainder(np.diff(heading) + np.pi, 2 * np.pi) - np.pi)
+        assert steps.max() < 0.35
 
 
 def test_a_route_the_planner_now_refuses_is_a_route_file_error(route_file, monkeypatch):
