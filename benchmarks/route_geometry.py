@@ -7,6 +7,9 @@ the heading steps above 0.1 / 0.2 rad per km, the largest step, the reversed SUM
 routes pass (the planner skips them; steps above 2 rad left: reversals) and how far the route lies
 from the raw lane polygon, for the raw polygon (``smoothing_sigma`` 0: the planner before the fix)
 against the default planner in the same run, and the same figures over the shipped route files.
+In the loop (``--loop-seeds``): the expert drives quiet Town01 / Town03 episodes with each planner,
+and the label's change from one world step to the next (|delta relative_angle| while faster than
+2 m/s) is summarised on connectors and on lanes.
 
     .venv/bin/python benchmarks/route_geometry.py
 """
@@ -79,12 +82,45 @@ def figures(net: RoadNetwork, routes: list[Route], raw: list[Route] | None = Non
     return out
 
 
+def label_steps(town: str, sigma: float, seeds: int, steps: int) -> dict[str, dict[str, float]]:
+    """|relative_angle change| per world step while the expert drives (no traffic, no walkers), split by
+    whether the route segment under the car belongs to a connector."""
+    from data_engine.expert import ExpertDriver
+    from data_engine.sim.traffic import TrafficConfig
+    from data_engine.sim.world import World, WorldConfig
+
+    world = World.from_config(WorldConfig(town=town, traffic=TrafficConfig(num_vehicles=0),
+                                          pedestrian_crossings_per_minute=0.0, ambient_pedestrians_per_minute=0.0))
+    world.planner.smoothing_sigma = sigma
+    jumps: dict[str, list[float]] = {"connector": [], "lane": []}
+    for seed in range(seeds):
+        world.reset(seed)
+        expert = ExpertDriver(world)
+        expert.reset(np.random.default_rng(seed))
+        previous = None
+        for _ in range(steps):
+            _, executed = expert.act(world.dt)
+            world.step(executed)
+            angle = world.affordances().relative_angle
+            lane = world.network.lanes[int(world._track.lane[world.route_frame().segment])]
+            if previous is not None and world.ego.speed > 2.0:
+                jumps["connector" if lane.is_connector else "lane"].append(
+                    abs(float(np.remainder(angle - previous + np.pi, 2.0 * np.pi) - np.pi)))
+            previous = angle
+    return {kind: {"steps": len(v), "p50_rad": round(float(np.median(v)), 4),
+                   "p99_rad": round(float(np.percentile(v, 99)), 4), "max_rad": round(float(np.max(v)), 4)}
+            for kind, v in jumps.items() if v}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--towns", nargs="+", default=["town01", "town02", "town03", "netgen07"])
     parser.add_argument("--routes", type=int, default=30, help="random routes per town (default: 30)")
     parser.add_argument("--min-length", type=float, default=200.0)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--loop-towns", nargs="*", default=["town01", "town03"])
+    parser.add_argument("--loop-seeds", type=int, default=4, help="expert episodes per town in the loop (0: none)")
+    parser.add_argument("--loop-steps", type=int, default=1500, help="world steps per episode")
     parser.add_argument("--out", type=Path, default=RESULT)
     args = parser.parse_args(argv)
     towns = {}
@@ -103,8 +139,14 @@ def main(argv: list[str] | None = None) -> int:
         if shipped is not None:
             entry["shipped_routes"] = figures(net, list(load_routes(shipped, net).routes))
         towns[town] = entry
+    loop = {}
+    if args.loop_seeds > 0:
+        for town in args.loop_towns:
+            loop[town] = {"raw_polygon": label_steps(town, 0.0, args.loop_seeds, args.loop_steps),
+                          "default": label_steps(town, ROUTE_SMOOTHING_SIGMA, args.loop_seeds, args.loop_steps)}
     payload = {"seed": args.seed, "routes_per_town": args.routes, "min_length_m": args.min_length,
-               "smoothing_sigma_m": ROUTE_SMOOTHING_SIGMA, "towns": towns}
+               "smoothing_sigma_m": ROUTE_SMOOTHING_SIGMA, "towns": towns,
+               "label_steps_in_loop": {"seeds": args.loop_seeds, "steps": args.loop_steps, "towns": loop}}
     write_result(args.out, payload, benchmark="route_geometry",
                  reference="the same lane sequences built as the raw lane polygon (smoothing_sigma 0), same run")
     return 0

@@ -531,6 +531,19 @@ def route_geometry(results: Path) -> list[str]:
     lines += table(["town", "route", "routes", "km", "through reversed joints", "steps > 0.2 rad / km",
                     "steps > 0.1 rad / km", "max step rad", "reversals left", "max off polygon m", "source"], rows,
                    align="|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    loop = p.get("label_steps_in_loop", {})
+    loop_rows = []
+    for town, entry in loop.get("towns", {}).items():
+        for kind, label in (("raw_polygon", "raw lane polygon"), ("default", "rounded")):
+            for where, f in entry.get(kind, {}).items():
+                loop_rows.append([town, label, where, str(f["steps"]), num(f["p50_rad"], 4), num(f["p99_rad"], 3),
+                                  num(f["max_rad"], 3), src])
+    if loop_rows:
+        lines += ["", f"In the loop: the expert drives {loop['seeds']} quiet episodes of {loop['steps']} world steps "
+                  "per town with each route geometry; |change of relative_angle| from one world step to the next "
+                  "while faster than 2 m/s (the label a camera has to follow):", ""]
+        lines += table(["town", "route", "on", "steps", "p50 rad", "p99 rad", "max rad", "source"], loop_rows,
+                       align="|---|---|---|---:|---:|---:|---:|---|")
     return lines
 
 

@@ -80,7 +80,12 @@ FAKES: dict[str, dict] = {
                                             "routes_through_reversed_joints": 1, "steps_over_0.1_rad_per_km": 22.0,
                                             "steps_over_0.2_rad_per_km": 0.0, "max_step_rad": 0.153,
                                             "reversals_left": 0, "max_off_raw_polygon_m": 0.26,
-                                            "p99_off_raw_polygon_m": 0.18}}}},
+                                            "p99_off_raw_polygon_m": 0.18}}},
+                            "label_steps_in_loop": {"seeds": 1, "steps": 10, "towns": {"town03": {
+                                "raw_polygon": {"connector": {"steps": 5, "p50_rad": 0.01, "p99_rad": 0.24,
+                                                              "max_rad": 0.351}},
+                                "default": {"connector": {"steps": 5, "p50_rad": 0.01, "p99_rad": 0.1,
+                                                          "max_rad": 0.126}}}}}},
 }
 
 SPEED_SECTIONS = ["world_speed", "profile_world", "sensor_speed", "profile_camera", "lidar_speed", "datagen_speed",
@@ -128,6 +133,8 @@ def test_route_geometry_rows_come_from_the_file(results: Path) -> None:
     raw_row = "| town03 | raw lane polygon | 2 | 0.5 | 1 | 14.0 | 40.0 | 0.59 | 0 | — | `route_geometry.json` @ abc1234"
     assert raw_row in text
     assert "| town03 | rounded, sigma 1.5 m | 2 | 0.5 | 1 | 0.0 | 22.0 | 0.15 | 0 | 0.26 |" in text
+    assert "| town03 | raw lane polygon | connector | 5 | 0.0100 | 0.240 | 0.351 |" in text
+    assert "| town03 | rounded | connector | 5 | 0.0100 | 0.100 | 0.126 |" in text
 
 
 def test_section_figures_are_computed_from_the_files(results: Path) -> None:
