@@ -27,6 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from _common import write_result
 
+from data_engine.sim.geometry import wrap_angle
 from data_engine.sim.planner import ROUTE_SMOOTHING_SIGMA, Route, RoutePlanner
 from data_engine.sim.road_network import RoadNetwork
 from data_engine.sim.towns import load_town
@@ -38,7 +39,7 @@ RESULT = Path(__file__).resolve().parent / "results" / "route_geometry.json"
 def heading_steps(route: Route) -> np.ndarray:
     d = np.diff(route.xy, axis=0)
     heading = np.arctan2(d[:, 1], d[:, 0])
-    return np.abs(np.remainder(np.diff(heading) + np.pi, 2.0 * np.pi) - np.pi)
+    return np.abs(wrap_angle(np.diff(heading)))
 
 
 def distance_to(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
@@ -60,7 +61,7 @@ def reversed_joints(net: RoadNetwork, route: Route) -> int:
             continue
         h_end = net.wp_heading[lane_a.wp_start + lane_a.wp_count - 1]
         h_start = net.wp_heading[lane_b.wp_start]
-        count += abs(float(np.remainder(h_start - h_end + np.pi, 2.0 * np.pi) - np.pi)) > 2.0
+        count += abs(wrap_angle(float(h_start - h_end))) > 2.0
     return count
 
 
@@ -104,8 +105,7 @@ def label_steps(town: str, sigma: float, seeds: int, steps: int) -> dict[str, di
             angle = world.affordances().relative_angle
             lane = world.network.lanes[int(world._track.lane[world.route_frame().segment])]
             if previous is not None and world.ego.speed > 2.0:
-                jumps["connector" if lane.is_connector else "lane"].append(
-                    abs(float(np.remainder(angle - previous + np.pi, 2.0 * np.pi) - np.pi)))
+                jumps["connector" if lane.is_connector else "lane"].append(abs(wrap_angle(angle - previous)))
             previous = angle
     return {kind: {"steps": len(v), "p50_rad": round(float(np.median(v)), 4),
                    "p99_rad": round(float(np.percentile(v, 99)), 4), "max_rad": round(float(np.max(v)), 4)}

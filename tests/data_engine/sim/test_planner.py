@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from data_engine.sim.geometry import wrap_angle
 from data_engine.sim.planner import RoadOption, RoutePlanner
 from data_engine.sim.road_network import LaneKind
 from data_engine.sim.towns import load_town
@@ -65,7 +66,7 @@ def _heading_steps(route) -> np.ndarray:
     """Absolute heading change between consecutive route segments (rad)."""
     d = np.diff(route.xy, axis=0)
     heading = np.arctan2(d[:, 1], d[:, 0])
-    return np.abs(np.remainder(np.diff(heading) + np.pi, 2 * np.pi) - np.pi)
+    return np.abs(wrap_angle(np.diff(heading)))
 
 
 def test_forward_points_skips_a_piece_that_doubles_back():
