@@ -37,7 +37,13 @@ def _fmt(value, digits: int) -> str:
 
 
 def main_table(reports: Path, run: str, tests: list[str]) -> str:
-    metrics = {t: _load(reports / f"{run}-{t}" / "metrics.json") for t in tests}
+    return columns_table(reports, {t: f"{run}-{t}" for t in tests})
+
+
+def columns_table(reports: Path, columns: dict[str, str]) -> str:
+    """Table I rows, one column per report directory (``{header: directory under reports}``)."""
+    metrics = {label: _load(reports / name / "metrics.json") for label, name in columns.items()}
+    tests = list(columns)
     lines = ["| affordance | metric | paper (Table I) | " + " | ".join(tests) + " |",
              "|---|---|---:|" + "---:|" * len(tests)]
     for name in CATEGORICAL_NAMES:

@@ -8,6 +8,7 @@
 #               env step in bursts (1.2-1.6x the env steps/s of train_freq 1 with SBX, BENCHMARKS.md): 1M steps
 #               in ~1.7 h of the machine alone, so the run fits one 3-hour session. The run's config,
 #               progress.csv, reward curve and learning-curve table go to REPORTS/policy/DENSE.
+#   baselines  the expert, rule and random agents on `ground_truth`, the full grid (DRIVING/<agent>-ground_truth).
 #   2. eval     the full grid (Town01/02/03 x 10 routes x 20/40/60 vehicles x 3 repeats) of the trained
 #               policy on `noisy` (without and with the safety wrapper) and on `ground_truth`, and of the
 #               rule agent on `noisy`
@@ -28,7 +29,8 @@
 #
 #   bash benchmarks/policy_paper_experiment.sh                       # main + eval (+ predicted with PERCEPTION)
 #   PERCEPTION=runs/perception-offsets/best.pt STAGE=predicted bash benchmarks/policy_paper_experiment.sh
-#   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | eval | sparse | netgen | predicted
+#   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | baselines | eval | sparse |
+#                                                                    #   netgen | predicted
 #   STEPS=3000 LEARNING_STARTS=500 RUNS=/tmp/p/runs REPORTS=/tmp/p/reports REPEATS=1 DENSITIES=20 \
 #     TOWNS=town01 bash benchmarks/policy_paper_experiment.sh        # smoke test in minutes
 # The whole script is one { ... } block: bash parses it before running any of it, so editing this file while a
@@ -43,9 +45,12 @@ REPORTS=${REPORTS:-reports}
 # for perception-main, whose policy grids are in reports/driving/hold-6m/ and hold-15/).
 ERROR_MODEL=${ERROR_MODEL:-reports/perception-offsets-heldout/error_model.json}
 PERCEPTION=${PERCEPTION:-}
+# Where the driving grids go (DRIVING=reports/driving/v3: a new generation of grids beside the published ones,
+# promoted when complete).
+DRIVING=${DRIVING:-$REPORTS/driving}
 # STAGE=predicted: where its grids go, and whether to stop after SAC's and the rule agent's (no shield grid, no
 # compare-sources): PREDICTED_OUT=reports/driving/image_only PREDICTED_SAC_ONLY=1 for another perception model.
-PREDICTED_OUT=${PREDICTED_OUT:-$REPORTS/driving}
+PREDICTED_OUT=${PREDICTED_OUT:-$DRIVING}
 PREDICTED_SAC_ONLY=${PREDICTED_SAC_ONLY:-}
 STEPS=${STEPS:-1000000}
 LEARNING_STARTS=${LEARNING_STARTS:-50000}
@@ -100,30 +105,35 @@ if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
   train "$DENSE"
   publish "$DENSE" "$DENSE"
 fi
+if [ "$STAGE" = all ] || [ "$STAGE" = baselines ]; then  # the privileged expert, the rule agent and random
+  grid "$DRIVING/expert-ground_truth" expert ground_truth
+  grid "$DRIVING/rule-ground_truth" rule ground_truth
+  grid "$DRIVING/random-ground_truth" random ground_truth
+fi
 if [ "$STAGE" = all ] || [ "$STAGE" = eval ]; then
   sac="sac:$RUNS/$DENSE/final.zip"
-  grid "$REPORTS/driving/$dense-noisy" "$sac" noisy
-  grid "$REPORTS/driving/$dense-ground_truth" "$sac" ground_truth
-  grid "$REPORTS/driving/rule-noisy" rule noisy
-  grid "$REPORTS/driving/${dense}_shield-noisy" "$sac" noisy --safety-wrapper
-  "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-$dense-60" \
+  grid "$DRIVING/$dense-noisy" "$sac" noisy
+  grid "$DRIVING/$dense-ground_truth" "$sac" ground_truth
+  grid "$DRIVING/rule-noisy" rule noisy
+  grid "$DRIVING/${dense}_shield-noisy" "$sac" noisy --safety-wrapper
+  "$BIN/mtarl-eval" compare --density 60 --out "$DRIVING/compare-$dense-60" \
     --names rule-noisy "$dense-noisy" "${dense}_shield-noisy" "$dense-ground_truth" -- \
-    "$REPORTS/driving/rule-noisy" "$REPORTS/driving/$dense-noisy" "$REPORTS/driving/${dense}_shield-noisy" \
-    "$REPORTS/driving/$dense-ground_truth" > /dev/null
+    "$DRIVING/rule-noisy" "$DRIVING/$dense-noisy" "$DRIVING/${dense}_shield-noisy" \
+    "$DRIVING/$dense-ground_truth" > /dev/null
 fi
 if [ "$STAGE" = sparse ]; then
   train "$SPARSE" --reward sparse
   publish "$SPARSE" "$SPARSE"
   "$BIN/mtarl-policy" plot --run "dense=$RUNS/$DENSE" --run "sparse=$RUNS/$SPARSE" \
     --out "$REPORTS/policy/$SPARSE/reward_curves_dense_vs_sparse.png"
-  grid "$REPORTS/driving/$sparse-noisy" "sac:$RUNS/$SPARSE/final.zip" noisy
-  "$BIN/mtarl-eval" compare --density 60 --out "$REPORTS/driving/compare-$sparse-60" \
-    --names "$dense-noisy" "$sparse-noisy" -- "$REPORTS/driving/$dense-noisy" "$REPORTS/driving/$sparse-noisy" \
+  grid "$DRIVING/$sparse-noisy" "sac:$RUNS/$SPARSE/final.zip" noisy
+  "$BIN/mtarl-eval" compare --density 60 --out "$DRIVING/compare-$sparse-60" \
+    --names "$dense-noisy" "$sparse-noisy" -- "$DRIVING/$dense-noisy" "$DRIVING/$sparse-noisy" \
     > /dev/null  # Table VII: dense vs sparse shaping, same budget, same observations
 fi
 if [ "$STAGE" = netgen ]; then  # zero-shot: the SUMO net netgen07 (never trained on), the expert, rule and SAC
   towns=(netgen07)
-  net=$REPORTS/driving/netgen07
+  net=$DRIVING/netgen07
   sac="sac:$RUNS/$DENSE/final.zip"
   grid "$net/expert-ground_truth" expert ground_truth
   grid "$net/rule-ground_truth" rule ground_truth

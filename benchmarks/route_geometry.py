@@ -52,17 +52,10 @@ def distance_to(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
 
 
 def reversed_joints(net: RoadNetwork, route: Route) -> int:
-    """Successor steps of ``route.lanes`` into a lane (longer than 5 cm) that starts more than 2 rad off
-    the heading its predecessor ends with: SUMO joint lanes that double back, which the planner skips."""
-    count = 0
-    for a, b in zip(route.lanes, route.lanes[1:], strict=False):
-        lane_a, lane_b = net.lanes[a], net.lanes[b]
-        if b not in lane_a.successors or lane_b.length < 0.05 or lane_a.length < 0.05:
-            continue
-        h_end = net.wp_heading[lane_a.wp_start + lane_a.wp_count - 1]
-        h_start = net.wp_heading[lane_b.wp_start]
-        count += abs(wrap_angle(float(h_start - h_end))) > 2.0
-    return count
+    """Successor steps of ``route.lanes`` that double back (RoadNetwork.doubles_back: SUMO joint lanes that
+    run backwards, which the planner skips)."""
+    return sum(b in net.lanes[a].successors and net.doubles_back(a, b)
+               for a, b in zip(route.lanes, route.lanes[1:], strict=False))
 
 
 def figures(net: RoadNetwork, routes: list[Route], raw: list[Route] | None = None) -> dict[str, float]:

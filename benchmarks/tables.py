@@ -947,6 +947,25 @@ def perception_lane_signal(results: Path) -> list[str]:
             "The red flag at visible lights on the same frames (standing: < 0.5 m/s):", "", light_table(reports, pair)]
 
 
+V3_RUN = "perception-v3-lane10-signal64"  # the same recipe on perception/plans/paper-session-v3.json
+
+
+def perception_v3(results: Path) -> list[str]:
+    """The lane10-signal64 recipe trained on the v3 data (rounded routes, the expert's reaction time at a light that
+    turns green, steering perturbations in junctions), against the previous lane10-signal64 checkpoint benchmarked on
+    the same v3 held-out frames (STAGE=cross): what the data change buys, at the same recipe and budget."""
+    from perception_tables import columns_table, light_table, pose_table
+
+    reports = ROOT / "reports"
+    pair = [f"{LANE_SIGNAL_RUN}-on-{V3_RUN}-heldout", f"{V3_RUN}-heldout"]
+    _require_files([reports / d / "predictions.parquet" for d in pair])
+    columns = {f"`{LANE_SIGNAL_RUN}` (v2 data)": pair[0], f"`{V3_RUN}`": pair[1]}
+    return [*perception_main(results, V3_RUN), "", "The previous checkpoint and this one on the same v3 held-out "
+            "frames, Table I layout:", "", columns_table(reports, columns), "", "Lane heads on those frames (slope of "
+            "prediction on truth: 1 follows it, 0 ignores it):", "", pose_table(reports, pair), "",
+            "The red flag at visible lights on those frames (standing: < 0.5 m/s):", "", light_table(reports, pair)]
+
+
 def perception_ablation(results: Path) -> list[str]:
     from perception_tables import ablation_table
 

@@ -299,6 +299,23 @@ class RoadNetwork:
         others = self.conflicts.get(a)
         return others is not None and bool(np.any(others == b))
 
+    def doubles_back(self, from_lane: int, to_lane: int) -> bool:
+        """Whether the step ``from_lane`` -> ``to_lane`` turns more than 90 deg at the joint (both lanes longer
+        than 1 mm): netconvert's joint lanes between overlapping OpenDRIVE roads that run backwards (Town03's
+        ``:38.12_0_1`` runs 7.7 m north between two southbound lanes). The route planner drops such pieces
+        (geometry.forward_points), background rows hold over them (traffic), benchmarks count them."""
+        a, b = self.lanes[from_lane], self.lanes[to_lane]
+        if a.length <= 1e-3 or b.length <= 1e-3:
+            return False
+        end = float(self.wp_heading[a.wp_start + a.wp_count - 1])
+        start = float(self.wp_heading[b.wp_start])
+        return abs(wrap_angle(start - end)) > 0.5 * math.pi
+
+    def reversed_joint_lanes(self) -> np.ndarray:
+        """Per lane: whether it doubles back from some predecessor (:meth:`doubles_back`)."""
+        return np.array([any(self.doubles_back(p, lane.index) for p in lane.predecessors) for lane in self.lanes],
+                        dtype=bool)
+
     def nearby_waypoints(self, x: float, y: float, radius: float = HASH_CELL) -> np.ndarray:
         """Global waypoint ids within ``radius`` (<= HASH_CELL) of (x, y), unsorted."""
         cx, cy = math.floor(x / HASH_CELL), math.floor(y / HASH_CELL)

@@ -18,13 +18,13 @@ served). Lights and unfinished stops act as stopped virtual leaders at the stop 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 import numpy as np
 
 from data_engine.config_io import DictConfig
-from data_engine.sim.geometry import forward_points, wrap_angle
+from data_engine.sim.geometry import forward_points
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
 
 _PASSABLE = (int(Signal.NONE), int(Signal.GREEN), int(Signal.GREEN_MINOR), int(Signal.OFF))
@@ -193,22 +193,6 @@ VEHICLE_TYPES = np.array([  # length, width, height (m): compact, sedan, SUV, va
 VEHICLE_TYPE_PROB = np.array([0.25, 0.35, 0.2, 0.12, 0.08])
 
 
-def _reversed_joint_lanes(net: RoadNetwork) -> np.ndarray:
-    """Per lane: it starts more than 90 deg off the heading a predecessor ends with (both longer than 1 mm):
-    netconvert's joint lanes between overlapping OpenDRIVE roads that double back."""
-    out = np.zeros(len(net.lanes), dtype=bool)
-    for lane in net.lanes:
-        if lane.length <= 1e-3:
-            continue
-        start = float(net.wp_heading[lane.wp_start])
-        for p in lane.predecessors:
-            pred = net.lanes[p]
-            end = float(net.wp_heading[pred.wp_start + pred.wp_count - 1])
-            if pred.length > 1e-3 and abs(wrap_angle(start - end)) > 0.5 * math.pi:
-                out[lane.index] = True
-    return out
-
-
 class Traffic:
     """N background vehicles with IDM car following, signals, stop signs and junction yielding."""
 
@@ -287,7 +271,7 @@ class Traffic:
         self._res_version = 0  # bumps on every grant / release, so denied requests are retried only then
         self._denied_version = np.full(n, -1, dtype=np.int64)
         self._seen_ego_claim = -1
-        self._reverses = _reversed_joint_lanes(network)
+        self._reverses = network.reversed_joint_lanes()
         self._spawn_lanes = np.array([ln.index for ln in network.lanes
                                       if ln.kind == LaneKind.DRIVING and ln.length >= 15.0 and ln.successors])
         self._conn_exit = np.array([ln.to_lane if ln.to_lane is not None else -1 for ln in network.lanes])
@@ -313,8 +297,18 @@ class Traffic:
             self._occ_static[gids] = occupant
 
     # ------------------------------------------------------------------ rows
-    def _random_continuation(self, lane: int, rng: np.random.Generator, min_length: float) -> list[int]:
+    def _random_continuation(self, lane: int, rng: np.random.Generator, min_length: float,
+                             on_row: Iterable[int] = ()) -> list[int]:
+        """``lane`` and random successors after it, at least ``min_length`` metres of them.
+
+        At a choice, lanes already on the row (``on_row``, the part kept by an extension, and this continuation)
+        are avoided while another successor exists: drawn freely, a car circled the Town03 roundabout twice
+        (town03_01, 60 vehicles: an 18-connector chain :1469_5_0 ... :1682_2_0, entered only when every ring
+        connector was free at once, stood 63 s at the entry; the queue behind it reached back through junction
+        861 to the ego until the time cap). Drivers leave a roundabout within a lap.
+        """
         lanes = [lane]
+        seen = {lane, *on_row}  # (the exits of unconnected lanes are -1, never a lane)
         total = 0.0
         net = self.net
         while total < min_length:
@@ -322,13 +316,32 @@ class Traffic:
             if not succ:
                 break
             if len(succ) > 1:
-                # Avoid turnarounds unless there is nothing else.
+                # Avoid turnarounds unless there is nothing else, then lanes the row already passes.
                 non_u = [s for s in succ if net.lanes[s].direction not in ("t", "T")]
                 succ = non_u or succ
+                fresh = [s for s in succ if not self._leads_back(s, seen)]
+                succ = fresh or succ
             nxt = int(succ[int(rng.integers(len(succ)))]) if len(succ) > 1 else int(succ[0])
             lanes.append(nxt)
+            seen.add(nxt)
             total += net.lanes[nxt].length
         return lanes
+
+    def _leads_back(self, lane: int, seen: set[int], limit: int = 32) -> bool:
+        """Whether ``lane`` or the lanes it is forced onto (single successors, up to ``limit``) are in ``seen``.
+
+        The lookahead matters on the Town03 roundabout: its inner lane offers no exit at 1469, so the choice to
+        go round again is made a junction earlier, on a ring connector never passed before.
+        """
+        succ = self.net.lanes
+        for _ in range(limit):
+            if lane in seen:
+                return True
+            nxt = succ[lane].successors
+            if len(nxt) != 1:
+                return False
+            lane = int(nxt[0])
+        return False
 
     def _assign_row(self, i: int, lanes: list[int], first_offset: int = 0,
                     initial_heading: float | None = None) -> None:
@@ -462,7 +475,7 @@ class Traffic:
                 keep_from = k
         kept = [entry[0] for entry in entries[keep_from:]]
         offset = r0 - entries[keep_from][1]
-        tail = self._random_continuation(kept[-1], rng, min_length=ROW_CAPACITY * 0.7)
+        tail = self._random_continuation(kept[-1], rng, min_length=ROW_CAPACITY * 0.7, on_row=kept)
         shift = float(self.row_s[i, r0])
         self.s[i] -= shift
         self.held_end[i] = [end - shift for end in self.held_end[i]]

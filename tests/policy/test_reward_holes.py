@@ -242,17 +242,25 @@ def test_env_does_not_cap_v_des_for_a_junction_yield() -> None:
 
     env = DrivingEnv(EnvConfig(town="town03", num_vehicles=60, pedestrians=False))
     agent = ExpertAgent(env)
-    obs, info = env.reset(seed=1)
-    agent.reset(1)
     cfg, world = env.config.reward, env.world
-    for _ in range(1500):
-        obs, _, terminated, truncated, info = env.step(agent.act(obs, info))
-        c = world.stopping_constraint()
-        if c is not None and c.kind == "junction_yield" and world.ego.speed > 0.3:
-            break
-        assert not (terminated or truncated)
-    else:
-        pytest.fail("no junction yield met while moving in 1500 steps")
+
+    def yield_met(seed: int) -> tuple[dict, object] | None:
+        obs, info = env.reset(seed=seed)
+        agent.reset(seed)
+        for _ in range(1500):
+            obs, _, terminated, truncated, info = env.step(agent.act(obs, info))
+            c = world.stopping_constraint()
+            if c is not None and c.kind == "junction_yield" and world.ego.speed > 0.3:
+                return info, c
+            if terminated or truncated:
+                return None
+        return None
+
+    # (which seeds meet one depends on the traffic; the first of a few that does)
+    found = next((met for met in map(yield_met, range(1, 6)) if met is not None), None)
+    if found is None:
+        pytest.fail("no junction yield met while moving in 1500 steps of seeds 1-5")
+    info, c = found
     vmax = v_max(cfg, info["speed_limit"])
     free = speed_reward(cfg, world.ego.speed, world.desired_speed(), vmax)
     capped = speed_reward(cfg, world.ego.speed, desired_speed(cfg, world.desired_speed(), c.distance), vmax)

@@ -136,3 +136,17 @@ def test_town03_bidirectional_lanes_are_kept_out_of_the_driving_network():
         route = planner.random_route(rng, 300.0)
         assert not shared & set(route.lanes)
         assert min(net.lanes[i].speed_limit for i in route.lanes) > 1.39 + 1e-6
+
+
+def test_reversed_joint_lanes_are_found_once_for_planner_traffic_and_benchmarks():
+    """RoadNetwork.doubles_back / reversed_joint_lanes: one definition shared by the traffic and the route
+    benchmark (they used 90 deg / 1 mm and 2 rad / 5 cm before)."""
+    net = load_town("town03")
+    ids = net.lane_by_id
+    assert net.doubles_back(ids["-38_1"], ids[":38.12_0_1"])  # 7.7 m north between southbound lanes
+    assert not net.doubles_back(ids["-25_1"], ids[":1469_1_1"])
+    flags = net.reversed_joint_lanes()
+    # The reversed piece and the lane turning back from it (-12_1), not the lanes before.
+    assert flags[ids[":38.12_0_1"]] and flags[ids["-12_1"]] and not flags[ids["-38_1"]]
+    assert flags.sum() < 0.05 * len(net.lanes)  # a handful of netconvert artefacts (16 of 494), not real turns
+    assert not load_town("town01").reversed_joint_lanes().any()

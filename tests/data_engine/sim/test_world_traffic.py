@@ -36,8 +36,10 @@ def test_no_gridlock_town03_60_vehicles_five_minutes():
     prev = np.stack([tr.x, tr.y], axis=1)
     jumps = 0
     respawn_seen = 0
+    longest_chain = 0
     for _ in range(round(300 / world.dt)):
         world.step(HOLD)
+        longest_chain = max(longest_chain, max(len(chain) for chain in tr.chain))
         cur = np.stack([tr.x, tr.y], axis=1)
         moved = np.linalg.norm(cur - prev, axis=1)
         teleported = np.nonzero(moved > 2.0)[0]
@@ -54,6 +56,32 @@ def test_no_gridlock_town03_60_vehicles_five_minutes():
     assert world.bg_collision_count == 0
     assert tr.red_light_crossings == 0
     assert np.mean(tr.odometer >= 300.0) >= 0.9, np.sort(tr.odometer)[:10]
+    # One lap of the roundabout at most (13 connectors from the 1082 entry round to its exit); rows that
+    # circled it twice reserved up to 29 connectors at once here and stood at the entry for a minute.
+    assert longest_chain <= 14, longest_chain
+
+
+def test_random_rows_leave_the_roundabout_within_a_lap():
+    """A row's random continuation takes a lane it already passes only when nothing else is left.
+
+    Drawn freely, Town03 cars circled the roundabout twice: a chain of 18 ring connectors that is granted
+    only when all are free at once kept one at the entry 63 s (town03_01, 60 vehicles, repeat 1: the queue
+    reached the ego through junction 861; the expert ended on the time cap). The inner ring lane has no exit
+    at 1469, so the choice to go round again is made a junction earlier: the check looks ahead.
+    """
+    world = World.from_config(WorldConfig(town="town03", traffic=TrafficConfig(num_vehicles=1)))
+    tr, net = world.traffic, world.network
+    index = {ln.lane_id: ln.index for ln in net.lanes}
+    for start in ("28_1", "28_0", "-35_1", "-25_1"):  # lanes into and on the ring
+        for seed in range(60):
+            lanes = tr._random_continuation(index[start], np.random.default_rng(seed), min_length=800.0)
+            ring = [ln for ln in lanes if net.lanes[ln].junction_id in {"1469", "1654", "1736", "1205", "1082"}]
+            assert len(ring) == len(set(ring)), (start, seed, [net.lanes[ln].lane_id for ln in lanes])
+    # Extensions count the lanes kept on the row as passed too.
+    kept = [index["-25_1"], index[":1469_1_1"], index["-38_1"]]
+    for seed in range(30):
+        lanes = tr._random_continuation(kept[-1], np.random.default_rng(seed), 800.0, on_row=kept)
+        assert index["-38_1"] not in lanes[1:] and index[":1469_1_1"] not in lanes[1:]
 
 
 def test_traffic_stops_for_a_pedestrian_on_its_lane():
