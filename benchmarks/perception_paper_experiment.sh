@@ -109,6 +109,10 @@ if [ "$STAGE" = cross ]; then
   [ -f "$out/metrics.json" ] || "$BIN/mtarl-perception" benchmark --checkpoint "$RUNS/$CROSS/best.pt" \
     --data "${DIRS[@]}" --split "$SPLIT" --subset test --out "$out" --cache-dir "$CACHE" --num-workers 2 > /dev/null
   compare "$REPORTS/perception-$CROSS-vs-$MAIN-heldout" "$out" "$REPORTS/$MAIN-heldout"
+  # The error model of CROSS's checkpoint on this data's frames (the policy's noisy observations when CROSS is the
+  # better checkpoint on them: perception-offsets-lane10-signal64 on the v3 frames, 2026-12-25).
+  [ -f "$out/error_model.json" ] || "$BIN/mtarl-policy" fit-error-model --predictions "$out" \
+    --out "$out/error_model.json"
 fi
 
 # --- 3. equal-budget ablation (Table III) ----------------------------------------------------------------
