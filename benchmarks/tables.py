@@ -1014,6 +1014,10 @@ SECTIONS: dict[str, Section] = {
                                       "DATA=data/paper-session-offsets MAIN=perception-offsets-lane10-signal64 "
                                       "MAIN_EXTRA='--lane-weight 10 --signal-view-height 64' MAIN_EPOCHS=5 STAGE=main "
                                       "bash benchmarks/perception_paper_experiment.sh"),
+    "perception_v3": Section(perception_v3, "PLAN=perception/plans/paper-session-v3.json DATA=data/paper-session-v3 "
+                             "MAIN=perception-v3-lane10-signal64 MAIN_EXTRA='--lane-weight 10 --signal-view-height 64' "
+                             "MAIN_EPOCHS=5 STAGE=main (then CROSS=perception-offsets-lane10-signal64 STAGE=cross) "
+                             "bash benchmarks/perception_paper_experiment.sh"),
     "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
     "perception_ablation": Section(perception_ablation, "bash benchmarks/perception_experiment.sh"),
