@@ -25,6 +25,8 @@ def _train_config(args: argparse.Namespace):
     if args.signal_view_height:
         overrides["signal_view_height"] = args.signal_view_height
         overrides["signal_view_rows"] = tuple(args.signal_view_rows)
+    if args.signal_branch:
+        overrides["signal_branch"] = args.signal_branch
     return dataclasses.replace(config_from_args(TrainConfig, given), model_overrides=overrides)
 
 
@@ -153,6 +155,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="rows of a front-camera signal-head strip stacked under the composite (multiple of 32; 0 off)")
     p.add_argument("--signal-view-rows", type=float, nargs=2, default=(0.0, 0.4), metavar=("TOP", "BOTTOM"),
                    help="the strip's rows as fractions of the front camera height")
+    p.add_argument("--signal-branch", type=int, default=0, metavar="CHANNELS",
+                   help="a small CNN of CHANNELS features on the signal view strip, feeding the red-light head "
+                        "(needs --signal-view-height; 0 off)")
     p.set_defaults(func=_cmd_train)
     p = sub.add_parser("benchmark", help="metrics.json + report.md (paper Table I) + plots; --compare for Table III")
     p.add_argument("--checkpoint")

@@ -73,6 +73,12 @@ class ModelConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io: bev a
     # the cpu composite, 4.7 at 96x448, 7.8 at 128x576, 13.2 in the signal view strip.
     signal_view_height: int = 0
     signal_view_rows: tuple[float, float] = (0.0, 0.4)
+    # Signal branch (off by default): feature channels of a small CNN of its own on the signal view strip whose
+    # max- and mean-pooled features go to the red-light head beside the fused latent. The shared latent let the
+    # red flag key on "standing at the line": on the v3 held-out frames a car standing at a green light was called
+    # red in 59-75 % of the frames with the green lamp 40 px wide in the strip (reports/perception-v3-*), so the
+    # lamp's colour gets a direct path (global max pooling keeps "a lit red blob anywhere in the strip").
+    signal_branch: int = 0
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
@@ -91,6 +97,10 @@ class ModelConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io: bev a
         if not 0.0 <= top < bottom <= 1.0:
             raise ValueError(f"ModelConfig.signal_view_rows must be (top, bottom) fractions with 0 <= top < bottom "
                              f"<= 1, got {self.signal_view_rows}")
+        if self.signal_branch < 0 or self.signal_branch % 4:
+            raise ValueError(f"ModelConfig.signal_branch must be 0 (off) or a multiple of 4, got {self.signal_branch}")
+        if self.signal_branch and not self.signal_view_height:
+            raise ValueError("ModelConfig.signal_branch needs the signal view strip (signal_view_height > 0)")
         if self.signal_view_height and self.variant == "geometric":
             # Its fixed camera-to-BEV correspondences describe the composite only, not a stacked strip.
             raise ValueError("ModelConfig.signal_view_height: the geometric variant takes the composite only")

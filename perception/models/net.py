@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +22,26 @@ def bev_positional_encoding(size: int) -> Tensor:
     coords = torch.linspace(-1.0, 1.0, size)
     rows, cols = torch.meshgrid(coords, coords, indexing="ij")
     return torch.stack((rows, cols)).unsqueeze(0)
+
+
+class SignalBranch(nn.Module):
+    """The signal view strip (B, 3, h, W) -> (B, 2 * channels): three conv layers (stride 2, 2, 1), then the
+    global max and mean of each channel. Small on purpose (~0.03 M parameters at 32 channels): it only has to
+    say whether, and how strongly, a red or a green lamp is lit somewhere in the strip."""
+
+    def __init__(self, channels: int) -> None:
+        super().__init__()
+        widths = (3, channels // 4, channels // 2, channels)
+        layers: list[nn.Module] = []
+        for k, (cin, cout) in enumerate(itertools.pairwise(widths)):
+            layers += [nn.Conv2d(cin, cout, 3, stride=2 if k < 2 else 1, padding=1, bias=False),
+                       nn.BatchNorm2d(cout), nn.ReLU(inplace=True)]
+        self.features = nn.Sequential(*layers)
+        self.out_features = 2 * channels
+
+    def forward(self, strip: Tensor) -> Tensor:
+        f = self.features(strip)
+        return torch.cat((f.amax(dim=(2, 3)), f.mean(dim=(2, 3))), dim=1)
 
 
 class AffordanceNet(nn.Module):
@@ -43,7 +64,12 @@ class AffordanceNet(nn.Module):
             self.backbone = FusionBackbone(config, "geometric" if config.variant == "geometric" else "attention")
         if config.variant == "latent":
             self.register_buffer("bev_pos_encoding", bev_positional_encoding(config.bev.size), persistent=False)
-        self.heads = AffordanceHeads(config.latent_dim, config.head_hidden)
+        self.signal: SignalBranch | None = None
+        extra: dict[str, int] = {}
+        if config.signal_branch:
+            self.signal = SignalBranch(config.signal_branch)
+            extra["red_light"] = self.signal.out_features
+        self.heads = AffordanceHeads(config.latent_dim, config.head_hidden, extra)
 
     @property
     def uses_bev(self) -> bool:
@@ -68,7 +94,10 @@ class AffordanceNet(nn.Module):
             z = self.backbone(image, bev)
         else:
             z = self.backbone(image)
-        out: AffordanceOutput = dict(self.heads(z))
+        extras = {}
+        if self.signal is not None:  # the strip: the rows under the composite (preprocess.network_image)
+            extras["red_light"] = self.signal(image[:, :, self.config.image_height:])
+        out: AffordanceOutput = dict(self.heads(z, extras))
         out["latent"] = z
         return out
 

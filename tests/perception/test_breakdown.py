@@ -127,3 +127,37 @@ def test_pose_scores_expose_a_lateral_head_that_predicts_zero():
     assert "`lateral_distance` by its true size (m)" in text
     table = [line for line in text.splitlines() if line.startswith("| 0.5–1 |")]
     assert table and table[0].count("|") == 8  # 7 columns: no stray pipes in the cells
+
+
+def test_signal_branch_feeds_the_red_light_head_from_the_strip_alone():
+    """ModelConfig.signal_branch: a small CNN on the signal view strip whose pooled features reach the red-light
+    head only; it needs the strip, and configs without the field (older checkpoints) read as off."""
+    from perception.models import build_model
+
+    with pytest.raises(ValueError, match="signal_branch needs the signal view"):
+        ModelConfig.from_preset("cpu", signal_branch=32)
+    with pytest.raises(ValueError, match="multiple of 4"):
+        ModelConfig.from_preset("cpu", signal_view_height=32, signal_branch=6)
+    cfg = ModelConfig.from_preset("cpu", image_height=32, image_width=128, bev=BEVConfig(size=64),
+                                  img_anchors=(1, 4), lidar_anchors=(2, 2), signal_view_height=32, signal_branch=16)
+    assert ModelConfig.from_dict(cfg.to_dict()) == cfg
+    old = {k: v for k, v in cfg.to_dict().items() if k != "signal_branch"}
+    assert ModelConfig.from_dict(old).signal_branch == 0
+    torch.manual_seed(0)
+    model = build_model(cfg).train()
+    image = torch.randn(2, 3, cfg.input_height, 128, requires_grad=True)
+    out = model(image, torch.zeros(2, 3, 64, 64))
+    assert out["logits"]["red_light"].shape == (2, 2)
+    # The branch's gradient comes from the red-light head alone ...
+    out["logits"]["stop_sign"].sum().backward(retain_graph=True)
+    assert all(p.grad is None or not p.grad.any() for p in model.signal.parameters())
+    model.zero_grad()
+    out["logits"]["red_light"].sum().backward()
+    assert any(p.grad is not None and p.grad.any() for p in model.signal.parameters())
+    # ... and what it sees is the strip: the rows under the composite.
+    seen = []
+    model.signal.register_forward_hook(lambda module, inputs, output: seen.append(inputs[0]))
+    model.eval()
+    with torch.no_grad():
+        model(image, torch.zeros(2, 3, 64, 64))
+    assert torch.equal(seen[0], image[:, :, 32:])

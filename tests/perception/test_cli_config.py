@@ -19,7 +19,7 @@ def test_train_options_are_the_config_fields() -> None:
     sub = next(a for a in build_parser()._subparsers._group_actions if a.dest == "command").choices["train"]
     options = {s for a in sub._actions for s in a.option_strings} - {"-h", "--help"}
     assert options == {flag for _, flag, _ in cli_fields(TrainConfig)} | {
-        "--image-size", "--signal-view-height", "--signal-view-rows"}
+        "--image-size", "--signal-view-height", "--signal-view-rows", "--signal-branch"}
     assert "--towns" in options and "--train-towns" not in options and "--model-overrides" not in options
     assert "lambda of each categorical (CE) head (default: 1.0)" in " ".join(sub.format_help().split())
 
@@ -41,6 +41,8 @@ def test_documented_lines_give_the_configs_they_meant() -> None:
                     "--signal-view-height", "64")
     assert towns.train_towns == ("town01", "town02")
     assert towns.model_overrides == {"signal_view_height": 64, "signal_view_rows": (0.0, 0.4)}
+    branch = _config("--data", "a", "--out", "r", "--signal-view-height", "64", "--signal-branch", "32")
+    assert branch.model_overrides["signal_branch"] == 32 and branch.model_config().signal_branch == 32
 
 
 def test_model_config_round_trips_through_json() -> None:

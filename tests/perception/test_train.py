@@ -294,3 +294,17 @@ def test_lane_weight_scales_only_the_two_lane_heads():
     assert float(total) == pytest.approx(float(base_total) + 9.0 * sum(base[n] for n in LANE_HEADS), rel=1e-5)
     with pytest.raises(ValueError, match="lane_weight"):
         TrainConfig(data=("x",), out="y", lane_weight=0.0)
+
+
+def test_signal_branch_trains_saves_and_predicts(tiny_data, tmp_path):
+    """--signal-branch end to end at tiny size: train a few steps, reload through the Predictor, predict."""
+    overrides = _overrides() | {"signal_view_height": 32, "signal_branch": 8}
+    run = tmp_path / "run"
+    train(_config(tiny_data, run, max_steps=3, model_overrides=overrides))
+    predictor = Predictor.from_checkpoint(run / "last.pt")
+    assert predictor.config.signal_branch == 8 and predictor.model.signal is not None
+    ds = AffordanceDataset(find_shards([tiny_data]), predictor.config)
+    batch = torch.utils.data.default_collate([ds[0], ds[1]])
+    assert batch["image"].shape[2] == 64  # composite + strip
+    pred = predictor.predict_tensors(batch["image"], batch["bev"])
+    assert pred.shape == (2, 9) and np.isfinite(pred).all()
