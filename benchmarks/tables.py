@@ -817,6 +817,29 @@ def driving_routes_v1(results: Path) -> list[str]:
                         "How the episodes of each whole grid ended:", base="reports/driving/routes-v1")
 
 
+# The next generation of grids (2026-12-25), beside the published ones until it is complete: the traffic after the
+# roundabout fix (356d9f8: rows leave the Town03 roundabout within a lap), `noisy` with the error model of
+# perception-offsets-lane10-signal64 fitted on the v3 held-out frames, `predicted` with that checkpoint, SAC sac-v3
+# trained on that error model. Every grid here differs from the top level's in traffic (one coupled system).
+V3_DIRS = (
+    "expert-ground_truth", "rule-ground_truth", "random-ground_truth", "sac_v3-ground_truth", "rule-noisy",
+    "sac_v3-noisy", "sac_v3_shield-noisy", "rule-predicted", "sac_v3-predicted",
+)
+
+
+def driving_v3(results: Path) -> list[str]:
+    """The v3 grids that exist (a grid not run yet is named as missing)."""
+    base = ROOT / "reports" / "driving" / "v3"
+    dirs = [base / d for d in V3_DIRS if (base / d / "eval_info.json").is_file()]
+    if not dirs:
+        raise MissingResult(", ".join(f"reports/driving/v3/{d}/eval_info.json" for d in V3_DIRS))
+    absent = [d for d in V3_DIRS if not (base / d / "eval_info.json").is_file()]
+    note = ("(density 60; ground truth / noisy 3 repeats, predicted 1; `noisy` with the error model of "
+            "`perception-offsets-lane10-signal64` on the v3 held-out frames, `predicted` with that checkpoint):"
+            + (f" Not run yet: {', '.join(f'`{a}`' for a in absent)}." if absent else ""))
+    return _driving_grids(dirs, note, "How the episodes of each whole grid ended:")
+
+
 def termination_table(dirs: list[Path]) -> list[str]:
     """Episode ends per agent over the whole grid, and the summed episode wall time (not the grid's clock time)."""
     from driving_tables import grid_label
@@ -1000,6 +1023,9 @@ SECTIONS: dict[str, Section] = {
                                   "--no-progress-queue-hold none]"),
     "driving_netgen": Section(driving_netgen, "STAGE=netgen bash benchmarks/policy_paper_experiment.sh"),
     "driving_hold_15_offsets": Section(driving_hold_15_offsets, "mtarl-eval run ... --no-progress-light-hold 15"),
+    "driving_v3": Section(driving_v3, "DRIVING=reports/driving/v3 DENSE=sac-v3 ERROR_MODEL=reports/perception-offsets-"
+                          "lane10-signal64-on-perception-v3-lane10-signal64-heldout/error_model.json "
+                          "STAGE=baselines|main|eval|predicted bash benchmarks/policy_paper_experiment.sh"),
     "driving_routes_v1": Section(driving_routes_v1, "(the grids before d27eb07, moved to reports/driving/routes-v1/)"),
     "driving_hold_6m": Section(driving_hold_6m, "mtarl-eval run ... --no-progress-light-hold none "
                                "--no-progress-queue-hold none"),
