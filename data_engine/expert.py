@@ -30,7 +30,7 @@ import numpy as np
 from data_engine.affordances import LOOKAHEAD_DISTANCE
 from data_engine.config_io import DictConfig
 from data_engine.sim.oracle import STOP_SPEED
-from data_engine.sim.planner import RouteError
+from data_engine.sim.planner import RoadOption, RouteError
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import World
 
@@ -56,6 +56,13 @@ class ExpertConfig(DictConfig):
     # agent on predicted observations left its lane in turns, states the centred expert never shows the perception;
     # the longitudinal part stays clean so stop-line behaviour is unchanged.
     junction_noise_rate: float = 0.0
+    # Late turn-in (0: none, no draw): the probability, per turning junction connector entered (command LEFT /
+    # RIGHT), that the executed steering is held at 0 for a duration drawn from late_turn_hold, after which the
+    # expert recovers. The rule agent on predicted observations entered turns straight and drifted 0.5-1.4 m wide
+    # with a 0.2-0.4 rad heading error, where the lateral head (trained on an expert that turns on time) read
+    # -0.2 m for +1.3 m (benchmarks/inloop_errors.py, 2026-12-25): states the data never showed it.
+    late_turn_probability: float = 0.0
+    late_turn_hold: tuple[float, float] = (0.4, 1.2)  # s of straight steering after entering the turn
     offset_rate: float = 0.0  # lane-offset excursions started per second (0: none)
     offset_junction_margin: float = 8.0  # m: none starts, and a running one ends, this close to a junction
     offset_range: tuple[float, float] = (0.3, 1.0)  # m, |target offset| drawn in it, then clamped to the lane
@@ -87,6 +94,12 @@ class ExpertConfig(DictConfig):
             raise ValueError(f"ExpertConfig.noise_duration must be (low, high) with 0 < low <= high, got {lo, hi}")
         if self.offset_rate < 0:
             raise ValueError(f"ExpertConfig.offset_rate must be >= 0, got {self.offset_rate}")
+        if not 0.0 <= self.late_turn_probability <= 1.0:
+            raise ValueError(f"ExpertConfig.late_turn_probability must be in [0, 1], got {self.late_turn_probability}")
+        lo, hi = self.late_turn_hold
+        if not 0 < lo <= hi <= 3.0:
+            raise ValueError(f"ExpertConfig.late_turn_hold must be (low, high) with 0 < low <= high <= 3 s, got "
+                             f"{self.late_turn_hold}")
         lo, hi = self.green_start_delay
         if not 0.0 <= lo <= hi <= 4.0:
             raise ValueError(f"ExpertConfig.green_start_delay must be 0 <= low <= high <= 4 s (the env's no-progress "
@@ -114,6 +127,9 @@ class ExpertDriver:
         self.replans = 0
         self.noise_events = 0
         self.junction_noise_events = 0
+        self._late_turn_left = 0.0  # s of straight steering left (late turn-in)
+        self._was_in_junction = False
+        self.late_turns = 0
         self._offset = 0.0  # m, + left: the lateral offset the executed steering tracks now
         self._offset_target = 0.0
         self._offset_left = 0.0  # s the target is held
@@ -250,6 +266,7 @@ class ExpertDriver:
 
     def _perturb(self, clean: EgoControl, dt: float) -> EgoControl:
         cfg = self.config
+        clean = self._late_turn(clean, dt)
         if self._noise_left <= 0.0 and cfg.noise_rate > 0 and self.rng.random() < cfg.noise_rate * dt:
             junction = self.world.next_connector_distance(cfg.noise_junction_margin)
             if junction is None and not self.world.affordances().in_junction:
@@ -263,6 +280,23 @@ class ExpertDriver:
             return clean
         self._noise_left -= dt
         return EgoControl(clean.steer + self._noise[0], clean.long + self._noise[1]).clipped()
+
+    def _late_turn(self, control: EgoControl, dt: float) -> EgoControl:
+        """Hold the steering at 0 for a while after entering a turning connector (ExpertConfig.late_turn_*)."""
+        cfg = self.config
+        if cfg.late_turn_probability <= 0.0:
+            return control
+        aff = self.world.affordances()
+        entered = aff.in_junction and not self._was_in_junction
+        self._was_in_junction = aff.in_junction
+        if entered and aff.command in (RoadOption.LEFT, RoadOption.RIGHT) and \
+                self.rng.random() < cfg.late_turn_probability:
+            self._late_turn_left = float(self.rng.uniform(*cfg.late_turn_hold))
+            self.late_turns += 1
+        if self._late_turn_left <= 0.0:
+            return control
+        self._late_turn_left -= dt
+        return EgoControl(0.0, control.long)
 
     def _start_perturbation(self, longitudinal: bool) -> None:
         """Draw a perturbation's duration, steering (scaled by 5 / v) and, if ``longitudinal``, its long offset."""

@@ -105,6 +105,7 @@ class EpisodeRunner:
                 "distance_m": round(world.odometer - distance0, 2), "replans": expert.replans,
                 "noise_events": expert.noise_events, "junction_noise_events": expert.junction_noise_events,
                 "offset_events": expert.offset_events, "green_waits": expert.green_waits,
+                "late_turns": expert.late_turns,
                 "world": world.config.to_dict(),
                 # The scenario mix is documented as probability bands: record what each plan forced.
                 "scenario": list(expert.scenario_log), "scenario_fallbacks": int(expert.scenario_fallbacks)}

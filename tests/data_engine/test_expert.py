@@ -201,3 +201,38 @@ def test_junction_noise_perturbs_the_steering_inside_junctions_without_events():
     assert np.quantile(noisy, 0.99) > np.quantile(clean, 0.99) + 0.1  # seed 5: 0.69 m vs 0.50 m
     with pytest.raises(ValueError, match="junction_noise_rate"):
         ExpertConfig(junction_noise_rate=-1.0)
+
+
+def _junction_states(probability: float, seed: int = 5, steps: int = 1500):
+    world = World.from_config(WorldConfig(town="town01", traffic=TrafficConfig(num_vehicles=0)))
+    expert = ExpertDriver(world, ExpertConfig(noise_rate=0.0, late_turn_probability=probability))
+    expert.reset(np.random.default_rng(seed))
+    world.reset(seed, route=expert.plan_route())
+    states, events, labels_vs_executed = [], [], []
+    for _ in range(steps):
+        clean, executed = expert.act(1.0 / world.config.control_hz)
+        labels_vs_executed.append((clean.steer, executed.steer))
+        for _ in range(world.config.control_interval):
+            events.extend(e for e in world.step(executed).events if e.kind != EventKind.DESTINATION)
+        aff = world.affordances()
+        if aff.in_junction:
+            states.append((abs(aff.lateral_distance), abs(aff.relative_angle)))
+    return np.array(states), events, expert, labels_vs_executed
+
+
+def test_late_turn_in_drives_turns_wide_and_recovers_without_events():
+    """``late_turn_probability``: after entering a turning connector the executed steering is held at 0 for
+    ``late_turn_hold`` s, so the data shows a car that turns in late (wide, with a heading error), as the rule
+    agent on predicted observations did; the expert recovers and the action label stays the expert's own."""
+    clean, events_clean, expert_clean, _ = _junction_states(0.0)
+    late, events, expert, actions = _junction_states(1.0)
+    assert expert_clean.late_turns == 0 and expert.late_turns >= 3
+    assert events_clean == [] and events == [], events or events_clean
+    assert np.quantile(late[:, 0], 0.99) > np.quantile(clean[:, 0], 0.99) + 0.3  # wide (seed 5: 0.86 vs 0.49 m)
+    assert late[:, 1].max() > clean[:, 1].max() + 0.03  # with a heading error (0.38 vs 0.32 rad)
+    held = [(label, executed) for label, executed in actions if executed == 0.0 and abs(label) > 0.05]
+    assert held  # the label is the expert's steering while the executed one is held
+    with pytest.raises(ValueError, match="late_turn_probability"):
+        ExpertConfig(late_turn_probability=1.5)
+    with pytest.raises(ValueError, match="late_turn_hold"):
+        ExpertConfig(late_turn_hold=(0.0, 1.0))
