@@ -88,6 +88,8 @@ def _generate_config(args: argparse.Namespace):
     base = tiny_config(args.out) if args.tiny else GenerateConfig(out=args.out)
     if args.expert:
         base = replace(base, expert=apply_overrides(base.expert, args.expert, "--expert"))
+    if args.driver:
+        base = replace(base, driver=apply_overrides(base.driver, args.driver, "--driver"))
     return config_from_args(GenerateConfig, args, base=base)
 
 
@@ -187,6 +189,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tiny", action="store_true", help="tiny sensors (64x32 cameras, 8x128 LiDAR) for smoke tests")
     p.add_argument("--expert", action="append", default=[], metavar="KEY=VALUE",
                    help="an ExpertConfig field (JSON value), repeatable: --expert offset_rate=0.4")
+    p.add_argument("--driver", action="append", default=[], metavar="KEY=VALUE",
+                   help="a DriverConfig field (JSON value), repeatable; on-policy data (data_engine.drivers): "
+                        "--driver factory=policy.onpolicy:perception_driver "
+                        "--driver 'options={\"checkpoint\": \"runs/p/best.pt\"}'")
     p.set_defaults(func=_cmd_generate)
     p = sub.add_parser("validate", help="check a generation or shard: schema, values, files, frame counts")
     p.add_argument("path")

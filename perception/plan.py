@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from data_engine.config_io import config_from_dict
+from data_engine.drivers import DriverConfig
 from data_engine.expert import ExpertConfig
 from perception.split import SplitConfig
 
@@ -42,6 +43,9 @@ class Generation:
     workers: int = 2
     # ExpertConfig overrides of this generation (e.g. {"offset_rate": 0.4}), passed as --expert KEY=VALUE
     expert: dict[str, Any] = field(default_factory=dict)
+    # DriverConfig overrides (data_engine.drivers: on-policy data, e.g. the rule agent on a perception
+    # checkpoint with the expert as safety driver), passed as --driver KEY=VALUE; {}: the expert drives
+    driver: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not self.name or "/" in self.name:
@@ -54,9 +58,13 @@ class Generation:
             if getattr(self, key) < 1:
                 raise ValueError(f"Generation {self.name}: {key} must be >= 1, got {getattr(self, key)}")
         config_from_dict(ExpertConfig, self.expert, where=f"Generation {self.name}: expert")  # fail early
+        config_from_dict(DriverConfig, self.driver, where=f"Generation {self.name}: driver")
 
     def _expert_pairs(self) -> list[str]:
         return [f"{key}={json.dumps(value)}" for key, value in sorted(self.expert.items())]
+
+    def _driver_pairs(self) -> list[str]:
+        return [f"{key}={json.dumps(value)}" for key, value in sorted(self.driver.items())]
 
     @property
     def frames(self) -> int:
@@ -70,7 +78,8 @@ class Generation:
                 "--weather", self.weather, "--workers", str(self.workers),
                 "--episodes-per-shard", str(self.episodes_per_shard), "--seed", str(self.seed),
                 "--out", str(Path(data_root) / self.name), "--resume",
-                *(arg for pair in self._expert_pairs() for arg in ("--expert", pair)), *extra]
+                *(arg for pair in self._expert_pairs() for arg in ("--expert", pair)),
+                *(arg for pair in self._driver_pairs() for arg in ("--driver", pair)), *extra]
 
     def is_complete(self, data_root: Path) -> bool:
         """manifest.json lists every planned frame (the data engine rewrites it after each shard)."""

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
@@ -472,21 +473,7 @@ class DrivingEnv(gym.Env):
         return obs, observed, truth_list
 
     def _predict(self, aff: Affordances) -> np.ndarray:
-        frame = self._rig.read()
-        lidar = self._rig.lidar
-        names = self._rig.config.camera.names
-        if frame.lidar is not None:
-            range_image = frame.lidar.range_image
-            elevations, azimuths = lidar.elevations, lidar.azimuths
-        else:  # image-only perception: no LiDAR rendered; the BEV input is empty
-            lc = self._rig.config.lidar_config
-            range_image = np.zeros((lc.channels, lc.azimuth_steps), dtype=np.float32)
-            elevations = np.linspace(-0.5, 0.17, lc.channels)
-            azimuths = np.linspace(-math.pi, math.pi, lc.azimuth_steps, endpoint=False)
-        pred = self._predictor.predict([frame.images[n] for n in names], range_image, elevations, azimuths,
-                                       tuple(self._rig.config.lidar_config.mount), aff.target_point,
-                                       composite_width=self._rig.config.camera.composite_width)
-        return np.array([pred[name] for name in AFFORDANCE_NAMES], dtype=np.float64)
+        return predict_affordances(self._predictor, self._rig, self._rig.read(), aff.target_point)
 
     def _info(self, aff: Affordances, truth: list[float], observed: np.ndarray, events: list[dict],
               termination: Termination | None, terms: Any, shield: bool) -> dict[str, Any]:
@@ -518,6 +505,24 @@ class DrivingEnv(gym.Env):
         return info
 
 
+def predict_affordances(predictor: Any, rig: Any, frame: Any, target_point: Sequence[float]) -> np.ndarray:
+    """The 9 affordances (spec order, physical units) ``predictor`` reads from the rig's ``frame``."""
+    lidar = rig.lidar
+    names = rig.config.camera.names
+    if frame.lidar is not None:
+        range_image = frame.lidar.range_image
+        elevations, azimuths = lidar.elevations, lidar.azimuths
+    else:  # image-only perception: no LiDAR rendered; the BEV input is empty
+        lc = rig.config.lidar_config
+        range_image = np.zeros((lc.channels, lc.azimuth_steps), dtype=np.float32)
+        elevations = np.linspace(-0.5, 0.17, lc.channels)
+        azimuths = np.linspace(-math.pi, math.pi, lc.azimuth_steps, endpoint=False)
+    pred = predictor.predict([frame.images[n] for n in names], range_image, elevations, azimuths,
+                             tuple(rig.config.lidar_config.mount), target_point,
+                             composite_width=rig.config.camera.composite_width)
+    return np.array([pred[name] for name in AFFORDANCE_NAMES], dtype=np.float64)
+
+
 def sensors_of_checkpoint(state: dict[str, Any]) -> tuple[dict[str, Any] | None, str]:
     """(SensorConfig dict, sidecar path) the checkpoint's training data was recorded with, or (None, reason)."""
     import json
@@ -537,17 +542,12 @@ def sensors_of_checkpoint(state: dict[str, Any]) -> tuple[dict[str, Any] | None,
     return None, f"no readable training-data sidecar under {list(data)}"
 
 
-def _load_perception(world: World, checkpoint: Path, device: str, sensors: dict[str, Any] | None):
-    """(Predictor, SensorRig, where the sensor config came from) for ``predicted`` observations.
-
-    The checkpoint must carry this code's affordance spec; the rig renders what the network was
-    trained on (``sensors``, else the training data's sidecar, else the rig's defaults).
-    """
-    import dataclasses
+def load_predictor(checkpoint: Path, device: str = "cpu") -> tuple[Any, dict[str, Any]]:
+    """(Predictor in eval mode without gradients, the checkpoint's state); the checkpoint must carry this code's
+    affordance spec."""
     import json
 
     from data_engine.affordances import spec_as_dict
-    from data_engine.sensors.rig import SensorConfig, SensorRig
     from perception.models import build_model
     from perception.predictor import Predictor
     from perception.train import load_checkpoint
@@ -562,7 +562,20 @@ def _load_perception(world: World, checkpoint: Path, device: str, sensors: dict[
     model = build_model(state["model_config"])
     model.load_state_dict(state["model"])
     model.requires_grad_(False)
-    predictor = Predictor(model, state["model_config"], device)
+    return Predictor(model, state["model_config"], device), state
+
+
+def _load_perception(world: World, checkpoint: Path, device: str, sensors: dict[str, Any] | None):
+    """(Predictor, SensorRig, where the sensor config came from) for ``predicted`` observations.
+
+    The checkpoint must carry this code's affordance spec; the rig renders what the network was
+    trained on (``sensors``, else the training data's sidecar, else the rig's defaults).
+    """
+    import dataclasses
+
+    from data_engine.sensors.rig import SensorConfig, SensorRig
+
+    predictor, state = load_predictor(checkpoint, device)
     if sensors is not None:
         source = "EnvConfig.sensors"
     else:

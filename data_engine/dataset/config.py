@@ -8,6 +8,7 @@ from typing import Any
 
 from data_engine.config_cli import option
 from data_engine.config_io import DictConfig
+from data_engine.drivers import DriverConfig
 from data_engine.expert import ExpertConfig
 from data_engine.sensors.cameras import CameraConfig
 from data_engine.sensors.lidar import LidarConfig
@@ -37,6 +38,8 @@ class GenerateConfig(DictConfig):
     camera: CameraConfig = field(default_factory=CameraConfig)
     lidar: LidarConfig = field(default_factory=LidarConfig)
     expert: ExpertConfig = field(default_factory=ExpertConfig)
+    # Who drives (data_engine.drivers): the expert by default; an on-policy driver records the states it visits.
+    driver: DriverConfig = field(default_factory=DriverConfig)
     # libsvtav1 is smaller but slower
     vcodec: str = option("h264", "PyAV encoder of the camera videos")
     crf: int = option(23, "encoder constant rate factor")
@@ -80,6 +83,8 @@ class GenerateConfig(DictConfig):
                 "workers", "episodes_per_shard", "seed", "num_shards")
         plan = {k: v for k, v in asdict(self).items() if k in keys} | {"camera": asdict(self.camera),
                                                                         "lidar": asdict(self.lidar)}
+        if self.driver.on_policy:  # only then: the plans of expert-driven generations stay as they were
+            plan["driver"] = asdict(self.driver)
         return json.loads(json.dumps(plan))  # the form it has in manifest.json (tuples -> lists)
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from data_engine.dataset.config import GenerateConfig
 from data_engine.dataset.mcap_log import FrameRecord
 from data_engine.dataset.plan import EpisodeSpec
+from data_engine.drivers import SupervisedDriver
 from data_engine.expert import ExpertDriver
 from data_engine.sensors.rig import SensorConfig, SensorFrame, SensorRig
 from data_engine.sensors.weather import WeatherConfig
@@ -43,6 +44,7 @@ class EpisodeRunner:
     def __init__(self, config: GenerateConfig) -> None:
         self.config = config
         self._cache: dict[tuple[str, int], tuple[World, SensorRig, ExpertDriver]] = {}
+        self._drivers: dict[tuple[str, int], SupervisedDriver] = {}
 
     def get(self, town: str, vehicles: int) -> tuple[World, SensorRig, ExpertDriver]:
         key = (town, vehicles)
@@ -54,21 +56,27 @@ class EpisodeRunner:
             weather = WeatherConfig(randomize=cfg.weather == "random")
             rig = SensorRig(world, SensorConfig(camera=cfg.camera, lidar_config=cfg.lidar, weather=weather))
             self._cache[key] = (world, rig, ExpertDriver(world, cfg.expert))
+            if cfg.driver.on_policy:
+                self._drivers[key] = SupervisedDriver(world, rig, cfg.driver)
         return self._cache[key]
 
     def close(self) -> None:
         for _, rig, _ in self._cache.values():
             rig.close()
         self._cache.clear()
+        self._drivers.clear()
 
     def run(self, spec: EpisodeSpec, on_frame, progress=None) -> dict:
         """Drive one episode; ``on_frame(frame_dict, sensor_frame, world, events)`` is called per recorded frame."""
         cfg = self.config
         world, rig, expert = self.get(spec.town, spec.vehicles)
-        seeds = np.random.SeedSequence(spec.seed).spawn(3)
+        driver = self._drivers.get((spec.town, spec.vehicles))
+        seeds = np.random.SeedSequence(spec.seed).spawn(4 if driver is not None else 3)
         expert.reset(np.random.default_rng(seeds[2]))
         world.reset(int(seeds[0].generate_state(1)[0]), route=expert.plan_route())
         rig.reset(int(seeds[1].generate_state(1)[0]))
+        if driver is not None:
+            driver.reset(int(seeds[3].generate_state(1)[0]))
         control_dt = 1.0 / world.config.control_hz
         events: dict[str, int] = {}
         pending: list[dict] = []  # events since the last recorded frame (for mcap logs)
@@ -79,8 +87,12 @@ class EpisodeRunner:
                     events[str(event.kind)] = events.get(str(event.kind), 0) + 1
                     pending.append(event.as_dict())
 
+        def executed_control(executed, sensors=None):
+            """The expert's executed control, or the on-policy driver's while the expert does not take over."""
+            return executed if driver is None else driver.act(sensors, executed, control_dt)
+
         def control_step() -> None:
-            advance(expert.act(control_dt)[1])
+            advance(executed_control(expert.act(control_dt)[1]))
 
         for _ in range(round(cfg.warmup_seconds * world.config.control_hz)):
             control_step()
@@ -93,6 +105,7 @@ class EpisodeRunner:
             for name, image in sensors.images.items():
                 frame[f"observation.images.{name}"] = image
             frame["observation.lidar.range"] = sensors.lidar.range_image
+            executed = executed_control(executed, sensors)
             on_frame(frame, sensors, world, list(pending))
             pending.clear()
             advance(executed)
@@ -100,7 +113,7 @@ class EpisodeRunner:
                 control_step()
             if progress is not None:
                 progress.update(1)
-        return {"episode": spec.episode, "town": spec.town, "vehicles": spec.vehicles, "seed": spec.seed,
+        meta = {"episode": spec.episode, "town": spec.town, "vehicles": spec.vehicles, "seed": spec.seed,
                 "frames": cfg.frames_per_episode, "events": events, "weather": rig.weather.as_dict(),
                 "distance_m": round(world.odometer - distance0, 2), "replans": expert.replans,
                 "noise_events": expert.noise_events, "junction_noise_events": expert.junction_noise_events,
@@ -109,6 +122,9 @@ class EpisodeRunner:
                 "world": world.config.to_dict(),
                 # The scenario mix is documented as probability bands: record what each plan forced.
                 "scenario": list(expert.scenario_log), "scenario_fallbacks": int(expert.scenario_fallbacks)}
+        if driver is not None:
+            meta["driver"] = driver.summary()
+        return meta
 
 
 def mcap_record(frame: Mapping[str, Any], sensors: SensorFrame, world: World, frame_index: int,

@@ -143,3 +143,16 @@ def test_a_generation_with_an_unknown_expert_field_is_refused():
     bad["generations"][0]["expert"] = {"ofset_rate": 0.3}
     with pytest.raises(ValueError, match="ofset_rate"):
         DataPlan.from_dict(bad)
+
+
+def test_an_on_policy_generation_passes_its_driver_to_the_data_engine(tmp_path):
+    plan = _tiny_plan()
+    plan["generations"][0]["driver"] = {"factory": "policy.onpolicy:perception_driver",
+                                        "options": {"checkpoint": "runs/p/best.pt"}}
+    generation = DataPlan.from_dict(plan).generations[0]
+    command = generation.command(tmp_path)
+    pairs = [command[i + 1] for i, arg in enumerate(command) if arg == "--driver"]
+    assert pairs == ['factory="policy.onpolicy:perception_driver"', 'options={"checkpoint": "runs/p/best.pt"}']
+    plan["generations"][0]["driver"] = {"max_lateral": -1.0}
+    with pytest.raises(ValueError, match="max_lateral"):
+        DataPlan.from_dict(plan)

@@ -15,6 +15,7 @@ from data_engine.cli import _generate_config, build_parser
 from data_engine.config_cli import cli_fields
 from data_engine.config_io import config_from_dict
 from data_engine.dataset.config import GenerateConfig, tiny_config
+from data_engine.drivers import DriverConfig
 from data_engine.expert import ExpertConfig
 from data_engine.sensors.cameras import CameraConfig
 from data_engine.sensors.lidar import LidarConfig
@@ -79,7 +80,7 @@ def _generate_args(*argv: str):
 
 def test_generate_options_are_the_config_fields() -> None:
     sub = next(a for a in build_parser()._subparsers._group_actions if a.dest == "command").choices["generate"]
-    options = {s for a in sub._actions for s in a.option_strings} - {"-h", "--help", "--tiny", "--expert"}
+    options = {s for a in sub._actions for s in a.option_strings} - {"-h", "--help", "--tiny", "--expert", "--driver"}
     assert options == {flag for _, flag, _ in cli_fields(GenerateConfig)}
     assert "--town" in options and "--towns" not in options and "--camera" not in options
     help_text = sub.format_help()
@@ -100,4 +101,11 @@ def test_generate_args_apply_on_top_of_the_base_config(tmp_path: Path) -> None:
     offsets = _generate_config(_generate_args("--out", out, "--tiny", "--expert", "offset_rate=0.3",
                                               "--expert", "offset_hold=[1, 2]"))
     assert offsets.expert == ExpertConfig(offset_rate=0.3, offset_hold=(1.0, 2.0))
+    on_policy = _generate_config(_generate_args("--out", out, "--driver", "factory=policy.onpolicy:perception_driver",
+                                                "--driver", 'options={"checkpoint": "p.pt"}',
+                                                "--driver", "max_lateral=0.9"))
+    assert on_policy.driver == DriverConfig(factory="policy.onpolicy:perception_driver",
+                                            options={"checkpoint": "p.pt"}, max_lateral=0.9)
+    with pytest.raises(ValueError, match=r"package\.module:name"):
+        _generate_config(_generate_args("--out", out, "--driver", "factory=nocolon"))
     assert offsets.camera.width == 64
