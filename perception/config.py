@@ -174,6 +174,10 @@ class TrainConfig(DictConfig):
     positive_class_weight: float | None = option(
         None, "CE weight of class 1 (not given: inverse frequency of the training set, clipped to [1, 10])")
     resume: bool = option(False, "continue the run in --out from its last.pt")
+    # Fine-tuning (e.g. on added on-policy data): the weights only; optimiser, schedule and step start anew. The
+    # checkpoint's model config must be this run's (same preset, variant and overrides).
+    init_from: str | None = option(None, "start from this checkpoint's weights (fine-tuning; a new optimiser and "
+                                         "schedule)")
     # An epoch of the paper plan's pool is ~100 min on 2 cores; a session that ends mid-epoch would lose it.
     checkpoint_every: int | None = option(None, "also write last.pt every N optimiser steps inside an epoch; "
                                                 "--resume then continues from that batch (not given: epoch ends "

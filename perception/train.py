@@ -234,6 +234,10 @@ def train(cfg: TrainConfig) -> dict:
     train_set, val_set = build_datasets(cfg, model_cfg)
     class_weights = class_weights_from_targets(train_set.targets(), cfg.positive_class_weight)
     model = build_model(model_cfg).to(device)
+    if cfg.init_from is not None and not (cfg.resume and (out / "last.pt").exists()):
+        init = load_checkpoint(Path(cfg.init_from), expected=model_cfg)
+        model.load_state_dict(init["model"])
+        logger.info("weights from %s (step %d)", cfg.init_from, int(init.get("step", 0)))
     optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     # DistributedSampler also for one process: N processes with batch b see exactly the samples that
     # one process with batch N*b sees, step by step (the DDP equivalence the tests check).

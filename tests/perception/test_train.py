@@ -308,3 +308,19 @@ def test_signal_branch_trains_saves_and_predicts(tiny_data, tmp_path):
     assert batch["image"].shape[2] == 64  # composite + strip
     pred = predictor.predict_tensors(batch["image"], batch["bev"])
     assert pred.shape == (2, 9) and np.isfinite(pred).all()
+
+
+def test_init_from_fine_tunes_from_a_checkpoint_and_rejects_another_model(tiny_data, tmp_path):
+    train(_config(tiny_data, tmp_path / "base", max_steps=6))
+    base = load_checkpoint(tmp_path / "base" / "last.pt")
+    # lr ~0: the fine-tuned weights stay the base's (a run from scratch would have its own initialisation).
+    tuned = tmp_path / "tuned"
+    result = train(_config(tiny_data, tuned, max_steps=2, lr=1e-12, init_from=str(tmp_path / "base" / "last.pt")))
+    assert result["steps"] == 2  # a new step count, not the base's 6
+    state = load_checkpoint(tuned / "last.pt")
+    for name, tensor in base["model"].items():
+        if tensor.dtype.is_floating_point and "running" not in name:
+            torch.testing.assert_close(state["model"][name], tensor, msg=name)
+    with pytest.raises(ValueError, match="does not match"):
+        train(_config(tiny_data, tmp_path / "other", max_steps=1, init_from=str(tmp_path / "base" / "last.pt"),
+                      model_overrides=_overrides() | {"signal_view_height": 32}))
