@@ -13,6 +13,8 @@
 #              REPORTS/perception-main-heldout/error_model.json (mtarl-policy fit-error-model).
 #   3. ablation the four variants at an equal BUDGET of steps (Table III), seeds 0 and 1 for the two
 #              leading variants (LEADING), compared on the held-out test subset.
+#   2c. onpolicy  on-policy data (the rule agent driving on MAIN's predictions, the expert as safety driver:
+#              data_engine/drivers.py) from an extending plan, then MAIN fine-tuned on all of it (--init-from).
 #   4. ab      equal-budget A/B of the image input for distant lights: the cpu default (64x352 composite)
 #              vs a larger composite (--image-size 128x576) vs the signal view strip (--signal-view-height 64).
 #
@@ -49,6 +51,10 @@ LEADING=${LEADING:-"transfuser geometric"}
 STAGE=${STAGE:-all}
 TINY=${TINY:-}
 CROSS=${CROSS:-}  # STAGE=cross: the run whose checkpoint is benchmarked on this data's held-out subset
+ONPOLICY_PLAN=${ONPOLICY_PLAN:-}  # STAGE=onpolicy: a plan extending PLAN whose generations drive on RUNS/MAIN/best.pt
+FINETUNE=${FINETUNE:-$MAIN-onpolicy}  # STAGE=onpolicy: the fine-tune of MAIN on PLAN + the on-policy data
+FINETUNE_EPOCHS=${FINETUNE_EPOCHS:-2}
+FINETUNE_LR=${FINETUNE_LR:-1e-4}
 export HF_HUB_OFFLINE=1 MPLBACKEND=Agg
 SPLIT=$DATA/split.json
 tiny_flag=()
@@ -113,6 +119,46 @@ if [ "$STAGE" = cross ]; then
   # better checkpoint on them: perception-offsets-lane10-signal64 on the v3 frames, 2026-12-25).
   [ -f "$out/error_model.json" ] || "$BIN/mtarl-policy" fit-error-model --predictions "$out" \
     --out "$out/error_model.json"
+fi
+
+# --- 2c. on-policy data (DAgger for perception) and a fine-tune of MAIN on it ---------------------------------
+#   PLAN=perception/plans/paper-session-v4.json DATA=data/paper-session-v4 MAIN=perception-v4-lane10-signal64-sb32 \
+#     MAIN_EXTRA="--lane-weight 10 --signal-view-height 64 --signal-branch 32" \
+#     ONPOLICY_PLAN=perception/plans/paper-session-v4-onpolicy.json STAGE=onpolicy \
+#     bash benchmarks/perception_paper_experiment.sh
+#   -> REPORTS/FINETUNE-heldout (the extended split's test subset), REPORTS/FINETUNE-onpolicy-heldout (its on-policy
+#      test episodes only) and MAIN's checkpoint on both (REPORTS/MAIN-on-FINETUNE-*): the A/B on the same frames.
+if [ "$STAGE" = onpolicy ]; then
+  [ -n "$ONPOLICY_PLAN" ] || { echo "error: STAGE=onpolicy needs ONPOLICY_PLAN" >&2; exit 2; }
+  [ -f "$RUNS/$MAIN/best.pt" ] || { echo "error: $RUNS/$MAIN/best.pt missing (STAGE=main first)" >&2; exit 2; }
+  "$BIN/mtarl-perception" plan "$ONPOLICY_PLAN" --data "$DATA" --run --mtarl-data "$BIN/mtarl-data" "${tiny_flag[@]}"
+  read -r SPLIT_FILE ALL_DIRS <<< "$("$BIN/python" -c "from perception.plan import load_plan; import sys
+p = load_plan(sys.argv[1]); print(p.split_file, ' '.join(sys.argv[2] + '/' + g.name for g in p.generations))" \
+    "$ONPOLICY_PLAN" "$DATA")"
+  read -r -a ALL_DIRS <<< "$ALL_DIRS"
+  read -r -a OWN_DIRS <<< "$("$BIN/python" -c "from perception.plan import load_plan; import sys
+print(' '.join(sys.argv[2] + '/' + g.name for g in load_plan(sys.argv[1]).own_generations))" "$ONPOLICY_PLAN" "$DATA")"
+  EXT_SPLIT=$DATA/$SPLIT_FILE
+  if [ ! -f "$RUNS/$FINETUNE/done" ]; then
+    "$BIN/mtarl-perception" train --data "${ALL_DIRS[@]}" --split "$EXT_SPLIT" --out "$RUNS/$FINETUNE" --preset cpu \
+      --batch-size 16 --lr "$FINETUNE_LR" --num-workers 2 --cache-dir "$CACHE" --resume --checkpoint-every 500 \
+      --variant "$MAIN_VARIANT" --epochs "$FINETUNE_EPOCHS" --init-from "$RUNS/$MAIN/best.pt" "${MAIN_EXTRA[@]}"
+    touch "$RUNS/$FINETUNE/done"
+  fi
+  for run in "$FINETUNE" "$MAIN"; do
+    prefix=$REPORTS/$run
+    [ "$run" = "$MAIN" ] && prefix=$REPORTS/$MAIN-on-$FINETUNE
+    [ -f "$prefix-heldout/metrics.json" ] || "$BIN/mtarl-perception" benchmark --checkpoint "$RUNS/$run/best.pt" \
+      --data "${ALL_DIRS[@]}" --split "$EXT_SPLIT" --subset test --out "$prefix-heldout" --cache-dir "$CACHE" \
+      --num-workers 2 > /dev/null
+    [ -f "$prefix-onpolicy-heldout/metrics.json" ] || "$BIN/mtarl-perception" benchmark \
+      --checkpoint "$RUNS/$run/best.pt" --data "${OWN_DIRS[@]}" --split "$EXT_SPLIT" --subset test \
+      --out "$prefix-onpolicy-heldout" --cache-dir "$CACHE" --num-workers 2 > /dev/null
+  done
+  compare "$REPORTS/perception-$MAIN-vs-$FINETUNE-onpolicy-heldout" "$REPORTS/$MAIN-on-$FINETUNE-onpolicy-heldout" \
+    "$REPORTS/$FINETUNE-onpolicy-heldout"
+  [ -f "$REPORTS/$FINETUNE-heldout/error_model.json" ] || "$BIN/mtarl-policy" fit-error-model \
+    --predictions "$REPORTS/$FINETUNE-heldout" --out "$REPORTS/$FINETUNE-heldout/error_model.json"
 fi
 
 # --- 3. equal-budget ablation (Table III) ----------------------------------------------------------------

@@ -6,6 +6,12 @@ A plan lists generations (towns, episodes, seed, densities, frames per episode) 
 plan PLAN --data DIR`` prints the ``mtarl-data generate`` commands; with ``--run`` it runs them
 one after another (each with ``--resume``: an interrupted plan continues where it stopped, across
 sessions; a finished generation is skipped) and then writes ``DIR/split.json``.
+
+A plan may ``"extends": "other-plan.json"`` (a path relative to the plan file): its generations are the
+other plan's plus its own, in the same data root, and its split (``DIR/split-<name>.json``) keeps every
+episode of the other plan's split in its subset and ranks only the new episodes (per town, among
+themselves). So a checkpoint trained on the base split can be fine-tuned on the extended one without a
+test episode of the base leaking into training (e.g. on-policy data, ``data_engine.drivers``).
 """
 
 from __future__ import annotations
@@ -99,8 +105,11 @@ class DataPlan:
     generations: tuple[Generation, ...]
     split: SplitConfig = field(default_factory=SplitConfig)
     min_frames: int = 0
+    base: DataPlan | None = None  # the plan this one extends (its generations come first in ``generations``)
 
     def __post_init__(self) -> None:
+        if self.base is not None and self.generations[:len(self.base.generations)] != self.base.generations:
+            raise ValueError(f"DataPlan {self.name}: an extending plan's generations must start with its base's")
         names = [g.name for g in self.generations]
         if len(set(names)) != len(names):
             raise ValueError(f"DataPlan {self.name}: generation names must be unique, got {names}")
@@ -125,15 +134,28 @@ class DataPlan:
     def pool_frames(self) -> int:
         return sum(g.frames for g in self.generations if g.role == "pool")
 
+    @property
+    def split_file(self) -> str:
+        """The split's file name in the data root: ``split.json``, or ``split-<name>.json`` for an extension."""
+        return "split.json" if self.base is None else f"split-{self.name}.json"
+
+    @property
+    def own_generations(self) -> tuple[Generation, ...]:
+        return self.generations[len(self.base.generations):] if self.base is not None else self.generations
+
     def split_config(self) -> SplitConfig:
         return SplitConfig(val_fraction=self.split.val_fraction, test_fraction=self.split.test_fraction,
                            zero_shot_towns=tuple(self.zero_shot_towns), salt=self.split.salt)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"format": PLAN_FORMAT} | asdict(self)
+        own = {"format": PLAN_FORMAT} | asdict(self)
+        own.pop("base")
+        if self.base is not None:  # the generations are listed whole; the base is named by its name
+            own["extends"] = self.base.name
+        return own
 
     @staticmethod
-    def from_dict(data: dict[str, Any], source: str = "plan") -> DataPlan:
+    def from_dict(data: dict[str, Any], source: str = "plan", base: DataPlan | None = None) -> DataPlan:
         if data.get("format") != PLAN_FORMAT:
             raise ValueError(f"{source}: field 'format' must be {PLAN_FORMAT!r}")
         try:
@@ -141,8 +163,12 @@ class DataPlan:
                                                    "vehicles": tuple(g.get("vehicles", (20, 40, 60)))}))
                                 for g in data["generations"])
             split = SplitConfig.from_dict(data.get("split", {}))
+            if base is not None:
+                generations = base.generations + generations
+                if "split" not in data:
+                    split = base.split
             return DataPlan(name=data["name"], description=data.get("description", ""), generations=generations,
-                            split=split, min_frames=int(data.get("min_frames", 0)))
+                            split=split, min_frames=int(data.get("min_frames", 0)), base=base)
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{source}: bad plan ({exc})") from exc
 
@@ -155,7 +181,10 @@ def load_plan(path: str | Path) -> DataPlan:
         raise FileNotFoundError(f"{path}: plan not found") from exc
     except json.JSONDecodeError as exc:
         raise ValueError(f"{path}: not valid JSON ({exc})") from exc
-    return DataPlan.from_dict(data, str(path))
+    base = None
+    if isinstance(data, dict) and data.get("extends"):
+        base = load_plan(path.parent / str(data.pop("extends")))
+    return DataPlan.from_dict(data, str(path), base=base)
 
 
 def run_plan(plan: DataPlan, data_root: Path, binary: str = "mtarl-data", dry_run: bool = False,
@@ -165,6 +194,11 @@ def run_plan(plan: DataPlan, data_root: Path, binary: str = "mtarl-data", dry_ru
     ``extra``: further ``generate`` flags (``--tiny`` for smoke tests). Returns the commands run / to run.
     """
     data_root = Path(data_root)
+    if plan.base is not None and not dry_run:  # checked before anything is generated
+        base_path = data_root / plan.base.split_file
+        if not base_path.is_file():
+            raise FileNotFoundError(f"{base_path}: the split of the base plan {plan.base.name!r} is missing (run that "
+                                    "plan first)")
     todo = [g for g in plan.generations if not g.is_complete(data_root)]
     commands = [g.command(data_root, binary, extra) for g in todo]
     if dry_run:
@@ -172,10 +206,16 @@ def run_plan(plan: DataPlan, data_root: Path, binary: str = "mtarl-data", dry_ru
     for generation, command in zip(todo, commands, strict=True):
         logger.info("plan %s: %s (%d frames)", plan.name, generation.name, generation.frames)
         subprocess.run(command, check=True)
-    from perception.split import make_split, stamp_generations, write_split
+    from perception.split import load_split, make_split, stamp_generations, write_split
 
-    split = make_split([data_root / g.name for g in plan.generations], plan.split_config()) | {"plan": plan.to_dict()}
-    target = data_root / "split.json"
+    keep, base_entry = None, {}
+    if plan.base is not None:  # the base's episodes keep their subsets (see the module docstring)
+        base_split = load_split(base_path)
+        keep = base_split.subsets
+        base_entry = {"base_split": {"file": plan.base.split_file, "sha256": base_split.sha256}}
+    split = make_split([data_root / g.name for g in plan.generations], plan.split_config(), keep=keep) | {
+        "plan": plan.to_dict()} | base_entry
+    target = data_root / plan.split_file
     unchanged = False
     if target.is_file():  # keep the file (and so its sha256, which runs record) when nothing changed
         old = json.loads(target.read_text())
@@ -187,7 +227,8 @@ def run_plan(plan: DataPlan, data_root: Path, binary: str = "mtarl-data", dry_ru
     if not unchanged:
         write_split(split, target)
     # The dataset names its split: every generation's manifest.json carries it (also when it was kept).
-    stamp_generations(target, [data_root / g.name for g in plan.generations])
+    # An extension stamps only its own generations: the base's keep naming the base split, which holds them alike.
+    stamp_generations(target, [data_root / g.name for g in plan.own_generations])
     return commands
 
 

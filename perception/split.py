@@ -26,6 +26,7 @@ import json
 import logging
 import os
 from collections import defaultdict
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -96,8 +97,12 @@ def assign_subsets(episodes: list[EpisodeInfo], config: SplitConfig) -> dict[str
     return out
 
 
-def make_split(data: list[str | Path], config: SplitConfig) -> dict[str, Any]:
-    """The split manifest (a JSON-ready dict) of every finished shard under ``data``."""
+def make_split(data: list[str | Path], config: SplitConfig, keep: Mapping[str, str] | None = None) -> dict[str, Any]:
+    """The split manifest (a JSON-ready dict) of every finished shard under ``data``.
+
+    ``keep``: ``episode_id -> subset`` of an earlier split; those episodes keep their subset and only the others
+    are ranked by the rule (per town, among themselves): a split extended by new data (perception.plan
+    ``extends``)."""
     roots = find_shards(list(data))
     episodes = [e for root in roots for e in shard_episodes(root)]
     if not episodes:
@@ -106,7 +111,9 @@ def make_split(data: list[str | Path], config: SplitConfig) -> dict[str, Any]:
     if unknown:
         raise ValueError(f"--zero-shot-towns {unknown}: no such town in the data (towns: "
                          f"{sorted({e.town for e in episodes})})")
-    subsets = assign_subsets(episodes, config)
+    keep = dict(keep or {})
+    by_scene = assign_subsets([e for e in episodes if e.episode_id not in keep], config)
+    subsets = {e.episode_id: keep[e.episode_id] if e.episode_id in keep else by_scene[e.scene_key] for e in episodes}
     rows, seen = [], {}
     for e in episodes:
         if e.episode_id in seen:
@@ -114,7 +121,7 @@ def make_split(data: list[str | Path], config: SplitConfig) -> dict[str, Any]:
                            seen[e.episode_id], e.shard)
         seen[e.episode_id] = e.shard
         rows.append({"episode_id": e.episode_id, "scene_key": e.scene_key, "town": e.town, "vehicles": e.vehicles,
-                     "seed": e.seed, "frames": e.frames, "subset": subsets[e.scene_key]})
+                     "seed": e.seed, "frames": e.frames, "subset": subsets[e.episode_id]})
     rows.sort(key=lambda r: (r["town"], r["subset"], r["episode_id"]))
     counts: dict[str, dict[str, dict[str, int]]] = {}
     for row in rows:

@@ -156,3 +156,35 @@ def test_an_on_policy_generation_passes_its_driver_to_the_data_engine(tmp_path):
     plan["generations"][0]["driver"] = {"max_lateral": -1.0}
     with pytest.raises(ValueError, match="max_lateral"):
         DataPlan.from_dict(plan)
+
+
+def test_an_extending_plan_keeps_the_base_split_and_ranks_only_its_new_episodes(tmp_path):
+    (tmp_path / "tiny.json").write_text(json.dumps(_tiny_plan()))
+    more = {"format": "mtarl-perception-plan/1", "name": "more", "extends": "tiny.json",
+            "generations": [{"name": "more-pool", "towns": ["procedural:1"], "episodes": 4, "seed": 3,
+                             "frames_per_episode": 2, "vehicles": [2], "episodes_per_shard": 4, "workers": 1}]}
+    (tmp_path / "more.json").write_text(json.dumps(more))
+    plan = load_plan(tmp_path / "more.json")
+    assert [g.name for g in plan.generations] == ["pool", "held-out", "more-pool"]
+    assert [g.name for g in plan.own_generations] == ["more-pool"] and plan.split_file == "split-more.json"
+    assert plan.split == plan.base.split and plan.to_dict()["extends"] == "tiny"
+    binary = f"{sys.executable} -m data_engine.cli"
+    with pytest.raises(FileNotFoundError, match="split of the base plan 'tiny' is missing"):
+        run_plan(plan, tmp_path / "data", binary=binary, extra=("--tiny",))  # before generating anything
+    assert not (tmp_path / "data").exists()
+    run_plan(load_plan(tmp_path / "tiny.json"), tmp_path / "data", binary=binary, extra=("--tiny",))
+    base = load_split(tmp_path / "data" / "split.json")
+    before = (tmp_path / "data" / "split.json").read_bytes()
+    ran = run_plan(plan, tmp_path / "data", binary=binary, extra=("--tiny",))
+    assert len(ran) == 1 and ran[0][ran[0].index("--out") + 1].endswith("more-pool")  # the base's are complete
+    extended = load_split(tmp_path / "data" / "split-more.json")
+    assert (tmp_path / "data" / "split.json").read_bytes() == before  # the base's file is not touched
+    assert all(extended.subsets[e] == s for e, s in base.subsets.items())  # every base episode where it was
+    new = {e: s for e, s in extended.subsets.items() if e not in base.subsets}
+    assert sorted(new.values()) == ["test", "train", "train", "val"]  # the 4 new ones ranked among themselves
+    saved = json.loads((tmp_path / "data" / "split-more.json").read_text())
+    assert saved["base_split"] == {"file": "split.json", "sha256": base.sha256}
+    # Only the extension's own generation is stamped with the extended split.
+    assert json.loads((tmp_path / "data" / "more-pool" / "manifest.json").read_text())["split"]["sha256"] == \
+        extended.sha256
+    assert json.loads((tmp_path / "data" / "pool" / "manifest.json").read_text())["split"]["sha256"] == base.sha256
