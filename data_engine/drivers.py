@@ -143,7 +143,7 @@ class SupervisedDriver:
             if "standstill" in reasons:
                 self._standing = 0.0  # the expert drives off; a new standstill counts from zero
             return expert
-        if self._hold_left > 0.0:
+        if self._hold_left > 1e-9:  # not 0.0: 2.0 - 20 * 0.1 is not exactly zero in floating point
             self._hold_left -= dt
             return expert
         self.driver_steps += 1

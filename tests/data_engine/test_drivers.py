@@ -98,3 +98,50 @@ def test_driver_config_errors_and_the_plan_records_an_on_policy_driver():
     on_policy = replace(expert, driver=DriverConfig(factory="tests.data_engine.test_drivers:braking_driver"))
     assert on_policy.plan_dict()["driver"]["factory"].endswith(":braking_driver")
     assert GenerateConfig.from_dict(on_policy.to_dict()) == on_policy
+
+
+class _StubWorld:
+    """Just what SupervisedDriver reads: ``affordances()`` and ``ego.speed``."""
+
+    def __init__(self, speed: float, **affordances: float) -> None:
+        from types import SimpleNamespace
+
+        base = {"lateral_distance": 0.0, "relative_angle": 0.0, "red_light": 0, "traffic_light_distance": 30.0,
+                "stop_sign": 0, "stop_sign_distance": 30.0, "hazard_stop": 0, "vehicle_distance": 30.0}
+        self._aff = SimpleNamespace(**(base | affordances))
+        self.ego = SimpleNamespace(speed=speed)
+
+    def affordances(self):
+        return self._aff
+
+
+def throttle_driver(world, rig, options) -> _FixedDriver:
+    return _FixedDriver(EgoControl(0.0, float(options.get("long", 0.5))))
+
+
+@pytest.mark.parametrize(("speed", "affordances", "long", "expert_drives"), [
+    (8.0, {"red_light": 1, "traffic_light_distance": 10.0}, 0.5, True),    # reach 8^2/8 + 4 = 12 m: runs it
+    (8.0, {"red_light": 1, "traffic_light_distance": 10.0}, -0.6, False),  # the driver brakes: its own stop
+    (8.0, {"red_light": 1, "traffic_light_distance": 20.0}, 0.5, False),   # beyond the braking reach
+    (5.0, {"stop_sign": 1, "stop_sign_distance": 6.0}, 0.3, True),
+    (5.0, {"hazard_stop": 1}, 0.3, True),
+    (5.0, {"lateral_distance": -1.3}, 0.3, True),
+    (5.0, {"relative_angle": 0.7}, 0.3, True),
+    (5.0, {}, 0.3, False),
+])
+def test_takeover_conditions(speed, affordances, long, expert_drives):
+    from data_engine.drivers import SupervisedDriver
+
+    driver = SupervisedDriver(_StubWorld(speed, **affordances), None,
+                              DriverConfig(factory="tests.data_engine.test_drivers:throttle_driver",
+                                           options={"long": long}))
+    expert = EgoControl(0.1, -1.0)
+    executed = driver.act(None, expert, 0.1)
+    assert (executed == expert) is expert_drives
+    assert sum(driver.takeovers.values()) == int(expert_drives)
+    # The expert keeps the wheel takeover_hold (2 s) after the condition cleared, then hands it back.
+    if expert_drives:
+        driver.world = _StubWorld(speed)
+        assert all(driver.act(None, expert, 0.1) == expert for _ in range(20))
+        assert driver.act(None, expert, 0.1) == EgoControl(0.0, long)
+        assert sum(driver.takeovers.values()) == 1  # onsets, not steps
