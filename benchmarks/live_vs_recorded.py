@@ -126,8 +126,11 @@ def main(argv: list[str] | None = None) -> int:
         town, vehicles, seed = episode_id.split("/")[:3]
         config, spec = _find_spec(generations, town, int(vehicles[1:]), int(seed[1:]))
         episodes[episode_id] = compare_episode(predictor, config, spec, frame[frame["episode_id"] == episode_id])
-    pooled = {name: {key: float(np.mean([e["affordances"][name][key] for e in episodes.values()
-                                         if e["affordances"][name][key] is not None] or [np.nan]))
+    def mean_or_none(values: list[float | None]) -> float | None:  # None where no episode defines it (slopes of
+        kept = [v for v in values if v is not None]                  # a constant truth), never a JSON NaN
+        return float(np.mean(kept)) if kept else None
+
+    pooled = {name: {key: mean_or_none([e["affordances"][name][key] for e in episodes.values()])
                      for key in ("live_vs_recorded_mae", "live_mae", "recorded_mae", "live_slope", "recorded_slope")}
               for name in CONTINUOUS + FLAGS}
     import hashlib
