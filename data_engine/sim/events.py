@@ -117,6 +117,7 @@ STOP_LINE_PAST = 0.5  # m: ... or at most this far past it (a front that just to
 STOP_LATERAL_MARGIN = 1.0  # m beyond the lane's half width: the stand point must be on the line's approach
 PENDING_DECIDE_DISTANCE = 6.0  # m past a stop line by which the movement entered is decided
 PENDING_TIMEOUT = 200  # simulation steps (10 s) after which a pending crossing is decided anyway
+ENTRY_JUDGED_DISTANCE = 15.0  # m: a stop line judged within this much driving covers the movement the route enters
 
 
 @dataclass
@@ -173,6 +174,8 @@ class EventDetector:
         self._pending: _PendingLight | None = None
         self._stop_front: tuple[float, float] | None = None
         self._stop_used_by: int | None = None
+        self._route_lane: int | None = None  # the route lane under the car at the last step (None: not known yet)
+        self._judged_odometer = -math.inf  # odometer at the last stop line judged (crossed from its own lane)
 
     def teleported(self) -> None:
         """The ego was placed somewhere else: forget contacts, the previous bumper position, the last
@@ -183,6 +186,11 @@ class EventDetector:
         self._pending = None
         self._stop_front = None
         self._stop_used_by = None
+        self._route_lane = None
+
+    def route_changed(self) -> None:
+        """The world's route was replaced: the route lane under the car is read afresh (no movement entered)."""
+        self._route_lane = None
 
     def stop_counts(self, lane: int) -> bool:
         """Whether the ego's last stand-still is the stop ``lane``'s stop sign asks for: the one rule
@@ -311,6 +319,7 @@ class EventDetector:
                                              kinds=(LaneKind.DRIVING,))
             if came_from is None or came_from.lane != lane:
                 continue
+            self._judged_odometer = world.odometer
             if lines.light[k]:
                 self._judge_light(events, k, lane)
             if lines.stop[k]:
@@ -319,9 +328,40 @@ class EventDetector:
                                         f"stop:{world.network.lanes[lane].lane_id}"))
                 elif self._stop_front is not None:
                     self._stop_used_by = k  # spent: the next stop sign needs a stop of its own
-
+        self._route_entry(events)
         if self._pending is not None:
             self._resolve_pending(events)
+
+    def _route_entry(self, events: list[Event]) -> None:
+        """The car's tracked route lane moved from a lane with a stop line onto the route's movement out of it
+        without that crossing having been judged: judged now, by the movement's signal and the stop rule.
+
+        The line test needs the front to cross a lane's stop line coming *from that lane*. A car that reaches the
+        junction from town03's bidirectional centre lanes (3.5 m beside a signalised approach; not a lane that
+        has a stop line, and neither off-lane nor off-road) crossed none, so it drove a red movement with full
+        route progress and no event (red team, 2026-12-25: 6 of 6 such runs silent). The same holds for a lane
+        change over the line. Entering the route's movement is what earns the progress, so it is where the
+        crossing is judged when no line was (a line judged within ENTRY_JUDGED_DISTANCE covers it: the normal
+        crossing, its pending decision included).
+        """
+        world = self.world
+        lane_now = int(world.extended_route.lane[world.track_index])
+        prev, self._route_lane = self._route_lane, lane_now
+        if prev is None or prev == lane_now:
+            return
+        k = self._line_of_lane.get(prev)
+        net = world.network
+        if k is None or not net.lanes[lane_now].is_connector or lane_now not in net.lanes[prev].successors:
+            return
+        if world.odometer - self._judged_odometer <= ENTRY_JUDGED_DISTANCE:
+            return
+        self._judged_odometer = world.odometer
+        if self.lines.light[k] and int(world.signals.state[lane_now]) == Signal.RED:
+            events.append(Event(EventKind.RED_LIGHT, world.step_count, world.ego.speed,
+                                f"light:{net.lanes[lane_now].tl_id} (entered without crossing its stop line)"))
+        if self.lines.stop[k] and not self.stop_counts(prev):
+            events.append(Event(EventKind.STOP_SIGN, world.step_count, world.ego.speed,
+                                f"stop:{net.lanes[prev].lane_id} (entered without crossing its stop line)"))
 
     def _judge_light(self, events: list[Event], line: int, lane: int) -> None:
         """The front crossed ``lane``'s signalised stop line: red if the movement entered is red.

@@ -303,6 +303,7 @@ class World:
         self._route_index = 0
         self._frame_cache = None
         self._update_route_index(window=len(self._track.xy))
+        self.events.route_changed()
         self._version += 1
         self._reset_progress()
 
