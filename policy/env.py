@@ -377,6 +377,8 @@ class DrivingEnv(gym.Env):
             destinations = sum(1 for e in events if e.kind == EventKind.DESTINATION)
         if termination is None and world.no_progress_steps >= cfg.no_progress_steps:
             termination = Termination.NO_PROGRESS
+        if termination is not None:
+            destinations = 0  # a crash at the goal earns the crash: no +100 to cancel the -100 (red team 2026-12-25)
         aff = world.affordances()
         terms = self._reward(aff, act, termination, destinations)
         self._prev_angle = aff.relative_angle

@@ -42,7 +42,7 @@ from data_engine.sim.vehicle import EgoControl, EgoVehicle, EgoVehicleConfig
 logger = logging.getLogger(__name__)
 
 _NO_MARKS = np.zeros(0, dtype=np.int64)
-PROGRESS_RATE_LIMIT = 1.25  # route progress gained per step <= this x the distance driven + PROGRESS_SLACK
+PROGRESS_RATE_LIMIT = 1.25  # route progress gained per step <= this x the distance driven + PROGRESS_SLACK (at most)
 PROGRESS_SLACK = 0.02  # m per step (the route bends under a car on the inside of a curve)
 EGO_CLAIM_MARGIN = 2.0  # m beyond its comfortable braking distance the ego claims its next junction movement
 DESTINATION_DISTANCE = 5.0  # m from the front bumper to the route's end: destination reached
@@ -371,7 +371,9 @@ class World:
     def _advance_progress(self, distance: float) -> None:
         s = min(self.route_frame().s, self.route.length)
         if s > self._progress:
-            self._progress = min(s, self._progress + PROGRESS_RATE_LIMIT * distance + PROGRESS_SLACK)
+            # The slack is for the route bending under a moving car; a car standing still earns none (it used to
+            # creep its progress up at 0.4 m/s while standing, which read as moving: red team 2026-12-25).
+            self._progress = min(s, self._progress + PROGRESS_RATE_LIMIT * distance + min(PROGRESS_SLACK, distance))
 
     def _count_progress(self) -> None:
         """No-progress bookkeeping, once per control step (the oracle is only asked when the car stalls)."""
@@ -440,7 +442,7 @@ class World:
         """Metres along the current route that the ego actually drove, in [0, route.length].
 
         Follows the ego centre's projection on the route, but never decreases and gains at most
-        ``PROGRESS_RATE_LIMIT x distance driven + PROGRESS_SLACK`` per step (a car that cuts a
+        ``PROGRESS_RATE_LIMIT x distance driven + min(PROGRESS_SLACK, distance driven)`` per step (a car that cuts a
         corner or rejoins the route further on earns only what it drove). Starts at the projection
         on ``reset`` / ``set_route`` / ``place_ego``. Where the car *is* on the route:
         ``route_frame().s``.

@@ -11,6 +11,8 @@ Each builds the scene on a real World (procedural town, no traffic) and checks t
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -283,3 +285,47 @@ def test_a_dead_end_destination_truncates_a_replanning_episode() -> None:
         assert info["termination"] == Termination.ROUTE_COMPLETED and info["reward_event"] == 100.0
         assert (terminated, truncated) == (terminal, not terminal), replan
         assert info["routes_completed"] == 1
+
+
+def test_a_crash_at_the_goal_earns_the_crash_not_the_destination_too(monkeypatch) -> None:
+    """Red team 2026-12-25: a collision in the sim step that also reached the destination paid -100 + 100 = 0."""
+    from data_engine.sim.events import Event, EventKind
+
+    env = make()
+    env.reset(seed=2)
+    world = env.world
+    world.place_ego(world.route.length - 12.0, speed=5.0)
+    step = world.step
+
+    def crash_at_the_goal(control):
+        result = step(control)
+        if any(e.kind == EventKind.DESTINATION for e in result.events):
+            crash = Event(EventKind.COLLISION_VEHICLE, result.step, world.ego.speed)
+            result = dataclasses.replace(result, events=(*result.events, crash))
+        return result
+
+    monkeypatch.setattr(world, "step", crash_at_the_goal)
+    for _ in range(60):
+        _, _, terminated, _, info = env.step(np.array([0.0, 0.3], dtype=np.float32))
+        if terminated:
+            break
+    assert info["termination"] == Termination.COLLISION_VEHICLE
+    assert "destination_reached" in [e["kind"] for e in info["events"]]
+    assert info["reward_event"] == -100.0 and info["routes_completed"] == 0
+
+
+def test_standing_still_earns_no_route_progress() -> None:
+    """Red team 2026-12-25: progress behind the car's projection (after cutting a corner) crept up by the 0.02 m
+    slack every sim step while the car stood, which read as moving (no 'not moving' penalty)."""
+    env = make()
+    free_start(env)
+    world = env.world
+    for _ in range(10):
+        env.step(np.array([0.0, 0.5], dtype=np.float32))
+    world._progress -= 1.0  # the gap a corner cut leaves between credited progress and the projection
+    while world.ego.speed > 0.0:
+        env.step(BRAKE)
+    before = world.route_progress
+    for _ in range(5):
+        env.step(BRAKE)
+    assert world.route_progress == before
