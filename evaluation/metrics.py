@@ -11,7 +11,8 @@ Definitions (also printed in the report next to the numbers, :data:`DEFINITIONS`
 
 * AS: km/h, mean over the episode's control steps of the ego speed; then mean over episodes.
 * RC: fraction of the route's length passed (route progress / route length, in [0, 1]; 1 for an
-  episode that reached the destination, which the world signals within 3 m of the end); mean over episodes.
+  episode that reached the destination, which the world signals with the front bumper within 5 m of the end,
+  ``world.DESTINATION_DISTANCE``); mean over episodes.
 * TD: metres driven, **summed** over the episodes of the repeat (as VLM-RL sums over its 10 routes).
 * CR: fraction of episodes that end in a collision (vehicle, pedestrian or other object).
 * CS: ego speed (km/h) at the collision that ended the episode, mean over the collision episodes;

@@ -241,7 +241,7 @@ def run_episode(env: Any, agent: Any, route: Any, spec: EpisodeSpec, config: Eva
         "town": spec.label, "route_id": spec.route_id, "density": spec.density, "repeat": spec.repeat,
         "seed": spec.seed, "agent": config.agent, "termination": termination,
         "distance_m": float(info["distance_m"]),
-        # The destination fires within 3 m of the route end: a completed route counts as fully passed.
+        # The destination fires within 5 m of the route end (DESTINATION_DISTANCE): a completed route is fully passed.
         "route_completion": 1.0 if termination == "route_completed" else float(info["route_completion"]),
         "avg_speed_kmh": speed_sum / steps * MS_TO_KMH if steps else 0.0,
         "collision_speed_kmh": collision[1] if collision and termination in COLLISION_TERMINATIONS else 0.0,

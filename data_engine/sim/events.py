@@ -21,6 +21,7 @@ from data_engine.sim.oracle import STOP_SPEED
 from data_engine.sim.pedestrians import PEDESTRIAN_RADIUS
 from data_engine.sim.props import PropKind
 from data_engine.sim.road_network import LaneKind, RoadNetwork, Signal
+from data_engine.sim.traffic import VEHICLE_TYPES
 
 if TYPE_CHECKING:
     from data_engine.sim.pedestrians import Pedestrian
@@ -117,6 +118,9 @@ STOP_LINE_PAST = 0.5  # m: ... or at most this far past it (a front that just to
 STOP_LATERAL_MARGIN = 1.0  # m beyond the lane's half width: the stand point must be on the line's approach
 PENDING_DECIDE_DISTANCE = 6.0  # m past a stop line by which the movement entered is decided
 PENDING_TIMEOUT = 200  # simulation steps (10 s) after which a pending crossing is decided anyway
+# Half the diagonal of the largest background vehicle type, with a margin: the centre-distance pre-filter of the
+# collision test (a hard-coded 4.0 m cleared the 7.5 m truck by 6 cm).
+BACKGROUND_REACH = float(np.hypot(VEHICLE_TYPES[:, 0], VEHICLE_TYPES[:, 1]).max()) / 2.0 + 0.25
 ENTRY_JUDGED_DISTANCE = 15.0  # m: a stop line judged within this much driving covers the movement the route enters
 
 
@@ -229,7 +233,7 @@ class EventDetector:
         ego_vx, ego_vy = math.cos(ego.yaw) * ego.speed, math.sin(ego.yaw) * ego.speed
         tr = world.traffic
         if tr.n:
-            near = np.nonzero((tr.x - ego.x) ** 2 + (tr.y - ego.y) ** 2 < (4.0 + ego_r) ** 2)[0]
+            near = np.nonzero((tr.x - ego.x) ** 2 + (tr.y - ego.y) ** 2 < (BACKGROUND_REACH + ego_r) ** 2)[0]
             if len(near):
                 hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, tr.x[near], tr.y[near],
                                              tr.yaw[near], tr.length[near], tr.width[near])
