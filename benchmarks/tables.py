@@ -823,7 +823,7 @@ def driving_routes_v1(results: Path) -> list[str]:
 # trained on that error model. Every grid here differs from the top level's in traffic (one coupled system).
 V3_DIRS = (
     "expert-ground_truth", "rule-ground_truth", "random-ground_truth", "sac_v3-ground_truth", "rule-noisy",
-    "sac_v3-noisy", "sac_v3_shield-noisy", "rule-predicted", "sac_v3-predicted",
+    "sac_v3-noisy", "sac_v3_shield-noisy", "rule-predicted", "sac_v3-predicted", "v4-rule-predicted",
 )
 
 
@@ -835,7 +835,9 @@ def driving_v3(results: Path) -> list[str]:
         raise MissingResult(", ".join(f"reports/driving/v3/{d}/eval_info.json" for d in V3_DIRS))
     absent = [d for d in V3_DIRS if not (base / d / "eval_info.json").is_file()]
     note = ("(density 60; ground truth / noisy 3 repeats, predicted 1; `noisy` with the error model of "
-            "`perception-offsets-lane10-signal64` on the v3 held-out frames, `predicted` with that checkpoint):"
+            "`perception-offsets-lane10-signal64` on the v3 held-out frames, `predicted` with that checkpoint; "
+            "`v4-rule-predicted`: predicted by `perception-v4-lane10-signal64-sb32`, trained on the v4 data with "
+            "late turn-ins):"
             + (f" Not run yet: {', '.join(f'`{a}`' for a in absent)}." if absent else ""))
     return _driving_grids(dirs, note, "How the episodes of each whole grid ended:")
 
