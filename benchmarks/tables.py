@@ -991,6 +991,23 @@ def perception_v3(results: Path) -> list[str]:
             "The red flag at visible lights on those frames (standing: < 0.5 m/s):", "", light_table(reports, pair)]
 
 
+V4_RUN = "perception-v4-lane10-signal64-sb32"  # + --signal-branch 32, on perception/plans/paper-session-v4.json
+
+
+def perception_v4(results: Path) -> list[str]:
+    """The v4 data (the expert's late turn-ins on top of v3) with the signal branch, 3 epochs: Table I on its
+    held-out and zero-shot subsets, its lane heads and the red flag at visible lights (no cross run: the earlier
+    checkpoints were lost with their machines, so there is no same-frames comparison)."""
+    from perception_tables import light_table, pose_table
+
+    reports = ROOT / "reports"
+    heldout = [f"{V4_RUN}-heldout"]
+    _require_files([reports / d / "predictions.parquet" for d in heldout])
+    return [*perception_main(results, V4_RUN), "", "Lane heads on its held-out frames (slope of prediction on "
+            "truth: 1 follows it, 0 ignores it):", "", pose_table(reports, heldout), "",
+            "The red flag at visible lights on those frames (standing: < 0.5 m/s):", "", light_table(reports, heldout)]
+
+
 def perception_ablation(results: Path) -> list[str]:
     from perception_tables import ablation_table
 
@@ -1045,6 +1062,10 @@ SECTIONS: dict[str, Section] = {
     "perception_v3": Section(perception_v3, "PLAN=perception/plans/paper-session-v3.json DATA=data/paper-session-v3 "
                              "MAIN=perception-v3-lane10-signal64 MAIN_EXTRA='--lane-weight 10 --signal-view-height 64' "
                              "MAIN_EPOCHS=5 STAGE=main (then CROSS=perception-offsets-lane10-signal64 STAGE=cross) "
+                             "bash benchmarks/perception_paper_experiment.sh"),
+    "perception_v4": Section(perception_v4, "PLAN=perception/plans/paper-session-v4.json DATA=data/paper-session-v4 "
+                             "MAIN=perception-v4-lane10-signal64-sb32 MAIN_EXTRA='--lane-weight 10 "
+                             "--signal-view-height 64 --signal-branch 32' MAIN_EPOCHS=3 STAGE=main "
                              "bash benchmarks/perception_paper_experiment.sh"),
     "perception_main": Section(perception_main, "bash benchmarks/perception_paper_experiment.sh (STAGE=main)"),
     "perception_accuracy": Section(perception_accuracy, "bash benchmarks/perception_experiment.sh"),
