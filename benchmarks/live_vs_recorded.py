@@ -42,6 +42,12 @@ def _slope(pred: np.ndarray, truth: np.ndarray) -> float | None:
     return None if denom < 1e-9 else float((truth_c * (pred - pred.mean())).sum() / denom)
 
 
+def _mean_or_none(values: list[float | None]) -> float | None:
+    """Mean over the episodes that define it (a slope of a constant truth is None), never a JSON NaN."""
+    kept = [v for v in values if v is not None]
+    return float(np.mean(kept)) if kept else None
+
+
 def _find_spec(generations: list[Path], town: str, vehicles: int, seed: int):
     from data_engine.dataset.config import GenerateConfig
     from data_engine.dataset.plan import plan_shards
@@ -126,16 +132,12 @@ def main(argv: list[str] | None = None) -> int:
         town, vehicles, seed = episode_id.split("/")[:3]
         config, spec = _find_spec(generations, town, int(vehicles[1:]), int(seed[1:]))
         episodes[episode_id] = compare_episode(predictor, config, spec, frame[frame["episode_id"] == episode_id])
-    def mean_or_none(values: list[float | None]) -> float | None:  # None where no episode defines it (slopes of
-        kept = [v for v in values if v is not None]                  # a constant truth), never a JSON NaN
-        return float(np.mean(kept)) if kept else None
-
-    pooled = {name: {key: mean_or_none([e["affordances"][name][key] for e in episodes.values()])
+    pooled = {name: {key: _mean_or_none([e["affordances"][name][key] for e in episodes.values()])
                      for key in ("live_vs_recorded_mae", "live_mae", "recorded_mae", "live_slope", "recorded_slope")}
               for name in CONTINUOUS + FLAGS}
-    import hashlib
+    from perception.evaluate import sha256_file
 
-    payload = {"checkpoint": str(checkpoint), "checkpoint_sha256": hashlib.sha256(checkpoint.read_bytes()).hexdigest(),
+    payload = {"checkpoint": str(checkpoint), "checkpoint_sha256": sha256_file(checkpoint),
                "predictions": str(args.predictions), "data": [str(g) for g in generations],
                "mean_over_episodes": pooled, "episodes": episodes}
     write_result(args.out, payload, benchmark="live_vs_recorded",

@@ -17,7 +17,6 @@ drives exactly as it does in ``DrivingEnv(observation="predicted")``.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import logging
 from collections.abc import Mapping
@@ -31,6 +30,7 @@ import torch
 from data_engine.sensors.rig import SensorFrame, SensorRig
 from data_engine.sim.vehicle import EgoControl
 from data_engine.sim.world import World
+from perception.evaluate import sha256_file
 from policy.env import (
     build_observation,
     load_predictor,
@@ -43,14 +43,6 @@ from policy.env import (
 logger = logging.getLogger(__name__)
 
 OPTIONS = ("checkpoint", "agent", "device")
-
-
-def _file_sha256(path: Path) -> str:
-    digest = hashlib.sha256()
-    with path.open("rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
 
 
 def _check_sensors(rig: SensorRig, state: dict[str, Any], checkpoint: Path) -> None:
@@ -89,7 +81,7 @@ class PerceptionDriver:
         self.agent = load_agent(agent)
         space = observation_space()
         self._low, self._high = space.low, space.high
-        self._describe = {"checkpoint": str(self.checkpoint), "checkpoint_sha256": _file_sha256(self.checkpoint),
+        self._describe = {"checkpoint": str(self.checkpoint), "checkpoint_sha256": sha256_file(self.checkpoint),
                           "agent": agent, "variant": state["model_config"].variant}
 
     def reset(self, seed: int) -> None:
