@@ -284,6 +284,7 @@ class DrivingEnv(gym.Env):
             self._shield = SafetyShield()
         self._np_random, _ = gym.utils.seeding.np_random(config.seed)
         self._ledger = StopBonusLedger(config.reward.stop_match_distance)
+        self._progress_total = 0.0  # m of route progress over the episode's routes: the ledger's coordinate
         self._synced_version = -1
         self._ready = False
 
@@ -309,6 +310,7 @@ class DrivingEnv(gym.Env):
         self._routes_completed = 0
         self._prev_action = np.zeros(2, dtype=np.float32)
         self._start_odometer = self.world.odometer
+        self._progress_total = 0.0
         # The world counts no-progress steps only once the counter has been read (data_engine.sim.world):
         # reading it here starts the count with the episode, not one control step into it.
         _ = self.world.no_progress_steps
@@ -419,12 +421,15 @@ class DrivingEnv(gym.Env):
         stop = full_stop(rcfg, kind if observable else None, distance if observable else None, stop_sign, speed)
         used = 0
         if stop is not None:
-            # Where the car must stand, in odometer metres: independent of the route's coordinates (a replan at
-            # a destination's stop line keeps the stop), constant for a fixed line while the car creeps to it.
-            stand = world.odometer + stop.distance
-            used = self._ledger.used(stop.kind, stand, world.odometer)
+            # Where the car must stand, in metres of route progress summed over the episode's routes: independent
+            # of one route's coordinates (a replan at a destination's stop line keeps the stop), constant for a fixed
+            # line while the car creeps to it, and not moved by weaving (the odometer was: driving 2 m of odometer
+            # sideways inside the stop zone made the same line a new stop and paid its bonus again).
+            here = self._progress_total + max(world.route_progress - self._prev_progress, 0.0)
+            stand = here + stop.distance
+            used = self._ledger.used(stop.kind, stand, here)
             if used < rcfg.stop_bonus_steps:
-                self._ledger.charge(stop.kind, stand, world.odometer)
+                self._ledger.charge(stop.kind, stand, here)
         progress = world.route_progress
         inputs = RewardInputs(
             lateral_distance=aff.lateral_distance, relative_angle=aff.relative_angle,
@@ -434,6 +439,7 @@ class DrivingEnv(gym.Env):
             constraint_kind=kind, hold_window=None if kind is None else world.hold_distance(kind),
             stop_sign_distance=stop_sign, constraint_observable=observable, bonus_steps_used=used,
             termination=None if termination is None else str(termination), destinations=destinations)
+        self._progress_total += inputs.progress_delta
         self._prev_progress = progress
         return compute_reward(rcfg, inputs, stop)
 

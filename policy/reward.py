@@ -63,11 +63,13 @@ Values the paper leaves open, and what we chose (also in the README):
   red light earned lane 1.2 + speed 0.65 (``v_des`` ~ 0 there) + 1.5 = 3.35 per step against ~1.8 for
   driving: a red phase (~450 control steps) was worth ~675, far more than a destination (+100), and a
   policy that dawdled to catch reds out-earned the expert by 59 % (red team). A stop is one constraint
-  instance: its kind and where the car must stand (odometer + distance, matched within
-  ``stop_match_distance`` = 2 m so a walker drifting along the route stays the same stop);
-  :class:`StopBonusLedger` keeps the steps paid per stop and forgets a stop once the car has driven
+  instance: its kind and where the car must stand (route progress + distance, matched within
+  ``stop_match_distance`` = 2 m so a walker drifting along the route stays the same stop); the progress is
+  summed over the episode's routes, so a replan keeps the stop, and it is progress, not the odometer, so
+  weaving inside the stop zone (odometer without progress) does not make the same line a new stop.
+  :class:`StopBonusLedger` keeps the steps paid per stop and forgets a stop once the car has advanced
   ``stop_match_distance`` since it was last paid there (it moved off; pulsing to 1 m/s and stopping
-  again inside the 2 m zone does not start a new stop); a replan keeps it. Stricter than
+  again inside the 2 m zone does not start a new stop). Stricter than
   "reset when it disappears": a light that turns green and red again while the car stands is the same
   stop (standing through a green is not rewarded again).
 - ``R_event``: one value per control step: the penalty of the episode's termination reason (the
@@ -313,7 +315,7 @@ def rule_reward(cfg: RewardConfig, constraint_kind: str | None, constraint_dista
 class _Stop:
     kind: str
     stand_s: float
-    odometer: float  # when it was last paid
+    progress: float  # route progress (m, summed over the episode's routes) when it was last paid
     steps: int = 0
 
 
@@ -321,10 +323,11 @@ class _Stop:
 class StopBonusLedger:
     """Full-stop bonus steps paid per stop, so each stop earns at most ``RewardConfig.stop_bonus_steps``.
 
-    A stop is identified by its kind and its stand point (where the car must stand, as an odometer
-    reading: odometer + distance, so it does not depend on the route's coordinates), matched within
-    ``match_distance``; it is forgotten once the car has driven ``match_distance`` since it was last paid
-    there (the car moved off), or by :meth:`clear` (new episode, a teleported ego).
+    A stop is identified by its kind and its stand point (where the car must stand, as a progress reading:
+    progress + distance, with progress the route metres advanced, summed over the episode's routes, so it
+    does not depend on one route's coordinates), matched within ``match_distance``; it is forgotten once the
+    car has advanced ``match_distance`` since it was last paid there (the car moved off), or by :meth:`clear`
+    (new episode, a teleported ego).
     """
 
     match_distance: float = 2.0
@@ -333,26 +336,26 @@ class StopBonusLedger:
     def clear(self) -> None:
         self._stops.clear()
 
-    def _find(self, kind: str, stand_s: float, odometer: float) -> _Stop | None:
+    def _find(self, kind: str, stand_s: float, progress: float) -> _Stop | None:
         if self._stops:
-            self._stops[:] = [s for s in self._stops if odometer - s.odometer <= self.match_distance]
+            self._stops[:] = [s for s in self._stops if progress - s.progress <= self.match_distance]
         for stop in self._stops:
             if stop.kind == kind and abs(stop.stand_s - stand_s) <= self.match_distance:
                 return stop
         return None
 
-    def used(self, kind: str, stand_s: float, odometer: float) -> int:
+    def used(self, kind: str, stand_s: float, progress: float) -> int:
         """Bonus steps already paid for this stop."""
-        stop = self._find(kind, stand_s, odometer)
+        stop = self._find(kind, stand_s, progress)
         return 0 if stop is None else stop.steps
 
-    def charge(self, kind: str, stand_s: float, odometer: float) -> None:
+    def charge(self, kind: str, stand_s: float, progress: float) -> None:
         """One more bonus step paid for this stop."""
-        stop = self._find(kind, stand_s, odometer)
+        stop = self._find(kind, stand_s, progress)
         if stop is None:
-            stop = _Stop(kind, stand_s, odometer)
+            stop = _Stop(kind, stand_s, progress)
             self._stops.append(stop)
-        stop.stand_s, stop.odometer, stop.steps = stand_s, odometer, stop.steps + 1
+        stop.stand_s, stop.progress, stop.steps = stand_s, progress, stop.steps + 1
 
 
 def event_reward(cfg: RewardConfig, termination: str | None, destinations: int) -> float:

@@ -157,7 +157,7 @@ def test_full_stop_bonus_is_budgeted_per_stop() -> None:
     with pytest.raises(ValueError, match="stop_bonus_steps"):
         RewardConfig(stop_bonus_steps=-1)
     ledger = StopBonusLedger(match_distance=2.0)
-    # Standing at a line 1.5 m ahead (stand point = odometer + distance = 101.5).
+    # Standing at a line 1.5 m ahead (stand point = progress + distance = 101.5).
     for _ in range(12):
         ledger.charge("red_light", 101.5, 100.0)
     assert ledger.used("red_light", 101.5, 100.0) == 12

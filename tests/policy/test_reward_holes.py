@@ -1,7 +1,7 @@
 """Regression tests for the reward / env holes a red team found by driving the env adversarially.
 
 Each builds the scene on a real World (procedural town, no traffic) and checks the rewarded values:
-- standing at a red light,
+- standing at a red light, weaving in its stop zone,
 - creeping through a stop sign,
 - the speed observation above 15 m/s,
 - a teleported ego,
@@ -70,6 +70,29 @@ def test_standing_at_a_red_light_earns_the_bonus_for_one_second_only() -> None:
     assert rules[:10] == pytest.approx([1.5] * 10) and rules[10:] == pytest.approx([0.0] * 30)
     assert sum(rules) == pytest.approx(15.0)
     assert max(totals[10:]) < 2.0  # lane 1.2 + speed <= 0.65: below driving (~1.8-2.2 per step)
+
+
+def test_weaving_inside_the_stop_zone_does_not_pay_the_bonus_again() -> None:
+    """Steering hard left and right at creep speed before a red line: odometer without progress.
+
+    The ledger's stand point was odometer + distance, so ~2 m of weaving made the same line a new stop and paid
+    its bonus again (1.8 here before the front crossed the line); in route progress the line stays put.
+    """
+    env = make()
+    _at_line(env, light=True, gap=1.95)
+    for _ in range(12):
+        env.step(BRAKE)
+    odometer, progress = env.world.odometer, env.world.route_progress
+    again = 0.0
+    for t in range(200):
+        steer = 1.0 if (t // 8) % 2 == 0 else -1.0
+        creep = 0.3 if env.world.ego.speed < 0.9 and t % 8 < 6 else -1.0
+        _, _, terminated, truncated, info = env.step(np.array([steer, creep], dtype=np.float32))
+        again += max(info["reward_rule"], 0.0)
+        if terminated or truncated:
+            break
+    assert env.world.odometer - odometer > 2.0 > env.world.route_progress - progress  # it did weave
+    assert again == 0.0
 
 
 def test_creeping_through_a_stop_sign_earns_no_bonus_the_stop_does() -> None:
