@@ -42,8 +42,11 @@ def driving_table(dirs: list[Path], density: int, source_column: bool = False) -
         config = json.loads((d / "config.json").read_text())
         sha = str(config.get("provenance", {}).get("git_sha", ""))[:7]
         src = f" | `{grid_label(d)}/eval_info.json` @ {sha or 'unknown'}" if source_column else ""
-        # A SAC row is named by its directory (sac-ground_truth, sac_sparse-noisy ...): the agent field is a path.
-        name = d.name if str(config["agent"]).startswith("sac:") else config["agent"]
+        # A SAC row is named by its directory (sac-ground_truth, sac_sparse-noisy ...): the agent field is a path;
+        # so is a baseline's grid whose directory is not <agent>-<observation> (v4-rule-predicted: which perception).
+        agent = str(config["agent"])
+        own = agent.startswith("sac:") or d.name != f"{agent}-{config['observation']}"
+        name = d.name if own else agent
         variant = grid_label(d).rpartition("/")[0]  # hold-6m, light-hold-15 ...: the same agent's grids stay apart
         name = f"{variant}/{name}" if variant else name
         runs.append((f"{name} ({config['observation']}, {sha})", info["aggregated"], src))
