@@ -52,7 +52,8 @@ def drive(agent_spec: str, town: str, seed: int, perception: str, vehicles: int,
         steps.append({"true": info["affordances"], "pred": info["observed_affordances"],
                       "in_junction": bool(world.affordances().in_junction), "speed": float(info["speed_mps"]),
                       "light_visible": info["affordances"]["traffic_light_distance"] < LOOKAHEAD_DISTANCE,
-                      "action": [round(float(a), 3) for a in action]})
+                      "action": [round(float(a), 3) for a in action], "x": float(world.ego.x),
+                      "y": float(world.ego.y), "route_progress": float(world.route_progress)})
         if terminated or truncated:
             termination = info["termination"] or ("truncated" if truncated else None)
             break
@@ -108,6 +109,25 @@ def summarise(episodes: list[dict[str, Any]]) -> dict[str, Any]:
             "continuous": continuous, "flags": flags}
 
 
+def write_steps(path: Path, episodes: list[dict[str, Any]]) -> None:
+    """Every step of every episode as one CSV row (truth and prediction side by side, where the ego was), to find
+    *where* an in-loop error arises; the JSON keeps only the pooled figures and each episode's last steps."""
+    import pandas as pd
+
+    rows = []
+    for e in episodes:
+        for k, s in enumerate(e["_steps"]):
+            row = {"town": e["town"], "seed": e["seed"], "step": k, "x": round(s["x"], 2), "y": round(s["y"], 2),
+                   "route_progress": round(s["route_progress"], 2), "in_junction": s["in_junction"],
+                   "speed": round(s["speed"], 3), "steer": s["action"][0], "long": s["action"][1]}
+            for name in AFFORDANCE_NAMES:
+                row[f"true.{name}"] = round(float(s["true"][name]), 4)
+                row[f"pred.{name}"] = round(float(s["pred"][name]), 4)
+            rows.append(row)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    pd.DataFrame(rows).to_csv(path, index=False)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--agent", default="rule", help="load_agent spec: rule | expert | sac:PATH")
@@ -117,6 +137,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--vehicles", type=int, default=60)
     parser.add_argument("--max-steps", type=int, default=600)
     parser.add_argument("--out", required=True, help="result JSON")
+    parser.add_argument("--steps-csv", type=Path, default=None,
+                        help="also write every step (truth, prediction, ego position) to this CSV (.csv.gz: gzipped)")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
     if not Path(args.perception).is_file():
@@ -126,6 +148,8 @@ def main(argv: list[str] | None = None) -> int:
         for seed in tqdm(args.seeds, desc=f"{args.agent} {town}"):
             episodes.append(drive(args.agent, town, seed, args.perception, args.vehicles, args.max_steps))
     summary = summarise(episodes)
+    if args.steps_csv is not None:
+        write_steps(args.steps_csv, episodes)
     from perception.evaluate import sha256_file
 
     payload = {"agent": args.agent, "perception": args.perception,

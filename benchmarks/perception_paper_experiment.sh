@@ -128,6 +128,11 @@ fi
 #     bash benchmarks/perception_paper_experiment.sh
 #   -> REPORTS/FINETUNE-heldout (the extended split's test subset), REPORTS/FINETUNE-onpolicy-heldout (its on-policy
 #      test episodes only) and MAIN's checkpoint on both (REPORTS/MAIN-on-FINETUNE-*): the A/B on the same frames.
+#   The control (CONTROL=1, the default): the same fine-tune of MAIN on PLAN's data alone, for as many steps as
+#   FINETUNE took (--max-steps, the same cosine length), RUNS/MAIN-contSTEPS, benchmarked on the same two test sets
+#   (REPORTS/MAIN-contSTEPS-on-FINETUNE-*): separates what the on-policy frames buy from what more steps at a
+#   restarted learning rate do. The 2026-12-25 run: FINETUNE_EPOCHS=1 (1,062 steps; its control ran as --epochs 2 --max-steps
+#   1062, the same schedule since the v4 data has ~900 steps per epoch).
 if [ "$STAGE" = onpolicy ]; then
   [ -n "$ONPOLICY_PLAN" ] || { echo "error: STAGE=onpolicy needs ONPOLICY_PLAN" >&2; exit 2; }
   [ -f "$RUNS/$MAIN/best.pt" ] || { echo "error: $RUNS/$MAIN/best.pt missing (STAGE=main first)" >&2; exit 2; }
@@ -145,9 +150,22 @@ print(' '.join(sys.argv[2] + '/' + g.name for g in load_plan(sys.argv[1]).own_ge
       --variant "$MAIN_VARIANT" --epochs "$FINETUNE_EPOCHS" --init-from "$RUNS/$MAIN/best.pt" "${MAIN_EXTRA[@]}"
     touch "$RUNS/$FINETUNE/done"
   fi
-  for run in "$FINETUNE" "$MAIN"; do
+  runs=("$FINETUNE" "$MAIN")
+  if [ "${CONTROL:-1}" = 1 ]; then
+    steps=$(tail -n 1 "$RUNS/$FINETUNE/metrics.csv" | cut -d, -f1)
+    control=$MAIN-cont$steps
+    if [ ! -f "$RUNS/$control/done" ]; then
+      "$BIN/mtarl-perception" train --data "${DIRS[@]}" --split "$EXT_SPLIT" --out "$RUNS/$control" --preset cpu \
+        --batch-size 16 --lr "$FINETUNE_LR" --num-workers 2 --cache-dir "$CACHE" --resume --checkpoint-every 500 \
+        --variant "$MAIN_VARIANT" --epochs 1000 --max-steps "$steps" \
+        --init-from "$RUNS/$MAIN/best.pt" "${MAIN_EXTRA[@]}"
+      touch "$RUNS/$control/done"
+    fi
+    runs+=("$control")
+  fi
+  for run in "${runs[@]}"; do
     prefix=$REPORTS/$run
-    [ "$run" = "$MAIN" ] && prefix=$REPORTS/$MAIN-on-$FINETUNE
+    [ "$run" != "$FINETUNE" ] && prefix=$REPORTS/$run-on-$FINETUNE
     [ -f "$prefix-heldout/metrics.json" ] || "$BIN/mtarl-perception" benchmark --checkpoint "$RUNS/$run/best.pt" \
       --data "${ALL_DIRS[@]}" --split "$EXT_SPLIT" --subset test --out "$prefix-heldout" --cache-dir "$CACHE" \
       --num-workers 2 > /dev/null
@@ -155,8 +173,9 @@ print(' '.join(sys.argv[2] + '/' + g.name for g in load_plan(sys.argv[1]).own_ge
       --checkpoint "$RUNS/$run/best.pt" --data "${OWN_DIRS[@]}" --split "$EXT_SPLIT" --subset test \
       --out "$prefix-onpolicy-heldout" --cache-dir "$CACHE" --num-workers 2 > /dev/null
   done
-  compare "$REPORTS/perception-$MAIN-vs-$FINETUNE-onpolicy-heldout" "$REPORTS/$MAIN-on-$FINETUNE-onpolicy-heldout" \
-    "$REPORTS/$FINETUNE-onpolicy-heldout"
+  compared=("$REPORTS/$MAIN-on-$FINETUNE-onpolicy-heldout" "$REPORTS/$FINETUNE-onpolicy-heldout")
+  [ -n "${control:-}" ] && compared+=("$REPORTS/$control-on-$FINETUNE-onpolicy-heldout")
+  compare "$REPORTS/perception-$MAIN-vs-$FINETUNE-onpolicy-heldout" "${compared[@]}"
   [ -f "$REPORTS/$FINETUNE-heldout/error_model.json" ] || "$BIN/mtarl-policy" fit-error-model \
     --predictions "$REPORTS/$FINETUNE-heldout" --out "$REPORTS/$FINETUNE-heldout/error_model.json"
 fi

@@ -824,6 +824,7 @@ def driving_routes_v1(results: Path) -> list[str]:
 V3_DIRS = (
     "expert-ground_truth", "rule-ground_truth", "random-ground_truth", "sac_v3-ground_truth", "rule-noisy",
     "sac_v3-noisy", "sac_v3_shield-noisy", "rule-predicted", "sac_v3-predicted", "v4-rule-predicted",
+    "v4onpolicy-rule-predicted",
 )
 
 
@@ -837,7 +838,8 @@ def driving_v3(results: Path) -> list[str]:
     note = ("(density 60; ground truth / noisy 3 repeats, predicted 1; `noisy` with the error model of "
             "`perception-offsets-lane10-signal64` on the v3 held-out frames, `predicted` with that checkpoint; "
             "`v4-rule-predicted`: predicted by `perception-v4-lane10-signal64-sb32`, trained on the v4 data with "
-            "late turn-ins):"
+            "late turn-ins; `v4onpolicy-rule-predicted`: by its on-policy fine-tune "
+            "`perception-v4-lane10-signal64-sb32-onpolicy`, section perception_onpolicy):"
             + (f" Not run yet: {', '.join(f'`{a}`' for a in absent)}." if absent else ""))
     return _driving_grids(dirs, note, "How the episodes of each whole grid ended:")
 
@@ -1008,6 +1010,32 @@ def perception_v4(results: Path) -> list[str]:
             "The red flag at visible lights on those frames (standing: < 0.5 m/s):", "", light_table(reports, heldout)]
 
 
+FT_RUN = f"{V4_RUN}-onpolicy"  # V4_RUN fine-tuned on the v4 data + on-policy data (STAGE=onpolicy)
+CONTROL_RUN = f"{V4_RUN}-cont1062"  # V4_RUN fine-tuned on the v4 data alone, same steps and lr (the control)
+
+
+def perception_onpolicy(results: Path) -> list[str]:
+    """The on-policy (DAgger) step: V4_RUN fine-tuned on its data plus the frames of the rule agent driving on its
+    predictions (perception/plans/paper-session-v4-onpolicy.json), against the same fine-tune on the v4 data alone
+    (1,062 steps, lr 1e-4 cosine, both from V4_RUN's best.pt) and V4_RUN itself, on the extended split's test
+    subset (the v4 test episodes plus the on-policy test episodes) and on its on-policy test episodes alone."""
+    from perception_tables import columns_table, light_table, pose_table, provenance_table
+
+    reports = ROOT / "reports"
+    runs = {f"`{V4_RUN}`": V4_RUN + "-on-" + FT_RUN, "control (v4 data, 1,062 steps)": CONTROL_RUN + "-on-" + FT_RUN,
+            "on-policy fine-tune (1,062 steps)": FT_RUN}
+    heldout = {label: f"{name}-heldout" for label, name in runs.items()}
+    onpolicy = {label: f"{name}-onpolicy-heldout" for label, name in runs.items()}
+    _require_files([reports / d / "predictions.parquet" for d in [*heldout.values(), *onpolicy.values()]])
+    return ["The extended split's test subset (v4 test episodes + on-policy test episodes), Table I layout:", "",
+            columns_table(reports, heldout), "", "Its on-policy test episodes alone (the rule agent driving on the v4 "
+            "checkpoint, the expert as safety driver):", "", columns_table(reports, onpolicy), "",
+            "Lane heads on the extended test subset (slope of prediction on truth):", "",
+            pose_table(reports, list(heldout.values())), "", "The red flag at visible lights on those frames "
+            "(standing: < 0.5 m/s):", "", light_table(reports, list(heldout.values())), "", "Provenance:", "",
+            provenance_table(reports, [*heldout.values(), *onpolicy.values()])]
+
+
 def perception_ablation(results: Path) -> list[str]:
     from perception_tables import ablation_table
 
@@ -1063,6 +1091,10 @@ SECTIONS: dict[str, Section] = {
                              "MAIN=perception-v3-lane10-signal64 MAIN_EXTRA='--lane-weight 10 --signal-view-height 64' "
                              "MAIN_EPOCHS=5 STAGE=main (then CROSS=perception-offsets-lane10-signal64 STAGE=cross) "
                              "bash benchmarks/perception_paper_experiment.sh"),
+    "perception_onpolicy": Section(perception_onpolicy, "PLAN=perception/plans/paper-session-v4.json DATA=data/paper-"
+                                   "session-v4 MAIN=perception-v4-lane10-signal64-sb32 ONPOLICY_PLAN=perception/plans/"
+                                   "paper-session-v4-onpolicy.json FINETUNE_EPOCHS=1 STAGE=onpolicy bash "
+                                   "benchmarks/perception_paper_experiment.sh (+ the control: see BENCHMARKS.md)"),
     "perception_v4": Section(perception_v4, "PLAN=perception/plans/paper-session-v4.json DATA=data/paper-session-v4 "
                              "MAIN=perception-v4-lane10-signal64-sb32 MAIN_EXTRA='--lane-weight 10 "
                              "--signal-view-height 64 --signal-branch 32' MAIN_EPOCHS=3 STAGE=main "
