@@ -818,12 +818,13 @@ def driving_routes_v1(results: Path) -> list[str]:
 
 
 # The next generation of grids (2026-12-25), beside the published ones until it is complete: the traffic after the
-# roundabout fix (356d9f8: rows leave the Town03 roundabout within a lap), `noisy` with the error model of
-# perception-offsets-lane10-signal64 fitted on the v3 held-out frames, `predicted` with that checkpoint, SAC sac-v3
-# trained on that error model. Every grid here differs from the top level's in traffic (one coupled system).
+# roundabout fix (356d9f8: rows leave the Town03 roundabout within a lap), `noisy` with the error model of the v4
+# checkpoint (perception-v4-lane10-signal64-sb32, the policy's perception since 2026-12-25) fitted on its held-out
+# frames, SAC sac-v4 trained on that error model; `rule-predicted` with the previous checkpoint. Every grid here
+# differs from the top level's in traffic (one coupled system).
 V3_DIRS = (
-    "expert-ground_truth", "rule-ground_truth", "random-ground_truth", "sac_v3-ground_truth", "rule-noisy",
-    "sac_v3-noisy", "sac_v3_shield-noisy", "rule-predicted", "sac_v3-predicted", "v4-rule-predicted",
+    "expert-ground_truth", "rule-ground_truth", "random-ground_truth", "sac_v4-ground_truth", "rule-noisy",
+    "sac_v4-noisy", "sac_v4_shield-noisy", "rule-predicted", "sac_v4-predicted", "v4-rule-predicted",
     "v4onpolicy-rule-predicted",
 )
 
@@ -836,7 +837,9 @@ def driving_v3(results: Path) -> list[str]:
         raise MissingResult(", ".join(f"reports/driving/v3/{d}/eval_info.json" for d in V3_DIRS))
     absent = [d for d in V3_DIRS if not (base / d / "eval_info.json").is_file()]
     note = ("(density 60; ground truth / noisy 3 repeats, predicted 1; `noisy` with the error model of "
-            "`perception-offsets-lane10-signal64` on the v3 held-out frames, `predicted` with that checkpoint; "
+            "`perception-v4-lane10-signal64-sb32` fitted on its held-out frames; `sac_v4`: SAC trained on that error "
+            "model (`reports/policy/sac-v4/`), `_shield` with the safety wrapper; `rule-predicted`: predicted by the "
+            "previous checkpoint `perception-offsets-lane10-signal64`; "
             "`v4-rule-predicted`: predicted by `perception-v4-lane10-signal64-sb32`, trained on the v4 data with "
             "late turn-ins; `v4onpolicy-rule-predicted`: by its on-policy fine-tune "
             "`perception-v4-lane10-signal64-sb32-onpolicy`, section perception_onpolicy):"
@@ -1070,8 +1073,8 @@ SECTIONS: dict[str, Section] = {
                                   "--no-progress-queue-hold none]"),
     "driving_netgen": Section(driving_netgen, "STAGE=netgen bash benchmarks/policy_paper_experiment.sh"),
     "driving_hold_15_offsets": Section(driving_hold_15_offsets, "mtarl-eval run ... --no-progress-light-hold 15"),
-    "driving_v3": Section(driving_v3, "DRIVING=reports/driving/v3 DENSE=sac-v3 ERROR_MODEL=reports/perception-offsets-"
-                          "lane10-signal64-on-perception-v3-lane10-signal64-heldout/error_model.json "
+    "driving_v3": Section(driving_v3, "DRIVING=reports/driving/v3 DENSE=sac-v4 ERROR_MODEL=reports/perception-v4-"
+                          "lane10-signal64-sb32-heldout/error_model.json "
                           "STAGE=baselines|main|eval|predicted bash benchmarks/policy_paper_experiment.sh"),
     "driving_routes_v1": Section(driving_routes_v1, "(the grids before d27eb07, moved to reports/driving/routes-v1/)"),
     "driving_hold_6m": Section(driving_hold_6m, "mtarl-eval run ... --no-progress-light-hold none "
