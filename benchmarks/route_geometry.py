@@ -4,8 +4,9 @@ The world measures ``relative_angle`` (and ``lateral_distance``) against the seg
 polyline the ego is on, so every heading step between consecutive 1 m route segments is a step in the
 label that no camera image shows. For ``--routes`` seeded random routes per town this script counts
 the heading steps above 0.1 / 0.2 rad per km, the largest step, the reversed SUMO joint lanes the
-routes pass (the planner skips them; steps above 2 rad left: reversals) and how far the route lies
-from the raw lane polygon, for the raw polygon (``smoothing_sigma`` 0: the planner before the fix)
+routes pass (the planner skips them; steps above 2 rad left: reversals), the lane changes the routes
+ask for (the route-relative lateral label moves by a lane width there while the cameras see the same
+road) and how far the route lies from the raw lane polygon, for the raw polygon (``smoothing_sigma`` 0: the planner before the fix)
 against the default planner in the same run, and the same figures over the shipped route files.
 In the loop (``--loop-seeds``): the expert drives quiet Town01 / Town03 episodes with each planner,
 and the label's change from one world step to the next (|delta relative_angle| while faster than
@@ -58,13 +59,24 @@ def reversed_joints(net: RoadNetwork, route: Route) -> int:
                for a, b in zip(route.lanes, route.lanes[1:], strict=False))
 
 
+def lane_changes(net: RoadNetwork, route: Route) -> int:
+    """Steps of ``route.lanes`` onto a neighbouring lane (not a successor): the route changes lanes there, and
+    the route-relative ``lateral_distance`` label moves by a lane width over the planner's blend while the road
+    the cameras see does not change (no observation of the paper's says which lane the route wants)."""
+    return sum(b not in net.lanes[a].successors for a, b in zip(route.lanes, route.lanes[1:], strict=False))
+
+
 def figures(net: RoadNetwork, routes: list[Route], raw: list[Route] | None = None) -> dict[str, float]:
     steps = np.concatenate([heading_steps(r) for r in routes])
     km = sum(r.length for r in routes) / 1000.0
     joints = [reversed_joints(net, r) for r in routes]
+    changes = [lane_changes(net, r) for r in routes]
     out = {"routes": len(routes), "km": round(km, 2),
            "reversed_joint_lanes_passed": int(sum(joints)),
            "routes_through_reversed_joints": int(sum(j > 0 for j in joints)),
+           "lane_changes": int(sum(changes)),
+           "routes_with_lane_change": int(sum(c > 0 for c in changes)),
+           "lane_changes_per_km": round(float(sum(changes) / km), 2),
            "steps_over_0.1_rad_per_km": round(float((steps > 0.1).sum() / km), 2),
            "steps_over_0.2_rad_per_km": round(float((steps > 0.2).sum() / km), 2),
            "max_step_rad": round(float(steps.max()), 3),

@@ -520,17 +520,20 @@ def route_geometry(results: Path) -> list[str]:
             f = entry.get(kind)
             if f is None:
                 continue
+            changes = (f"{f['routes_with_lane_change']} ({num(f['lane_changes_per_km'], 2)} / km)"
+                       if "lane_changes" in f else "—")
             rows.append([town, label, str(f["routes"]), num(f["km"]), str(f["routes_through_reversed_joints"]),
-                         num(f["steps_over_0.2_rad_per_km"]), num(f["steps_over_0.1_rad_per_km"]),
+                         changes, num(f["steps_over_0.2_rad_per_km"]), num(f["steps_over_0.1_rad_per_km"]),
                          num(f["max_step_rad"], 2), str(f["reversals_left"]),
                          num(f.get("max_off_raw_polygon_m"), 2) if "max_off_raw_polygon_m" in f else "—", src])
     lines = run_lines(name, p)
     lines += [f"{p['routes_per_town']} seeded random routes of >= {p['min_length_m']:.0f} m per town "
               f"(seed {p['seed']}) and the shipped evaluation routes; heading steps between consecutive ~1 m route "
               "segments.", ""]
-    lines += table(["town", "route", "routes", "km", "through reversed joints", "steps > 0.2 rad / km",
-                    "steps > 0.1 rad / km", "max step rad", "reversals left", "max off polygon m", "source"], rows,
-                   align="|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    lines += table(["town", "route", "routes", "km", "through reversed joints", "with a lane change",
+                    "steps > 0.2 rad / km", "steps > 0.1 rad / km", "max step rad", "reversals left",
+                    "max off polygon m", "source"], rows,
+                   align="|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     loop = p.get("label_steps_in_loop", {})
     loop_rows = []
     for town, entry in loop.get("towns", {}).items():
