@@ -6,8 +6,9 @@ label that no camera image shows. For ``--routes`` seeded random routes per town
 the heading steps above 0.1 / 0.2 rad per km, the largest step, the reversed SUMO joint lanes the
 routes pass (the planner skips them; steps above 2 rad left: reversals), the lane changes the routes
 ask for (the route-relative lateral label moves by a lane width there while the cameras see the same
-road) and how far the route lies from the raw lane polygon, for the raw polygon (``smoothing_sigma`` 0: the planner before the fix)
-against the default planner in the same run, and the same figures over the shipped route files.
+road) and how far the route lies from the raw lane polygon, for the raw polygon (``smoothing_sigma`` 0:
+the planner before the fix) against the default planner in the same run, and the same figures over the
+shipped route files.
 In the loop (``--loop-seeds``): the expert drives quiet Town01 / Town03 episodes with each planner,
 and the label's change from one world step to the next (|delta relative_angle| while faster than
 2 m/s) is summarised on connectors and on lanes.

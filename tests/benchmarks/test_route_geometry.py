@@ -7,11 +7,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 
-import numpy as np  # noqa: E402
-from route_geometry import figures, lane_changes  # noqa: E402
+import numpy as np
+from route_geometry import figures, lane_changes
 
-from data_engine.sim.planner import RoutePlanner  # noqa: E402
-from data_engine.sim.towns import load_town  # noqa: E402
+from data_engine.sim.planner import RoutePlanner
+from data_engine.sim.towns import load_town
 
 
 def test_a_step_to_the_neighbour_lane_is_a_lane_change_and_a_successor_step_is_not() -> None:
