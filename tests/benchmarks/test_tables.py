@@ -80,7 +80,8 @@ FAKES: dict[str, dict] = {
                                             "routes_through_reversed_joints": 1, "steps_over_0.1_rad_per_km": 22.0,
                                             "steps_over_0.2_rad_per_km": 0.0, "max_step_rad": 0.153,
                                             "reversals_left": 0, "max_off_raw_polygon_m": 0.26,
-                                            "p99_off_raw_polygon_m": 0.18}}},
+                                            "p99_off_raw_polygon_m": 0.18, "lane_changes": 3,
+                                            "routes_with_lane_change": 1, "lane_changes_per_km": 6.0}}},
                             "label_steps_in_loop": {"seeds": 1, "steps": 10, "towns": {"town03": {
                                 "raw_polygon": {"connector": {"steps": 5, "p50_rad": 0.01, "p99_rad": 0.24,
                                                               "max_rad": 0.351}},
@@ -130,9 +131,11 @@ def test_every_speed_section_renders_its_figures_with_sources(results: Path, nam
 
 def test_route_geometry_rows_come_from_the_file(results: Path) -> None:
     text = tables.render_section("route_geometry", results)
-    raw_row = "| town03 | raw lane polygon | 2 | 0.5 | 1 | 14.0 | 40.0 | 0.59 | 0 | — | `route_geometry.json` @ abc1234"
+    # a result file from before the lane-change count shows a dash there, not a made-up 0
+    raw_row = ("| town03 | raw lane polygon | 2 | 0.5 | 1 | — | 14.0 | 40.0 | 0.59 | 0 | — | "
+               "`route_geometry.json` @ abc1234")
     assert raw_row in text
-    assert "| town03 | rounded, sigma 1.5 m | 2 | 0.5 | 1 | 0.0 | 22.0 | 0.15 | 0 | 0.26 |" in text
+    assert "| town03 | rounded, sigma 1.5 m | 2 | 0.5 | 1 | 1 (6.00 / km) | 0.0 | 22.0 | 0.15 | 0 | 0.26 |" in text
     assert "| town03 | raw lane polygon | connector | 5 | 0.0100 | 0.240 | 0.351 |" in text
     assert "| town03 | rounded | connector | 5 | 0.0100 | 0.100 | 0.126 |" in text
 
