@@ -30,7 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from _common import write_result
 
 from data_engine.sim.geometry import wrap_angle
-from data_engine.sim.planner import ROUTE_SMOOTHING_SIGMA, Route, RoutePlanner
+from data_engine.sim.planner import ROUTE_SMOOTHING_SIGMA, Route, RoutePlanner, is_lane_change
 from data_engine.sim.road_network import RoadNetwork
 from data_engine.sim.towns import load_town
 from evaluation.routes import load_routes, shipped_route_file
@@ -61,10 +61,11 @@ def reversed_joints(net: RoadNetwork, route: Route) -> int:
 
 
 def lane_changes(net: RoadNetwork, route: Route) -> int:
-    """Steps of ``route.lanes`` onto a neighbouring lane (not a successor): the route changes lanes there, and
-    the route-relative ``lateral_distance`` label moves by a lane width over the planner's blend while the road
-    the cameras see does not change (no observation of the paper's says which lane the route wants)."""
-    return sum(b not in net.lanes[a].successors for a, b in zip(route.lanes, route.lanes[1:], strict=False))
+    """Steps of ``route.lanes`` onto a neighbouring lane (the planner's ``is_lane_change``): the route changes
+    lanes there, and the route-relative ``lateral_distance`` label moves by a lane width over the planner's
+    blend while the road the cameras see does not change (no observation of the paper's says which lane the
+    route wants)."""
+    return sum(is_lane_change(net, a, b) for a, b in zip(route.lanes, route.lanes[1:], strict=False))
 
 
 def figures(net: RoadNetwork, routes: list[Route], raw: list[Route] | None = None) -> dict[str, float]:

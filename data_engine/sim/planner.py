@@ -64,6 +64,12 @@ class Route:
         return float(x), float(y), float(np.arctan2(seg[1], seg[0]))
 
 
+def is_lane_change(network: RoadNetwork, lane_from: int, lane_to: int) -> bool:
+    """Whether the route step ``lane_from`` -> ``lane_to`` changes to a same-direction neighbour lane."""
+    lane = network.lanes[lane_from]
+    return lane_to in (lane.left, lane.right)
+
+
 def turn_option(network: RoadNetwork, connector: int) -> RoadOption:
     """LEFT / RIGHT / STRAIGHT from the heading change through a connector (35 deg threshold, as
     CARLA's GlobalRoutePlanner), falling back to SUMO's ``dir`` for very short connectors."""
@@ -128,7 +134,7 @@ class RoutePlanner:
             lane_index = lanes[i]
             lane = net.lanes[lane_index]
             nxt = lanes[i + 1] if i + 1 < len(lanes) else None
-            is_change = nxt is not None and nxt in (lane.left, lane.right)
+            is_change = nxt is not None and is_lane_change(net, lane_index, nxt)
             s_to = lane.length if (goal_s is None or i < len(lanes) - 1) else min(goal_s, lane.length)
             first_point[i] = n_points
             if is_change:
