@@ -117,7 +117,7 @@ STOP_SIGN_WINDOW = 10.0  # m: a stop counts for a stop line when the car stood w
 STOP_LINE_PAST = 0.5  # m: ... or at most this far past it (a front that just touched the line)
 STOP_LATERAL_MARGIN = 1.0  # m beyond the lane's half width: the stand point must be on the line's approach
 PENDING_DECIDE_DISTANCE = 6.0  # m past a stop line by which the movement entered is decided
-PENDING_TIMEOUT = 200  # simulation steps (10 s) after which a pending crossing is decided anyway
+PENDING_TIMEOUT = 200  # simulation steps (10 s) after which a pending crossing off its route is decided anyway
 # Half the diagonal of the largest background vehicle type, with a margin: the centre-distance pre-filter of the
 # collision test (a hard-coded 4.0 m cleared the 7.5 m truck by 6 cm).
 BACKGROUND_REACH = float(np.hypot(VEHICLE_TYPES[:, 0], VEHICLE_TYPES[:, 1]).max()) / 2.0 + 0.25
@@ -399,7 +399,7 @@ class EventDetector:
 
         With a (not red) route movement: the car drives it -- no violation -- as long as its centre
         stays within half the connector's width of the route's incoming lane + connector, until
-        the centre reaches the connector's end (or PENDING_TIMEOUT steps). Connectors sharing
+        the centre reaches the connector's end (however long it stands in the corridor first). Connectors sharing
         their first metres are within a few decimetres of each other there, so which one is
         nearest to the bumper says nothing about the movement while the car tracks its route
         with an ordinary error (red team R2: 0.5 m off the centre of a green right turn, a fast
@@ -408,7 +408,8 @@ class EventDetector:
 
         Without one (the route does not leave this lane): once the front is PENDING_DECIDE_DISTANCE
         past the line (or on one candidate connector only, or after PENDING_TIMEOUT steps), the
-        nearest candidate wins.
+        nearest candidate wins. Behind the line again: dropped if the car is back in its own lane (it never
+        entered), else decided now by the nearest candidate (it turned round inside the junction).
         """
         world = self.world
         net = world.network
@@ -416,21 +417,27 @@ class EventDetector:
         front = world.ego.front
         lx, ly = self.lines.xy[pending.line]
         dx, dy = self.lines.direction[pending.line]
-        if (front[0] - lx) * dx + (front[1] - ly) * dy < 0.0:  # backed out behind the line: never entered
-            self._pending = None
+        ex, ey = world.ego.x, world.ego.y
+        line_lane = int(self.lines.lane[pending.line])
+        on_approach = net.project_to_lane(line_lane, ex, ey).distance
+        behind = (front[0] - lx) * dx + (front[1] - ly) * dy < 0.0
+        if behind and on_approach <= net.lanes[line_lane].width / 2.0:
+            self._pending = None  # back behind the line in its own lane: never entered
             return
+        # Behind the line anywhere else, the car turned round inside the junction (the ego cannot reverse): it
+        # entered it, so the nearest movement decides below (it used to be dropped as "backed out").
         timeout = world.step_count - pending.step >= PENDING_TIMEOUT
-        if pending.route is not None:
+        if pending.route is not None and not behind:
             route = net.lanes[pending.route]
-            ex, ey = world.ego.x, world.ego.y
             on_conn = net.project_to_lane(pending.route, ex, ey)
-            offset = min(on_conn.distance, net.project_to_lane(int(self.lines.lane[pending.line]), ex, ey).distance)
-            if offset <= route.width / 2.0:  # still in the route's corridor
-                if timeout or on_conn.s >= route.length - 0.5:
+            if min(on_conn.distance, on_approach) <= route.width / 2.0:  # still in the route's corridor
+                # Only the connector's end clears it: a timeout here used to, and a car that crossed the line
+                # by a metre, stood 10 s and then drove the red movement beside its green one was never judged.
+                if on_conn.s >= route.length - 0.5:
                     self._pending = None  # drove the route's movement, which was not red
                 return
         dist = sorted((net.project_to_lane(c, float(front[0]), float(front[1])).distance, c) for c in pending.codes)
-        if pending.route is None:
+        if pending.route is None and not behind:
             travelled = world.odometer - pending.odometer
             separated = len(dist) > 1 and dist[0][0] < 0.5 and dist[1][0] > 1.5
             if not (separated or travelled >= PENDING_DECIDE_DISTANCE or timeout):

@@ -94,3 +94,74 @@ def test_taking_the_red_movement_instead_of_the_green_route_is_still_a_violation
     events, _ = _light_events(world, conns, routes["r"], routes["s"], speed, 0.0)
     assert len(events) == 1
     assert events[0].impact_speed == pytest.approx(speed, abs=0.3)  # the speed at the line
+
+
+def _carry(world, route, s_from, s_to, speed, tl, steps_still=0):
+    """Carry the ego along ``route`` from ``s_from`` to ``s_to`` at ``speed`` (then stand ``steps_still``
+    steps), the light held in RED_PHASE; the light's RED_LIGHT events."""
+    events = []
+    s = s_from
+    n = int((s_to - s_from) / (speed * world.dt))
+    for k in range(n + steps_still):
+        moving = k < n
+        x, y, heading = route.point_at(s)
+        world.ego.reset(x, y, heading, speed if moving else 0.0)
+        world.signals.set_phase(tl, RED_PHASE)
+        world.invalidate()
+        result = world.step(EgoControl(0.0, -1.0 if not moving else 0.0))
+        events.extend(e for e in result.events if e.kind == EventKind.RED_LIGHT and e.other == f"light:{tl}")
+        if moving:
+            s += speed * world.dt
+    return events
+
+
+def test_standing_past_the_line_then_driving_the_red_movement_is_a_violation(scene):
+    """Crossed the line by 1 m on the green right turn (the straight beside it red), stood 15 s inside the
+    route's corridor, then drove the red straight movement. Old: the 10 s timeout cleared the crossing as
+    "drove the route's movement" while the car stood, and the red straight movement was never judged."""
+    world, conns, routes = scene
+    tl = conns["r"].tl_id
+    right, straight = routes["r"], routes["s"]
+    world.reset(0, route=right)
+    line_s = right.lane_entry_s[1]
+    front = world.ego.cfg.length / 2.0
+    world.place_ego(line_s - 15.0)
+    events = _carry(world, right, line_s - 15.0, line_s - front + 1.0, 5.0, tl, steps_still=300)
+    assert events == []  # crossed onto its green movement and standing: nothing decided yet
+    assert world.ego.speed == 0.0
+    events = _carry(world, straight, line_s - front + 1.0, straight.lane_entry_s[2] + 5.0, 5.0, tl)
+    assert len(events) == 1
+
+
+def test_standing_past_the_line_then_driving_the_green_route_movement_is_no_violation(scene):
+    """The same stand, then the route's own (green) movement: still no violation."""
+    world, conns, routes = scene
+    tl = conns["r"].tl_id
+    right = routes["r"]
+    world.reset(0, route=right)
+    line_s = right.lane_entry_s[1]
+    front = world.ego.cfg.length / 2.0
+    world.place_ego(line_s - 15.0)
+    events = _carry(world, right, line_s - 15.0, line_s - front + 1.0, 5.0, tl, steps_still=300)
+    events += _carry(world, right, line_s - front + 1.0, right.lane_entry_s[2] + 5.0, 5.0, tl)
+    assert events == []
+
+
+def test_a_crossing_carried_back_behind_the_line_in_its_own_lane_is_dropped(scene):
+    """The front 1 m over the line on a mixed phase, then carried back 5 m in its own lane before standing
+    (as a car that could reverse): it never entered the junction, and taking the red straight movement later
+    is judged by its own crossing, once."""
+    world, conns, routes = scene
+    tl = conns["r"].tl_id
+    right, straight = routes["r"], routes["s"]
+    world.reset(0, route=right)
+    line_s = right.lane_entry_s[1]
+    front = world.ego.cfg.length / 2.0
+    world.place_ego(line_s - 15.0)
+    events = _carry(world, right, line_s - 15.0, line_s - front + 1.0, 5.0, tl)
+    assert world.events._pending is not None
+    events += _carry(world, right, line_s - front - 4.0, line_s - front - 3.0, 5.0, tl, steps_still=5)
+    assert world.events._pending is None
+    assert events == []
+    events = _carry(world, straight, line_s - front - 3.0, straight.lane_entry_s[2] + 5.0, 5.0, tl)
+    assert len(events) == 1
