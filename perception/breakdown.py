@@ -131,18 +131,37 @@ def pose_scores(true: np.ndarray, pred: np.ndarray) -> dict[str, list[dict[str, 
     for name, edges in (("lateral_distance", LATERAL_BINS), ("relative_angle", ANGLE_BINS)):
         k = AFFORDANCE_INDEX[name]
         t, p = true[:, k], pred[:, k]
-        rows = []
-        for label, mask in [("all", np.ones(len(t), dtype=bool)), *_binned(np.abs(t), edges)]:
-            tm, pm = t[mask], p[mask]
-            n = int(mask.sum())
-            slope = float(np.polyfit(tm, pm, 1)[0]) if n >= 3 and tm.std() > 1e-9 else math.nan
-            rows.append({"group": label, "n": n,
-                         "mae": float(np.mean(np.abs(pm - tm))) if n else math.nan,
-                         "mean_abs_true": float(np.mean(np.abs(tm))) if n else math.nan,
-                         "mean_abs_pred": float(np.mean(np.abs(pm))) if n else math.nan,
-                         "bias_outward": float(np.mean((pm - tm) * np.sign(tm))) if n else math.nan,
-                         "slope": slope})
-        out[name] = rows
+        out[name] = [_pose_row(label, t[mask], p[mask])
+                     for label, mask in [("all", np.ones(len(t), dtype=bool)), *_binned(np.abs(t), edges)]]
+    return out
+
+
+def _pose_row(label: str, tm: np.ndarray, pm: np.ndarray) -> dict[str, Any]:
+    n = len(tm)
+    slope = float(np.polyfit(tm, pm, 1)[0]) if n >= 3 and tm.std() > 1e-9 else math.nan
+    return {"group": label, "n": n,
+            "mae": float(np.mean(np.abs(pm - tm))) if n else math.nan,
+            "mean_abs_true": float(np.mean(np.abs(tm))) if n else math.nan,
+            "mean_abs_pred": float(np.mean(np.abs(pm))) if n else math.nan,
+            "bias_outward": float(np.mean((pm - tm) * np.sign(tm))) if n else math.nan,
+            "slope": slope}
+
+
+LANE_CHANGE_GROUPS: tuple[str, str] = ("inside a lane-change blend", "elsewhere")
+
+
+def lane_change_scores(lane_change: np.ndarray, true: np.ndarray, pred: np.ndarray) -> dict[str, list[dict[str, Any]]]:
+    """Lateral offset and heading error inside the route's lane-change blends and elsewhere (the
+    :func:`pose_scores` columns). Over a blend the route the label is measured from moves across to the
+    neighbour lane while the lane markings the cameras see stay where they are; the model can only read it from
+    the route target point in the BEV, so this says whether it does."""
+    inside = np.asarray(lane_change, dtype=bool)
+    out: dict[str, list[dict[str, Any]]] = {}
+    for name in ("lateral_distance", "relative_angle"):
+        k = AFFORDANCE_INDEX[name]
+        t, p = np.asarray(true, np.float64)[:, k], np.asarray(pred, np.float64)[:, k]
+        out[name] = [_pose_row(label, t[mask], p[mask]) for label, mask in zip(LANE_CHANGE_GROUPS, (inside, ~inside),
+                                                                               strict=True)]
     return out
 
 
@@ -168,6 +187,8 @@ def compute_breakdown(frames: Mapping[str, np.ndarray], true: np.ndarray, pred: 
     towns = np.asarray(frames["town"])
     out["by_town"] = [{"group": str(t)} | group_scores(towns == t, true, pred) for t in sorted(set(towns.tolist()))]
     out["by_pose"] = pose_scores(true, pred)
+    if "lane_change" in frames:
+        out["by_lane_change"] = lane_change_scores(np.asarray(frames["lane_change"]), true, pred)
     return out
 
 
@@ -224,4 +245,14 @@ def breakdown_markdown(breakdown: Mapping[str, Any], digits: int = 2) -> list[st
         lines += ["Bias outward: mean of (pred - true) x sign(true), negative when predictions fall toward 0; slope: "
                   "least-squares slope of pred on true within the group (1 follows the truth, 0 ignores it). A "
                   "small overall MAE can hide a head that predicts ~0: look at the large-offset rows.", ""]
+    if breakdown.get("by_lane_change"):
+        lines += ["### Lane pose inside the route's lane-change blends", "",
+                  "| affordance | frames | n | MAE | mean abs(true) | mean abs(pred) | bias outward "
+                  "| slope pred on true |",
+                  "|---|---|---:|---:|---:|---:|---:|---:|"]
+        for name, rows in breakdown["by_lane_change"].items():
+            lines += [f"| `{name}` | {r['group']} | {r['n']} | {cell(r['mae'])} | {cell(r['mean_abs_true'])} | "
+                      f"{cell(r['mean_abs_pred'])} | {cell(r['bias_outward'])} | {cell(r['slope'])} |" for r in rows]
+        lines += ["", "Over a blend the route the label is measured from moves across to the neighbour lane while the "
+                  "lane markings stay where they are; only the route target point in the BEV says so.", ""]
     return lines

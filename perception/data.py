@@ -305,16 +305,22 @@ class AffordanceDataset(Dataset):
     def frame_table(self) -> dict[str, np.ndarray]:
         """Per kept sample, in dataset order: ``episode_id``, ``frame_index``, ``town``, ``vehicles``, ``speed``
         (m/s), ``fps`` (recorded frames per second), the episode's weather (``weather.<field>`` for its scalar
-        fields, and ``weather.sun_elevation_deg``) and ``affordances`` (N, 9, physical units as recorded)."""
+        fields, and ``weather.sun_elevation_deg``), ``affordances`` (N, 9, physical units as recorded) and, when
+        every episode recorded it, ``lane_change`` (bool: the frame is inside a lane-change blend of the route)."""
         cols: dict[str, list] = {"episode_id": [], "frame_index": [], "town": [], "vehicles": [], "speed": [],
                                  "fps": []}
         weather: dict[str, list] = {}
         affordances = []
+        lane_change: list[bool] | None = []
         for i, (part_id, k) in enumerate(self.index):
             part = self.parts[part_id]
             ep = self.episode_of(i)
             cols["episode_id"].append(ep.episode_id)
             cols["frame_index"].append(int(part["frame_index"][k]))
+            if lane_change is not None and ep.lane_change_frames is None:
+                lane_change = None  # an episode recorded before the field: no column at all
+            elif lane_change is not None:
+                lane_change.append(int(part["frame_index"][k]) in ep.lane_change_frames)
             cols["town"].append(ep.town)
             cols["vehicles"].append(ep.vehicles)
             cols["speed"].append(float(part["speed"][k]))
@@ -330,6 +336,8 @@ class AffordanceDataset(Dataset):
         out = {k: np.asarray(v) for k, v in cols.items()}
         out |= {k: np.asarray(v, dtype=np.float64) for k, v in weather.items() if len(v) == len(self.index)}
         out["affordances"] = np.stack(affordances) if affordances else np.zeros((0, len(AFFORDANCE_NAMES)))
+        if lane_change is not None and len(lane_change) == len(self.index):
+            out["lane_change"] = np.asarray(lane_change, dtype=bool)
         return out
 
 

@@ -68,6 +68,8 @@ class EpisodeInfo:
     fps: float = 2.0  # recorded frames per second
     weather: dict[str, Any] = field(default_factory=dict, compare=False)
     scenario: Any = field(default=None, compare=False)  # the expert's scenario record, when the data engine wrote it
+    # recorded frames inside a lane-change blend of the route; None: data written before the field existed
+    lane_change_frames: tuple[int, ...] | None = field(default=None, compare=False)
 
 
 def scene_key(town: str, vehicles: int, seed: int) -> str:
@@ -88,7 +90,9 @@ def shard_episodes(root: Path) -> list[EpisodeInfo]:
         key = scene_key(town, vehicles, seed)
         out.append(EpisodeInfo(f"{key}/r{recording}", key, town, vehicles, seed, frames, str(root.resolve()),
                                int(ep.get("episode_index", k)), float(side.get("fps", 2.0)),
-                               dict(ep.get("weather") or {}), ep.get("scenario")))
+                               dict(ep.get("weather") or {}), ep.get("scenario"),
+                               None if ep.get("lane_change_frames") is None else
+                               tuple(int(f) for f in ep["lane_change_frames"])))
     out.sort(key=lambda e: e.local_index)
     return out
 

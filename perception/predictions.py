@@ -16,6 +16,7 @@ fps                    float64   recorded frames per second of the episode (fram
 vehicles               int64     background vehicles of the episode (20 / 40 / 60)
 light_state            string    none / green / yellow / red / red_or_yellow (``perception.breakdown``)
 weather.<field>        float64   the episode's weather: ambient, diffuse, noise_std, sun_elevation_deg
+lane_change            bool      inside a lane-change blend of the route (data recorded since 2026-12-25 only)
 =====================  ========  =====================================================================
 
 Predicted distances are denormalised but not clipped (a head overshooting D shows as > 30 m).
@@ -75,6 +76,8 @@ def predictions_table(frames: Mapping[str, np.ndarray], true: np.ndarray, pred: 
         columns["light_state"] = pa.array(np.asarray(frames["light_state"]).astype(str), pa.string())
     for key in sorted(k for k in frames if k.startswith("weather.")):
         columns[key] = pa.array(np.asarray(frames[key], dtype=np.float64))
+    if "lane_change" in frames:
+        columns["lane_change"] = pa.array(np.asarray(frames["lane_change"], dtype=bool))
     return pa.table(columns)
 
 

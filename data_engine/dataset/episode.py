@@ -20,6 +20,7 @@ from data_engine.drivers import SupervisedDriver
 from data_engine.expert import ExpertDriver
 from data_engine.sensors.rig import SensorConfig, SensorFrame, SensorRig
 from data_engine.sensors.weather import WeatherConfig
+from data_engine.sim.planner import lane_change_spans
 from data_engine.sim.towns import load_town
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.world import World, WorldConfig
@@ -36,6 +37,12 @@ def frame_vectors(world: World, clean_action: tuple[float, float]) -> dict[str, 
         "observation.affordances": aff.as_array(),
         "action": np.array(clean_action, np.float32),
     }
+
+
+def in_lane_change(world: World) -> bool:
+    """Whether the ego centre's route s lies inside one of its route's lane-change blends."""
+    s = float(world.route_frame().s)
+    return any(s0 <= s < s1 for s0, s1 in lane_change_spans(world.network, world.route))
 
 
 class EpisodeRunner:
@@ -98,7 +105,10 @@ class EpisodeRunner:
             control_step()
         pending.clear()
         distance0 = world.odometer
-        for _ in range(cfg.frames_per_episode):
+        lane_change_frames: list[int] = []
+        for frame_index in range(cfg.frames_per_episode):
+            if in_lane_change(world):
+                lane_change_frames.append(frame_index)
             sensors = rig.read()  # observation at time t ...
             clean, executed = expert.act(control_dt)  # ... the expert's action at t
             frame = frame_vectors(world, (clean.steer, clean.long))
@@ -121,7 +131,10 @@ class EpisodeRunner:
                 "late_turns": expert.late_turns,
                 "world": world.config.to_dict(),
                 # The scenario mix is documented as probability bands: record what each plan forced.
-                "scenario": list(expert.scenario_log), "scenario_fallbacks": int(expert.scenario_fallbacks)}
+                "scenario": list(expert.scenario_log), "scenario_fallbacks": int(expert.scenario_fallbacks),
+                # Recorded frames whose ego is inside a lane-change blend of its route (the lateral label moves
+                # across to the neighbour lane there, which no camera shows): perception.breakdown groups by it.
+                "lane_change_frames": lane_change_frames}
         if driver is not None:
             meta["driver"] = driver.summary()
         return meta

@@ -70,6 +70,25 @@ def is_lane_change(network: RoadNetwork, lane_from: int, lane_to: int) -> bool:
     return lane_to in (lane.left, lane.right)
 
 
+def lane_change_spans(network: RoadNetwork, route: Route) -> list[tuple[float, float]]:
+    """Route-s intervals ``[s0, s1)`` of the route's lane-change blends (:meth:`RoutePlanner.build_route`).
+
+    Over a blend the route's waypoints (and the route-relative ``lateral_distance`` label) move across to the
+    neighbour lane while the road does not change. The blend's waypoints carry the new lane's tag before that
+    lane's own slice begins at its ``lane_entry_s``, so each span runs from the first waypoint tagged with the
+    new lane after the old lane's entry to the new lane's entry.
+    """
+    spans: list[tuple[float, float]] = []
+    for j in range(len(route.lanes) - 1):
+        if not is_lane_change(network, route.lanes[j], route.lanes[j + 1]):
+            continue
+        s_old, s_new = float(route.lane_entry_s[j]), float(route.lane_entry_s[j + 1])
+        tagged = np.flatnonzero((route.lane == route.lanes[j + 1]) & (route.s >= s_old) & (route.s < s_new))
+        if len(tagged):
+            spans.append((float(route.s[tagged[0]]), s_new))
+    return spans
+
+
 def turn_option(network: RoadNetwork, connector: int) -> RoadOption:
     """LEFT / RIGHT / STRAIGHT from the heading change through a connector (35 deg threshold, as
     CARLA's GlobalRoutePlanner), falling back to SUMO's ``dir`` for very short connectors."""

@@ -161,3 +161,32 @@ def test_signal_branch_feeds_the_red_light_head_from_the_strip_alone():
     with torch.no_grad():
         model(image, torch.zeros(2, 3, 64, 64))
     assert torch.equal(seen[0], image[:, :, 32:])
+
+
+def test_lane_change_rows_split_the_blend_frames_from_the_rest():
+    """A head that follows the lane markings, not the route: inside the blends it reads the offset to the nearer
+    lane centre, elsewhere it is exact; the blend rows show it and the others do not."""
+    from data_engine.affordances import AFFORDANCE_INDEX
+    from perception.breakdown import LANE_CHANGE_GROUPS, breakdown_markdown, compute_breakdown
+
+    rng = np.random.default_rng(1)
+    n = 200
+    lane_change = np.zeros(n, dtype=bool)
+    lane_change[:40] = True
+    true = np.zeros((n, 9))
+    true[:, AFFORDANCE_INDEX["lateral_distance"]] = rng.uniform(-0.2, 0.2, n)
+    for name in ("vehicle_distance", "traffic_light_distance", "stop_sign_distance", "pedestrian_distance"):
+        true[:, AFFORDANCE_INDEX[name]] = 30.0
+    pred = true.copy()
+    pred[:40, AFFORDANCE_INDEX["lateral_distance"]] += 1.75  # half a lane off inside the blends
+    frames = {"town": np.array(["town03"] * n), "lane_change": lane_change}
+    out = compute_breakdown(frames, true, pred)
+    inside, elsewhere = out["by_lane_change"]["lateral_distance"]
+    assert (inside["group"], elsewhere["group"]) == LANE_CHANGE_GROUPS
+    assert inside["n"] == 40 and elsewhere["n"] == 160
+    assert inside["mae"] == pytest.approx(1.75) and elsewhere["mae"] == 0.0
+    assert "by_lane_change" not in compute_breakdown({"town": frames["town"]}, true, pred)  # old data: no rows
+    text = "\n".join(breakdown_markdown(out))
+    assert "### Lane pose inside the route's lane-change blends" in text
+    row = next(line for line in text.splitlines() if line.startswith("| `lateral_distance` | inside"))
+    assert row.count("|") == 9 and "| 40 | 1.75 |" in row

@@ -83,3 +83,26 @@ def test_validation_split_ignores_the_seed_and_the_shard_layout(six):
     assert np.array_equal(_val_targets(one, seed=1), reference)  # --seed seeds the model, not the split
     # The same episodes in other shards (other shard-local names) are split the same way.
     assert np.array_equal(_val_targets(three, seed=0), reference)
+
+
+def test_frame_table_marks_the_recorded_lane_change_frames_and_old_data_has_no_column(tmp_path):
+    import json
+
+    from data_engine.dataset.schema import SIDECAR
+
+    cfg = ModelConfig.from_preset("cpu", **TINY)
+    data = _generate(tmp_path / "gen", seed=3, episodes=2, per_shard=2, frames=4)
+    [root] = find_shards([data])
+    side = json.loads((root / SIDECAR).read_text())
+    assert [len(e["lane_change_frames"]) <= 4 for e in side["episodes"]] == [True, True]
+    side["episodes"][0]["lane_change_frames"] = [1, 2]  # as if the ego was inside a blend at frames 1 and 2
+    side["episodes"][1]["lane_change_frames"] = []
+    (root / SIDECAR).write_text(json.dumps(side))
+    table = AffordanceDataset([root], cfg, cache_dir=tmp_path / "cache").frame_table()
+    expected = [(ep == table["episode_id"][0]) and f in (1, 2)
+                for ep, f in zip(table["episode_id"], table["frame_index"], strict=True)]
+    assert table["lane_change"].tolist() == expected and sum(expected) == 2
+    for episode in side["episodes"]:
+        del episode["lane_change_frames"]  # data written before the field
+    (root / SIDECAR).write_text(json.dumps(side))
+    assert "lane_change" not in AffordanceDataset([root], cfg, cache_dir=tmp_path / "cache").frame_table()

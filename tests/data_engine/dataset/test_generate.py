@@ -69,6 +69,7 @@ def test_round_trip_through_lerobot(generation):
     for episode in side["episodes"]:
         assert episode["scenario"][0]["scenario"] in ("stop_sign", "traffic_light", "random")
         assert episode["scenario_fallbacks"] >= 0
+        assert all(0 <= f < 10 for f in episode["lane_change_frames"])  # recorded frames inside a blend
     # The run reloads from what it saved: the manifest's and the sidecar's config are this config.
     assert GenerateConfig.from_dict(json.loads((out / "manifest.json").read_text())["config"]) == config
     assert GenerateConfig.from_dict(side["generate_config"]) == config

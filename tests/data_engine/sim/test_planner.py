@@ -141,3 +141,27 @@ def test_town03_reversed_joint_lane_is_skipped():
     assert np.all(np.diff(route.lane_entry_s) >= 0.0) and route.lane_entry_s[0] == 0.0
     raw_length = sum(net.lanes[i].length for i in lanes)
     assert route.length < raw_length - 14.0  # the 2 x 7.7 m detour is gone
+
+
+def test_lane_change_spans_cover_the_blend_to_the_neighbour_lane():
+    from data_engine.dataset.episode import in_lane_change
+    from data_engine.sim.planner import lane_change_spans
+    from tests.data_engine.sim.helpers import quiet_world
+
+    world = quiet_world("town03")
+    net, planner = world.network, world.planner
+    lane = next(ln for ln in net.lanes if ln.left is not None and ln.length > 60.0 and ln.successors)
+    changed = planner.build_route([lane.index, lane.left])
+    followed = planner.build_route([lane.index, lane.successors[0]])
+    assert lane_change_spans(net, followed) == []
+    [(s0, s1)] = lane_change_spans(net, changed)
+    assert s1 == pytest.approx(changed.lane_entry_s[1])  # ends where the new lane's own slice begins
+    assert 9.0 <= s1 - s0 <= planner.lane_change_length + 1e-6
+    # The route moves by about a lane width across the span, measured against the old lane's centre.
+    for s, expect in ((s0 - 2.0, 0.0), (s1 + 1.0, lane.width)):
+        x, y, _ = changed.point_at(s)
+        assert net.project_to_lane(lane.index, x, y).distance == pytest.approx(expect, abs=0.5)
+    world.reset(0, route=changed)
+    for s, inside in ((s0 - 3.0, False), (0.5 * (s0 + s1), True), (s1 + 3.0, False)):
+        world.place_ego(s)
+        assert in_lane_change(world) is inside
