@@ -69,6 +69,8 @@ sparse=${SPARSE//-/_}
 export HF_HUB_OFFLINE=1 MPLBACKEND=Agg JAX_PLATFORMS=cpu
 [ -f "$ERROR_MODEL" ] || { echo "error: $ERROR_MODEL missing (benchmarks/perception_paper_experiment.sh STAGE=main fits it)" >&2; exit 2; }
 read -r -a towns <<< "$TOWNS"
+# TRAIN_EXTRA: more mtarl-policy train options for the main run (sac-v5: "--start-pose-probability 0.5").
+read -r -a train_extra <<< "${TRAIN_EXTRA:-}"
 read -r -a densities <<< "$DENSITIES"
 
 train() {  # train RUN EXTRA...
@@ -102,7 +104,7 @@ grid() {  # grid OUT AGENT OBSERVATION EXTRA...
 }
 
 if [ "$STAGE" = all ] || [ "$STAGE" = main ]; then
-  train "$DENSE"
+  train "$DENSE" "${train_extra[@]}"
   publish "$DENSE" "$DENSE"
 fi
 if [ "$STAGE" = all ] || [ "$STAGE" = baselines ]; then  # the privileged expert, the rule agent and random

@@ -152,6 +152,17 @@ class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
     replan_min_length: float = option(250.0, "m, routes planned at the destination; not given: "
                                              "min(250, --route-min-length)")
     map_seed: int = option(0, "props (buildings, parked cars) of the town")
+    # Start-pose augmentation (training only; evaluation grids start centred): sac-v4 stopped 0.8-1.8 m right of
+    # its route, 0.2-0.4 rad off heading, behind a creeping lead and kept braking there once the road cleared
+    # (42 of its 57 ground-truth no_progress, benchmarks/no_progress_causes.py). A standing car off-centre is a
+    # state random routes almost never start in, so the critic never learned that driving out of it pays.
+    start_pose_probability: float = option(0.0, "share of episodes that start standing off the route's centre "
+                                                "(a uniform lateral offset and heading error; random "
+                                                "routes only, a given route starts as given; training "
+                                                "augmentation)")
+    start_lateral_max: float = option(1.8, "m, the largest start offset (--start-pose-probability); halved "
+                                           "until the pose is neither off-road nor off-lane")
+    start_heading_max: float = option(0.45, "rad, the largest start heading error (--start-pose-probability)")
     perception_device: str = option("cpu", "torch device of the perception model (--observation predicted)")
     # SensorConfig.to_dict() of the rig for "predicted"; None: the sensors the checkpoint's training data
     # was recorded with (its shards' meta/mtarl.json), else the rig's defaults (with a warning).
@@ -175,6 +186,15 @@ class EnvConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io.config_f
         for name in ("route_min_length", "replan_min_length"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"EnvConfig.{name} must be > 0 m, got {getattr(self, name)!r}")
+        if not 0.0 <= self.start_pose_probability <= 1.0:
+            raise ValueError(f"EnvConfig.start_pose_probability must lie in [0, 1], got "
+                             f"{self.start_pose_probability!r}")
+        for name in ("start_lateral_max", "start_heading_max"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"EnvConfig.{name} must be >= 0, got {getattr(self, name)!r}")
+        if self.start_heading_max >= math.pi / 3:
+            raise ValueError(f"EnvConfig.start_heading_max must be < pi/3 rad (beyond it the lane runs against the "
+                             f"car: off-lane), got {self.start_heading_max!r}")
         if self.sensors is not None and not isinstance(self.sensors, dict):
             raise ValueError(f"EnvConfig.sensors must be a SensorConfig dict or None, got "
                              f"{type(self.sensors).__name__}")
@@ -299,6 +319,7 @@ class DrivingEnv(gym.Env):
             self.world.reset(episode_seed, route=route)
         except RouteError as exc:
             raise RouteError(f"{self.config.town}: {exc}") from exc
+        self.start_pose = self._perturb_start(episode_seed) if route is None else (0.0, 0.0)
         self._rng = np.random.default_rng([episode_seed, 0x5EED])
         if self.config.observation == "noisy":
             self._noise = self._noise_model.sampler(np.random.default_rng([episode_seed, 0x401]))
@@ -321,6 +342,31 @@ class DrivingEnv(gym.Env):
         self._last_obs = obs
         info = self._info(aff, truth, observed, events=[], termination=None, terms=None, shield=False)
         return obs, info
+
+    def _perturb_start(self, episode_seed: int) -> tuple[float, float]:
+        """With ``start_pose_probability``, put the standing ego off the route's start: (lateral m, heading rad).
+
+        Its own generator (the episode seed's ``0x57A7`` stream), so every other draw of the episode is the same
+        with and without the augmentation. An offset that leaves the car off-road or off-lane (a kerb, the
+        oncoming lane) is halved, three times at most, then dropped: the episode must not end at its first step.
+        """
+        cfg = self.config
+        if cfg.start_pose_probability <= 0.0:
+            return 0.0, 0.0
+        rng = np.random.default_rng([episode_seed, 0x57A7])
+        draw = rng.random(3)
+        if draw[0] >= cfg.start_pose_probability:
+            return 0.0, 0.0
+        lateral = float((2.0 * draw[1] - 1.0) * cfg.start_lateral_max)
+        heading = float((2.0 * draw[2] - 1.0) * cfg.start_heading_max)
+        world = self.world
+        for _ in range(4):
+            world.place_ego(0.0, lateral, heading)
+            if not any(world.events.footprint_status()):
+                return lateral, heading
+            lateral, heading = lateral / 2.0, heading / 2.0
+        world.place_ego(0.0)
+        return 0.0, 0.0
 
     def sync(self) -> np.ndarray:
         """Re-read the world after a harness moved the ego or the route outside :meth:`step`; the new observation.

@@ -489,23 +489,28 @@ class EventDetector:
         """
         world = self.world
         ego = world.ego
-        net = world.network
-        frame = world.route_frame()
-        route_lane = net.lanes[int(world.extended_route.lane[world.track_index])]
-        probes = JUNCTION_OFF_LANE_PROBES if route_lane.is_connector else OFF_LANE_PROBES
-        off_road = False
-        off_lane = False
-        if not self._footprint_on_route_lane(frame, route_lane.width / 2.0, probes):
-            under = net.surface_lanes_at(ego.x, ego.y, margin=0.25)
-            if not np.any(net.lane_kind[under] != LaneKind.PARKING):  # parking lanes / shoulders are not road
-                off_road = not self.in_junction_area(ego.x, ego.y)
-            else:
-                off_lane = self._in_oncoming_lane(route_lane.index if route_lane.is_connector else None, probes)
+        off_road, off_lane = self.footprint_status()
         if off_road and not self.off_road:
             events.append(Event(EventKind.OFF_ROAD, world.step_count, ego.speed))
         if off_lane and not self.off_lane:
             events.append(Event(EventKind.OFF_LANE, world.step_count, ego.speed))
         self.off_road, self.off_lane = off_road, off_lane
+
+    def footprint_status(self) -> tuple[bool, bool]:
+        """(off_road, off_lane) of the ego where it stands now, by :meth:`surface`'s rules, without recording
+        anything (a harness placing the ego checks a pose with it before driving from it)."""
+        world = self.world
+        ego = world.ego
+        net = world.network
+        frame = world.route_frame()
+        route_lane = net.lanes[int(world.extended_route.lane[world.track_index])]
+        probes = JUNCTION_OFF_LANE_PROBES if route_lane.is_connector else OFF_LANE_PROBES
+        if self._footprint_on_route_lane(frame, route_lane.width / 2.0, probes):
+            return False, False
+        under = net.surface_lanes_at(ego.x, ego.y, margin=0.25)
+        if not np.any(net.lane_kind[under] != LaneKind.PARKING):  # parking lanes / shoulders are not road
+            return not self.in_junction_area(ego.x, ego.y), False
+        return False, self._in_oncoming_lane(route_lane.index if route_lane.is_connector else None, probes)
 
     def _probe_points(self, probes: tuple[tuple[float, float], ...] = OFF_LANE_PROBES) -> np.ndarray:
         ego = self.world.ego

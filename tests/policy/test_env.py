@@ -299,3 +299,37 @@ def test_sparse_shaping_drops_only_the_rule_term_near_a_stop_sign() -> None:
     assert sparse["reward_rule"] == 0.0
     for term in ("lane", "speed", "smooth", "prog", "event"):
         assert sparse[f"reward_{term}"] == pytest.approx(dense[f"reward_{term}"])
+
+
+def test_start_pose_augmentation_puts_the_standing_car_off_centre_on_a_legal_pose() -> None:
+    """Training augmentation against the pose lock: with probability 1 every random-route episode starts
+    standing off the route's centre, on a pose that is neither off-road nor off-lane; the same seed gives the
+    same pose; a given route (the evaluation's) and probability 0 start centred; the traffic is the same draw."""
+    with pytest.raises(ValueError, match="start_pose_probability"):
+        EnvConfig(start_pose_probability=1.5)
+    with pytest.raises(ValueError, match="start_heading_max"):
+        EnvConfig(start_heading_max=1.2)
+    env = make(start_pose_probability=1.0)
+    plain = make()
+    poses = []
+    for seed in range(6):
+        _, info = env.reset(seed=seed)
+        lateral, heading = env.start_pose
+        poses.append((lateral, heading))
+        assert info["speed_mps"] == 0.0
+        assert not any(env.world.events.footprint_status())
+        if lateral != 0.0:
+            # the observation shows the offset: lateral_distance / 2 m and relative_angle / (pi/4), signed
+            assert abs(info["affordances"]["lateral_distance"] - lateral) < 0.3
+        _, plain_info = plain.reset(seed=seed)
+        assert plain.start_pose == (0.0, 0.0) and abs(plain_info["affordances"]["lateral_distance"]) < 0.3
+        np.testing.assert_allclose(env.world.traffic.pos, plain.world.traffic.pos)  # other draws untouched
+        *_, step_info = env.step(np.array([0.0, 0.3], dtype=np.float32))
+        assert step_info["termination"] not in ("off_road", "off_lane")
+    assert sum(abs(lat) > 0.3 for lat, _ in poses) >= 4, poses
+    assert len({round(h, 6) for _, h in poses}) == len(poses)
+    env.reset(seed=2)
+    assert env.start_pose == poses[2]
+    route = env.world.route
+    env.reset(seed=2, options={"route": route})
+    assert env.start_pose == (0.0, 0.0)
