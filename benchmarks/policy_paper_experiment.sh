@@ -124,7 +124,7 @@ if [ "$STAGE" = all ] || [ "$STAGE" = eval ]; then
     "$DRIVING/$dense-ground_truth" > /dev/null
 fi
 if [ "$STAGE" = sparse ]; then
-  train "$SPARSE" --reward sparse
+  train "$SPARSE" --reward sparse "${train_extra[@]}"
   publish "$SPARSE" "$SPARSE"
   "$BIN/mtarl-policy" plot --run "dense=$RUNS/$DENSE" --run "sparse=$RUNS/$SPARSE" \
     --out "$REPORTS/policy/$SPARSE/reward_curves_dense_vs_sparse.png"
