@@ -828,7 +828,7 @@ def driving_routes_v1(results: Path) -> list[str]:
 V3_DIRS = (
     "expert-ground_truth", "rule-ground_truth", "random-ground_truth", "sac_v4-ground_truth", "rule-noisy",
     "sac_v4-noisy", "sac_v4_shield-noisy", "rule-predicted", "sac_v4-predicted", "v4-rule-predicted",
-    "v4onpolicy-rule-predicted",
+    "v4onpolicy-rule-predicted", "sac_v5-ground_truth", "sac_v5-noisy", "sac_v5_shield-noisy", "sac_v5_sparse-noisy",
 )
 
 
@@ -841,7 +841,9 @@ def driving_v3(results: Path) -> list[str]:
     absent = [d for d in V3_DIRS if not (base / d / "eval_info.json").is_file()]
     note = ("(density 60; ground truth / noisy 3 repeats, predicted 1; `noisy` with the error model of "
             "`perception-v4-lane10-signal64-sb32` fitted on its held-out frames; `sac_v4`: SAC trained on that error "
-            "model (`reports/policy/sac-v4/`), `_shield` with the safety wrapper; `rule-predicted`: predicted by the "
+            "model (`reports/policy/sac-v4/`), `_shield` with the safety wrapper; `sac_v5`: the same run with the "
+            "start-pose augmentation against the pose lock (`--start-pose-probability 0.5`, `reports/policy/sac-v5/`), "
+            "`sac_v5_sparse` its sparse-reward twin (Table VII); `rule-predicted`: predicted by the "
             "previous checkpoint `perception-offsets-lane10-signal64`; "
             "`v4-rule-predicted`: predicted by `perception-v4-lane10-signal64-sb32`, trained on the v4 data with "
             "late turn-ins; `v4onpolicy-rule-predicted`: by its on-policy fine-tune "
