@@ -348,7 +348,9 @@ class DrivingEnv(gym.Env):
 
         Its own generator (the episode seed's ``0x57A7`` stream), so every other draw of the episode is the same
         with and without the augmentation. An offset that leaves the car off-road or off-lane (a kerb, the
-        oncoming lane) is halved, three times at most, then dropped: the episode must not end at its first step.
+        oncoming lane) or overlapping anything (a parked car beside the lane: 7 of 200 town03 starts ended at their
+        first step before this check) is halved, three times at most, then dropped: the episode must not end at its
+        first step.
         """
         cfg = self.config
         if cfg.start_pose_probability <= 0.0:
@@ -362,7 +364,7 @@ class DrivingEnv(gym.Env):
         world = self.world
         for _ in range(4):
             world.place_ego(0.0, lateral, heading)
-            if not any(world.events.footprint_status()):
+            if not any(world.events.footprint_status()) and not world.events.ego_overlaps_anything():
                 return lateral, heading
             lateral, heading = lateral / 2.0, heading / 2.0
         world.place_ego(0.0)

@@ -224,52 +224,85 @@ class EventDetector:
     def collisions(self, events: list[Event], prev_speed: float) -> None:
         world = self.world
         ego = world.ego
-        cfg = ego.cfg
         step = world.step_count
-        ego_r = math.hypot(cfg.length, cfg.width) / 2.0
         contacts: set[tuple[str, int]] = set()
         # Plain floats (math.hypot): no BLAS call on the step's float path (R3: nothing here may depend on
         # memory alignment or thread settings; np.dot of 1-D arrays, for one, does on this CPU).
         ego_vx, ego_vy = math.cos(ego.yaw) * ego.speed, math.sin(ego.yaw) * ego.speed
         tr = world.traffic
-        if tr.n:
-            near = np.nonzero((tr.x - ego.x) ** 2 + (tr.y - ego.y) ** 2 < (BACKGROUND_REACH + ego_r) ** 2)[0]
-            if len(near):
-                hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, tr.x[near], tr.y[near],
-                                             tr.yaw[near], tr.length[near], tr.width[near])
-                for i in near[hit]:
-                    contacts.add(("vehicle", int(i)))
-                    if ("vehicle", int(i)) not in self.contacts:
-                        yaw_i, speed_i = float(tr.yaw[i]), float(tr.speed[i])
-                        relative = math.hypot(ego_vx - math.cos(yaw_i) * speed_i, ego_vy - math.sin(yaw_i) * speed_i)
-                        events.append(Event(EventKind.COLLISION_VEHICLE, step, relative, f"vehicle:{int(i)}"))
-        for ped in world.pedestrians.active:
+        for i in self._vehicle_hits():
+            contacts.add(("vehicle", int(i)))
+            if ("vehicle", int(i)) not in self.contacts:
+                yaw_i, speed_i = float(tr.yaw[i]), float(tr.speed[i])
+                relative = math.hypot(ego_vx - math.cos(yaw_i) * speed_i, ego_vy - math.sin(yaw_i) * speed_i)
+                events.append(Event(EventKind.COLLISION_VEHICLE, step, relative, f"vehicle:{int(i)}"))
+        for ped, lx, ly in self._pedestrian_hits():
+            key = ("pedestrian", ped.ped_id)
+            contacts.add(key)
+            if key not in self.contacts:
+                closing = _pedestrian_closing_speed(ego, ped, lx, ly)
+                events.append(Event(EventKind.COLLISION_PEDESTRIAN, step, closing, f"pedestrian:{ped.ped_id}"))
+        static = world.all_static()
+        for k in self._static_hits():
+            kind = PropKind(int(static.kind[k]))
+            key = ("static", int(k))
+            contacts.add(key)
+            if key not in self.contacts:
+                event_kind = EventKind.COLLISION_VEHICLE if kind == PropKind.PARKED_CAR else \
+                    EventKind.COLLISION_OTHER
+                events.append(Event(event_kind, step, max(ego.speed, prev_speed), f"{kind.name.lower()}:{int(k)}"))
+        self.contacts = contacts
+
+    def ego_overlaps_anything(self) -> bool:
+        """Whether the ego's box overlaps a background vehicle, a walker or a prop where it stands now, without
+        recording a contact (a harness placing the ego checks a pose with it before driving from it)."""
+        return bool(len(self._vehicle_hits()) or self._pedestrian_hits() or len(self._static_hits()))
+
+    def _ego_reach(self) -> float:
+        cfg = self.world.ego.cfg
+        return math.hypot(cfg.length, cfg.width) / 2.0
+
+    def _vehicle_hits(self) -> np.ndarray:
+        """Indices of the background vehicles whose box overlaps the ego's."""
+        world = self.world
+        ego, tr = world.ego, world.traffic
+        if not tr.n:
+            return np.zeros(0, dtype=np.int64)
+        near = np.nonzero((tr.x - ego.x) ** 2 + (tr.y - ego.y) ** 2 < (BACKGROUND_REACH + self._ego_reach()) ** 2)[0]
+        if not len(near):
+            return near
+        hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, ego.cfg.length, ego.cfg.width, tr.x[near], tr.y[near],
+                                     tr.yaw[near], tr.length[near], tr.width[near])
+        return near[hit]
+
+    def _pedestrian_hits(self) -> list[tuple[Pedestrian, float, float]]:
+        """The active walkers inside the ego's box (grown by their radius), with their (forward, left) offset in
+        the ego's frame."""
+        ego = self.world.ego
+        cfg = ego.cfg
+        hits = []
+        for ped in self.world.pedestrians.active:
             dx, dy = ped.x - ego.x, ped.y - ego.y
             lx = math.cos(ego.yaw) * dx + math.sin(ego.yaw) * dy
             ly = -math.sin(ego.yaw) * dx + math.cos(ego.yaw) * dy
             if abs(lx) <= cfg.length / 2 + PEDESTRIAN_RADIUS and abs(ly) <= cfg.width / 2 + PEDESTRIAN_RADIUS:
-                key = ("pedestrian", ped.ped_id)
-                contacts.add(key)
-                if key not in self.contacts:
-                    closing = _pedestrian_closing_speed(ego, ped, lx, ly)
-                    events.append(Event(EventKind.COLLISION_PEDESTRIAN, step, closing, f"pedestrian:{ped.ped_id}"))
+                hits.append((ped, lx, ly))
+        return hits
+
+    def _static_hits(self) -> np.ndarray:
+        """Indices (into ``world.all_static()``) of the props whose box overlaps the ego's."""
+        world = self.world
+        ego = world.ego
         static = world.all_static()
-        if len(static):
-            near, radius = world.static_near_ego()
-            near = near[np.hypot(static.x[near] - ego.x, static.y[near] - ego.y) < radius[near] + ego_r]
-            if len(near):
-                hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, cfg.length, cfg.width, static.x[near],
-                                             static.y[near], static.yaw[near], static.length[near], static.width[near])
-                for k in near[hit]:
-                    kind = PropKind(int(static.kind[k]))
-                    key = ("static", int(k))
-                    contacts.add(key)
-                    if key not in self.contacts:
-                        event_kind = EventKind.COLLISION_VEHICLE if kind == PropKind.PARKED_CAR else \
-                            EventKind.COLLISION_OTHER
-                        events.append(Event(event_kind, step, max(ego.speed, prev_speed),
-                                            f"{kind.name.lower()}:{int(k)}"))
-        self.contacts = contacts
+        if not len(static):
+            return np.zeros(0, dtype=np.int64)
+        near, radius = world.static_near_ego()
+        near = near[np.hypot(static.x[near] - ego.x, static.y[near] - ego.y) < radius[near] + self._ego_reach()]
+        if not len(near):
+            return near
+        hit = oriented_boxes_overlap(ego.x, ego.y, ego.yaw, ego.cfg.length, ego.cfg.width, static.x[near],
+                                     static.y[near], static.yaw[near], static.length[near], static.width[near])
+        return near[hit]
 
     def background_collisions(self) -> None:
         """Count new contacts between background vehicles (should stay zero)."""
