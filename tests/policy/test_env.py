@@ -317,7 +317,7 @@ def test_start_pose_augmentation_puts_the_standing_car_off_centre_on_a_legal_pos
         lateral, heading = env.start_pose
         poses.append((lateral, heading))
         assert info["speed_mps"] == 0.0
-        assert not any(env.world.events.footprint_status())
+        assert not any(env.world.events.footprint_status()) and not env.world.events.ego_overlaps_anything()
         if lateral != 0.0:
             # the observation shows the offset: lateral_distance / 2 m and relative_angle / (pi/4), signed
             assert abs(info["affordances"]["lateral_distance"] - lateral) < 0.3
@@ -333,3 +333,25 @@ def test_start_pose_augmentation_puts_the_standing_car_off_centre_on_a_legal_pos
     route = env.world.route
     env.reset(seed=2, options={"route": route})
     assert env.start_pose == (0.0, 0.0)
+
+
+def test_ego_overlaps_anything_sees_a_car_under_the_ego_and_records_nothing() -> None:
+    env = make(num_vehicles=6)
+    env.reset(seed=1)
+    world = env.world
+    assert not world.events.ego_overlaps_anything()
+    tr = world.traffic
+    world.ego.reset(float(tr.x[0]), float(tr.y[0]), float(tr.yaw[0]), 0.0)  # on top of background car 0
+    assert world.events.ego_overlaps_anything()
+    assert world.events.contacts == set()  # a query, not a contact: the next step still reports the collision
+
+
+def test_start_pose_never_lands_on_a_parked_car_in_town03() -> None:
+    """Town03 episode 84's drawn start pose (1.44 m right, 0.41 rad) overlaps a parked car: the first step
+    used to end the episode with collision_vehicle at 0 km/h, whatever the agent did."""
+    env = DrivingEnv(EnvConfig(town="town03", num_vehicles=0, pedestrians=False, start_pose_probability=1.0))
+    env.reset(seed=84)
+    assert env.start_pose != (0.0, 0.0)
+    assert not env.world.events.ego_overlaps_anything()
+    *_, info = env.step(np.array([0.0, -1.0], dtype=np.float32))
+    assert info["termination"] is None, info["events"]
