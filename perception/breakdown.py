@@ -44,6 +44,10 @@ SUN_BINS: tuple[float, ...] = (0.0, 35.0, 55.0, 90.0)  # WeatherConfig.sun_eleva
 LIGHT_STATES: tuple[str, ...] = ("none", "green", "yellow", "red", "red_or_yellow")
 LATERAL_BINS: tuple[float, ...] = (0.0, 0.2, 0.5, 1.0, math.inf)  # |true lateral offset| (m)
 ANGLE_BINS: tuple[float, ...] = (0.0, 0.03, 0.1, 0.3, math.inf)  # |true relative angle| (rad)
+DETECTION_BINS: tuple[float, ...] = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, LOOKAHEAD_DISTANCE, LOOKAHEAD_DISTANCE)
+"""True-distance edges (m) of :func:`distance_detection`; the repeated D is the group with nothing within D."""
+ABSENT_MARGIN = 3.0
+"""m: a predicted distance at or beyond D - 3 m reads as "nothing within D" (the label of an absent object is D)."""
 CONTINUITY_M: tuple[float, float] = (-1.0, 8.0)  # d(prev) - d(now) of one light over one frame at <= 12 m/s, 2 Hz
 
 
@@ -147,6 +151,39 @@ def _pose_row(label: str, tm: np.ndarray, pm: np.ndarray) -> dict[str, Any]:
             "slope": slope}
 
 
+def distance_detection(true: np.ndarray, pred: np.ndarray) -> dict[str, list[dict[str, Any]]]:
+    """Per distance affordance and true-distance bin: is an object within D *ranged* or *missed*?
+
+    A distance head trained with MSE on a target that is D for "nothing there" and the distance otherwise can
+    hedge toward D where it cannot tell whether the object is there (the lead in the path corridor 15 m ahead),
+    and its MAE then mixes two failures that need different cures: a ranging error and a missed object. Per
+    group: n, MAE (prediction clipped to D, as Table I), the median absolute error, the share read as absent
+    (prediction >= D - :data:`ABSENT_MARGIN`: for objects closer than D - 3 m a miss; in the last bin before D
+    partly a correct reading; in the "none within D" group the correct reading, so 100 minus it is the phantom
+    rate), the median prediction, and the MAE over the frames not read as absent.
+    """
+    true = np.asarray(true, dtype=np.float64)
+    pred = np.asarray(pred, dtype=np.float64)
+    absent_at = LOOKAHEAD_DISTANCE - ABSENT_MARGIN
+    out: dict[str, list[dict[str, Any]]] = {}
+    for name in DISTANCE_NAMES:
+        k = AFFORDANCE_INDEX[name]
+        rows = []
+        for label, mask in _binned(true[:, k], DETECTION_BINS):
+            t, p = true[mask, k], pred[mask, k]
+            err = np.abs(np.minimum(p, LOOKAHEAD_DISTANCE) - t)
+            ranged = p < absent_at
+            n = int(mask.sum())
+            rows.append({"group": label, "n": n,
+                         "mae": float(err.mean()) if n else math.nan,
+                         "median_abs_error": float(np.median(err)) if n else math.nan,
+                         "read_absent_pct": 100.0 * float(np.mean(~ranged)) if n else math.nan,
+                         "median_pred": float(np.median(p)) if n else math.nan,
+                         "mae_ranged": float(err[ranged].mean()) if ranged.any() else math.nan})
+        out[name] = rows
+    return out
+
+
 LANE_CHANGE_GROUPS: tuple[str, str] = ("inside a lane-change blend", "elsewhere")
 
 
@@ -187,6 +224,7 @@ def compute_breakdown(frames: Mapping[str, np.ndarray], true: np.ndarray, pred: 
     towns = np.asarray(frames["town"])
     out["by_town"] = [{"group": str(t)} | group_scores(towns == t, true, pred) for t in sorted(set(towns.tolist()))]
     out["by_pose"] = pose_scores(true, pred)
+    out["by_detection"] = distance_detection(true, pred)
     if "lane_change" in frames:
         out["by_lane_change"] = lane_change_scores(np.asarray(frames["lane_change"]), true, pred)
     return out
@@ -245,6 +283,8 @@ def breakdown_markdown(breakdown: Mapping[str, Any], digits: int = 2) -> list[st
         lines += ["Bias outward: mean of (pred - true) x sign(true), negative when predictions fall toward 0; slope: "
                   "least-squares slope of pred on true within the group (1 follows the truth, 0 ignores it). A "
                   "small overall MAE can hide a head that predicts ~0: look at the large-offset rows.", ""]
+    if breakdown.get("by_detection"):
+        lines += detection_markdown(breakdown["by_detection"], digits)
     if breakdown.get("by_lane_change"):
         lines += ["### Lane pose inside the route's lane-change blends", "",
                   "| affordance | frames | n | MAE | mean abs(true) | mean abs(pred) | bias outward "
@@ -255,4 +295,25 @@ def breakdown_markdown(breakdown: Mapping[str, Any], digits: int = 2) -> list[st
                       f"{cell(r['mean_abs_pred'])} | {cell(r['bias_outward'])} | {cell(r['slope'])} |" for r in rows]
         lines += ["", "Over a blend the route the label is measured from moves across to the neighbour lane while the "
                   "lane markings stay where they are; only the route target point in the BEV says so.", ""]
+    return lines
+
+
+def detection_markdown(detection: Mapping[str, list[Mapping[str, Any]]], digits: int = 2) -> list[str]:
+    """The markdown section of :func:`distance_detection`'s result."""
+
+    def cell(value: Any) -> str:
+        return "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
+
+    lines = ["### Distances: ranged or missed, by the true distance (m)", "",
+             "| affordance | true distance | n | MAE | median abs error | read as absent % | median prediction "
+             "| MAE when not read as absent |",
+             "|---|---|---:|---:|---:|---:|---:|---:|"]
+    for name, rows in detection.items():
+        lines += [f"| `{name}` | {r['group']} | {r['n']} | {cell(r['mae'])} | {cell(r['median_abs_error'])} | "
+                  f"{cell(r['read_absent_pct'])} | {cell(r['median_pred'])} | {cell(r['mae_ranged'])} |"
+                  for r in rows if r["n"]]
+    lines += ["", f"Read as absent: predicted at or beyond D - {ABSENT_MARGIN:g} m (an absent object's label is D). "
+              "Closer than that it is a missed object, not a ranging error; in the last bin before D it is partly a "
+              "correct reading; in the group with nothing within D it is the correct reading (100 minus it: "
+              "phantoms).", ""]
     return lines

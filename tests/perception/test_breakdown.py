@@ -190,3 +190,29 @@ def test_lane_change_rows_split_the_blend_frames_from_the_rest():
     assert "### Lane pose inside the route's lane-change blends" in text
     row = next(line for line in text.splitlines() if line.startswith("| `lateral_distance` | inside"))
     assert row.count("|") == 9 and "| 40 | 1.75 |" in row
+
+
+def test_distance_detection_separates_a_missed_lead_from_a_ranging_error():
+    """A head that ranges leads within 10 m exactly, reads every lead beyond as absent (29 m) and puts 2 of 4
+    empty frames at 20 m: the MAE of the 10-15 m bin is the miss, the ranged MAE of the near bins is 0, and the
+    "none" group's read-as-absent share is 50 % (50 % phantoms)."""
+    from perception.breakdown import breakdown_markdown, compute_breakdown, distance_detection
+
+    k = AFFORDANCE_INDEX["vehicle_distance"]
+    true = np.full((10, len(AFFORDANCE_NAMES)), 30.0)
+    true[:, [AFFORDANCE_INDEX[n] for n in ("lateral_distance", "relative_angle", "red_light", "stop_sign",
+                                           "hazard_stop")]] = 0.0
+    pred = true.copy()
+    true[:6, k] = [3.0, 4.0, 7.0, 12.0, 13.0, 14.0]
+    pred[:6, k] = [3.0, 4.0, 7.0, 29.0, 29.0, 31.0]  # unclipped overshoot beyond D still reads as absent
+    pred[6:8, k] = 20.0
+    rows = {r["group"]: r for r in distance_detection(true, pred)["vehicle_distance"]}
+    assert rows["0–5"]["n"] == 2 and rows["0–5"]["mae"] == 0.0 and rows["0–5"]["read_absent_pct"] == 0.0
+    assert rows["10–15"]["n"] == 3 and rows["10–15"]["read_absent_pct"] == 100.0
+    assert rows["10–15"]["mae"] == pytest.approx(((29 - 12) + (29 - 13) + (30 - 14)) / 3)  # clipped to D
+    assert np.isnan(rows["10–15"]["mae_ranged"])
+    none = rows["= 30 (none within D)"]
+    assert none["n"] == 4 and none["read_absent_pct"] == 50.0 and none["median_pred"] == 25.0
+    frames = {"town": np.array(["town01"] * 10)}
+    text = "\n".join(breakdown_markdown(compute_breakdown(frames, true, pred)))
+    assert "### Distances: ranged or missed" in text and "| `vehicle_distance` | 10–15 | 3 |" in text

@@ -1,0 +1,86 @@
+"""Ranged or missed: the distance heads of a benchmarked perception checkpoint, from its ``predictions.parquet``.
+
+    .venv/bin/python benchmarks/distance_detection.py reports/perception-v4-lane10-signal64-sb32-heldout
+
+writes ``<report>/distance_detection.json`` (per distance affordance and 5 m bin of the true distance: n, MAE,
+median error, the share read as absent, the median prediction, the MAE of the frames not read as absent;
+:func:`perception.breakdown.distance_detection`), its markdown table on stdout and
+``<report>/distance_detection.png`` (share read as absent by the true distance, one line per affordance). Reports
+benchmarked since 2026-12-25 have the same table in their ``report.md``; this reads older ones without their
+checkpoint. The figures come from the report's own frames, so the reference of the result is the report itself:
+its ``metrics.json`` provenance (checkpoint sha256, data fingerprint, git SHA) is copied into the JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks._common import write_result
+from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE
+from perception.breakdown import ABSENT_MARGIN, detection_markdown, distance_detection
+from perception.predictions import read_predictions
+
+PROVENANCE_KEYS = ("checkpoint_sha256", "data_fingerprint", "git_sha")
+
+
+def detection_of_report(report: Path) -> dict[str, Any]:
+    """:func:`distance_detection` of the report's predictions, with the report's provenance."""
+    frame = read_predictions(report)
+    true = frame[[f"true.{n}" for n in AFFORDANCE_NAMES]].to_numpy(dtype=np.float64)
+    pred = frame[[f"pred.{n}" for n in AFFORDANCE_NAMES]].to_numpy(dtype=np.float64)
+    metrics_path = report / "metrics.json"
+    metrics = json.loads(metrics_path.read_text()) if metrics_path.is_file() else {}
+    return {"report": str(report), "frames": len(frame), "absent_margin_m": ABSENT_MARGIN,
+            "lookahead_m": LOOKAHEAD_DISTANCE,
+            "report_provenance": {k: metrics.get(k) for k in PROVENANCE_KEYS},
+            "by_distance": distance_detection(true, pred)}
+
+
+def plot(path: Path, detection: dict[str, list[dict[str, Any]]], title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.0, 4.0))
+    for name, rows in detection.items():
+        within = [r for r in rows if r["n"] and "none" not in r["group"]]
+        ax.plot([r["group"] for r in within], [r["read_absent_pct"] for r in within], marker="o",
+                label=f"{name} (n={sum(r['n'] for r in within)})")
+    ax.set_xlabel("true distance (m)")
+    ax.set_ylabel(f"read as absent % (pred >= D - {ABSENT_MARGIN:g} m)")
+    ax.set_ylim(-2, 102)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("report", type=Path, help="a perception report directory with predictions.parquet")
+    args = parser.parse_args(argv)
+    try:
+        result = detection_of_report(args.report)
+    except (FileNotFoundError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    write_result(args.report / "distance_detection.json", result, benchmark="distance_detection",
+                 reference="the report's own frames and predictions (report_provenance names the checkpoint)")
+    plot(args.report / "distance_detection.png", result["by_distance"], args.report.name)
+    print("\n".join(detection_markdown(result["by_distance"])))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
