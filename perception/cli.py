@@ -27,6 +27,8 @@ def _train_config(args: argparse.Namespace):
         overrides["signal_view_rows"] = tuple(args.signal_view_rows)
     if args.signal_branch:
         overrides["signal_branch"] = args.signal_branch
+    if args.distance_presence:
+        overrides["distance_presence"] = True
     return dataclasses.replace(config_from_args(TrainConfig, given), model_overrides=overrides)
 
 
@@ -158,6 +160,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--signal-branch", type=int, default=0, metavar="CHANNELS",
                    help="a small CNN of CHANNELS features on the signal view strip, feeding the red-light head "
                         "(needs --signal-view-height; 0 off)")
+    p.add_argument("--distance-presence", action="store_true",
+                   help="an 'object within D' head beside each distance head; the distance is D where it says "
+                        "absent (ModelConfig.distance_presence)")
     p.set_defaults(func=_cmd_train)
     p = sub.add_parser("benchmark", help="metrics.json + report.md (paper Table I) + plots; --compare for Table III")
     p.add_argument("--checkpoint")

@@ -79,6 +79,13 @@ class ModelConfig(DictConfig):  # to_dict (asdict) / from_dict (config_io: bev a
     # red in 59-75 % of the frames with the green lamp 40 px wide in the strip (reports/perception-v3-*), so the
     # lamp's colour gets a direct path (global max pooling keeps "a lit red blob anywhere in the strip").
     signal_branch: int = 0
+    # Presence heads (off by default): beside each of the four distance heads a 2-logit "object within D" head
+    # (cross-entropy, like the flags); the distance head is trained by MSE on the frames whose object is within D
+    # only, and the output is D where presence < 0.5. One MSE over a target that is D for "nothing there" let the
+    # vehicle head hedge: on the v4 held-out frames it read 61-81 % of the leads 10-25 m ahead as absent, its
+    # frames with no lead at 29.0 m (median), and those misses are 62 % of its within-D MAE
+    # (benchmarks/distance_detection.py).
+    distance_presence: bool = False
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:

@@ -38,16 +38,26 @@ def affordance_loss(outputs: dict, target: torch.Tensor, class_weights: dict[str
                     lane_weight: float = 1.0) -> tuple[torch.Tensor, dict[str, float]]:
     """sum_c lambda_c CE + sum_r lambda_r MSE over the 9 heads (targets normalised, spec order).
 
-    lambda_r is ``mse_weight``, times ``lane_weight`` for the two lane heads (``LANE_HEADS``).
+    lambda_r is ``mse_weight``, times ``lane_weight`` for the two lane heads (``LANE_HEADS``). A distance head with
+    a presence head (``ModelConfig.distance_presence``: ``outputs["presence"]``) is trained by ``ce_weight`` x CE
+    of "object within D" (normalised target < 1) plus ``mse_weight`` x MSE of its ungated output over the samples
+    with the object within D (0 in a batch without any); its part is the sum of both.
     """
     parts: dict[str, torch.Tensor] = {}
     for name in CATEGORICAL_NAMES:
         y = target[:, AFFORDANCE_INDEX[name]].round().long()
         parts[name] = ce_weight * F.cross_entropy(outputs["logits"][name].float(), y, weight=class_weights.get(name))
+    presence = outputs.get("presence", {})
     for name in REGRESSION_NAMES:
         y = target[:, AFFORDANCE_INDEX[name]]
         weight = mse_weight * (lane_weight if name in LANE_HEADS else 1.0)
-        parts[name] = weight * F.mse_loss(outputs["regression"][name].float(), y)
+        if name in presence:
+            within = y < 1.0 - 1e-6  # min(d, D) / D: exactly 1 when nothing is within D
+            raw = outputs["regression_raw"][name].float()
+            mse = F.mse_loss(raw[within], y[within]) if bool(within.any()) else raw.sum() * 0.0
+            parts[name] = weight * mse + ce_weight * F.cross_entropy(presence[name].float(), within.long())
+        else:
+            parts[name] = weight * F.mse_loss(outputs["regression"][name].float(), y)
     total = torch.stack(list(parts.values())).sum()
     return total, {k: float(v.detach()) for k, v in parts.items()}
 

@@ -13,6 +13,7 @@ import torch
 from torch import Tensor, nn
 
 from data_engine.affordances import AFFORDANCES, CATEGORICAL_NAMES, REGRESSION_NAMES
+from perception.metrics import DISTANCE_NAMES
 
 NUM_CLASSES = 2
 
@@ -24,9 +25,18 @@ def _mlp(in_features: int, hidden: int, out_features: int) -> nn.Sequential:
 class AffordanceHeads(nn.Module):
     """``z`` (B, latent) -> ``{"logits": {name: (B, 2)}, "regression": {name: (B,)}}`` in spec order."""
 
-    def __init__(self, latent_dim: int, hidden: int, extra_features: dict[str, int] | None = None) -> None:
-        """``extra_features``: per categorical head, the size of features it takes beside ``z`` (see forward)."""
+    def __init__(self, latent_dim: int, hidden: int, extra_features: dict[str, int] | None = None,
+                 presence: tuple[str, ...] = ()) -> None:
+        """``extra_features``: per categorical head, the size of features it takes beside ``z`` (see forward).
+        ``presence``: distance heads that get a 2-logit "object within D" head (``ModelConfig.distance_presence``):
+        their ``regression`` output is the distance head's where presence >= 0.5 and 1 (= D) elsewhere; the
+        output then also holds ``presence`` (the logits) and ``regression_raw`` (the distance heads ungated, which
+        the loss trains on the frames with the object within D)."""
         super().__init__()
+        not_distances = set(presence) - set(DISTANCE_NAMES)
+        if not_distances:
+            raise ValueError(f"presence heads for fields that are not distances: {sorted(not_distances)}")
+        self.presence = nn.ModuleDict({name: _mlp(latent_dim, hidden, NUM_CLASSES) for name in presence})
         extra = dict(extra_features or {})
         unknown = set(extra) - set(CATEGORICAL_NAMES)
         if unknown:
@@ -49,4 +59,12 @@ class AffordanceHeads(nn.Module):
         for name, head in self.regression.items():
             raw = head(z).squeeze(-1)
             regression[name] = raw.tanh() if self.symmetric[name] else raw.sigmoid()
-        return {"logits": logits, "regression": regression}
+        if not self.presence:
+            return {"logits": logits, "regression": regression}
+        presence = {name: head(z) for name, head in self.presence.items()}
+        gated = dict(regression)
+        for name, presence_logits in presence.items():
+            # logit 1 > logit 0 <=> softmax probability of "within D" > 0.5
+            within = presence_logits[:, 1] > presence_logits[:, 0]
+            gated[name] = torch.where(within, regression[name], torch.ones_like(regression[name]))
+        return {"logits": logits, "regression": gated, "regression_raw": regression, "presence": presence}

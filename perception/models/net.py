@@ -10,6 +10,7 @@ import torch
 from torch import Tensor, nn
 
 from perception.config import ModelConfig
+from perception.metrics import DISTANCE_NAMES
 from perception.models.backbone import BEV_CHANNELS, IMAGE_CHANNELS, FusionBackbone, ImageBackbone
 from perception.models.heads import AffordanceHeads
 
@@ -69,7 +70,8 @@ class AffordanceNet(nn.Module):
         if config.signal_branch:
             self.signal = SignalBranch(config.signal_branch)
             extra["red_light"] = self.signal.out_features
-        self.heads = AffordanceHeads(config.latent_dim, config.head_hidden, extra)
+        self.heads = AffordanceHeads(config.latent_dim, config.head_hidden, extra,
+                                     presence=DISTANCE_NAMES if config.distance_presence else ())
 
     @property
     def uses_bev(self) -> bool:

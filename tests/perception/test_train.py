@@ -324,3 +324,62 @@ def test_init_from_fine_tunes_from_a_checkpoint_and_rejects_another_model(tiny_d
     with pytest.raises(ValueError, match="does not match"):
         train(_config(tiny_data, tmp_path / "other", max_steps=1, init_from=str(tmp_path / "base" / "last.pt"),
                       model_overrides=_overrides() | {"signal_view_height": 32}))
+
+
+def test_distance_presence_gates_the_output_and_masks_the_distance_loss():
+    """The presence head decides "within D"; the distance head is trained only where the object is within D (an
+    absent frame's ungated output gets no gradient), and the output is D (1.0 normalised) where presence says
+    absent."""
+    from data_engine.affordances import AFFORDANCE_INDEX, CATEGORICAL_NAMES, REGRESSION_NAMES
+    from perception.metrics import DISTANCE_NAMES
+    from perception.models.heads import AffordanceHeads
+    from perception.train import affordance_loss
+
+    with pytest.raises(ValueError, match="not distances"):
+        AffordanceHeads(16, 8, presence=("lateral_distance",))
+    torch.manual_seed(0)
+    heads = AffordanceHeads(16, 8, presence=DISTANCE_NAMES)
+    z = torch.randn(6, 16)
+    last = heads.presence["vehicle_distance"][2]
+    with torch.no_grad():  # vehicle_distance's presence logits (0, 0): a tie is "absent"
+        last.weight.zero_()
+        last.bias.zero_()
+    out = heads(z)
+    assert set(out) == {"logits", "regression", "regression_raw", "presence"}
+    assert torch.equal(out["regression"]["vehicle_distance"], torch.ones(6))
+    assert not torch.equal(out["regression_raw"]["vehicle_distance"], torch.ones(6))
+    assert torch.equal(out["regression"]["lateral_distance"], out["regression_raw"]["lateral_distance"])
+    with torch.no_grad():  # logits (0, 1): "within D", the distance head's own output
+        last.bias[1] = 1.0
+    out = heads(z)
+    assert torch.equal(out["regression"]["vehicle_distance"], out["regression_raw"]["vehicle_distance"])
+
+    n_fields = len(CATEGORICAL_NAMES) + len(REGRESSION_NAMES)
+    target = torch.rand(6, n_fields) * 0.9
+    k = AFFORDANCE_INDEX["vehicle_distance"]
+    target[3:, k] = 1.0  # nothing within D in the last three
+    raw = {n: torch.full((6,), 0.5, requires_grad=True) for n in REGRESSION_NAMES}
+    outputs = {"logits": {n: torch.zeros(6, 2) for n in CATEGORICAL_NAMES},
+               "regression": {n: r.detach() for n, r in raw.items()}, "regression_raw": raw,
+               "presence": {n: torch.zeros(6, 2) for n in DISTANCE_NAMES}}
+    _, parts = affordance_loss(outputs, target, {})
+    mse = float(((0.5 - target[:3, k]) ** 2).mean())
+    assert parts["vehicle_distance"] == pytest.approx(mse + float(np.log(2.0)), rel=1e-5)  # MSE within D + CE
+    total, _ = affordance_loss(outputs, target, {})
+    total.backward()
+    grad = raw["vehicle_distance"].grad
+    assert bool((grad[:3] != 0).all()) and bool((grad[3:] == 0).all())
+    target[:, k] = 1.0  # a batch without any lead: CE only, still differentiable
+    _, parts = affordance_loss(outputs, target, {})
+    assert parts["vehicle_distance"] == pytest.approx(float(np.log(2.0)), rel=1e-5)
+
+
+def test_distance_presence_trains_saves_and_predicts(tiny_data, tmp_path):
+    run = tmp_path / "run"
+    train(_config(tiny_data, run, max_steps=3, model_overrides=_overrides() | {"distance_presence": True}))
+    predictor = Predictor.from_checkpoint(run / "last.pt")
+    assert predictor.config.distance_presence and len(predictor.model.heads.presence) == 4
+    ds = AffordanceDataset(find_shards([tiny_data]), predictor.config)
+    batch = torch.utils.data.default_collate([ds[0], ds[1]])
+    pred = predictor.predict_tensors(batch["image"], batch["bev"])
+    assert pred.shape == (2, 9) and np.isfinite(pred).all()
