@@ -73,8 +73,15 @@ class EpisodeRunner:
         self._cache.clear()
         self._drivers.clear()
 
-    def run(self, spec: EpisodeSpec, on_frame, progress=None) -> dict:
-        """Drive one episode; ``on_frame(frame_dict, sensor_frame, world, events)`` is called per recorded frame."""
+    def run(self, spec: EpisodeSpec, on_frame, progress=None, render: bool = True) -> dict:
+        """Drive one episode; ``on_frame(frame_dict, sensor_frame, world, events)`` is called per recorded frame.
+
+        ``render=False`` replays the episode's world and expert without reading the sensors (``sensor_frame`` is
+        None, the frame has no images or LiDAR): the same states, since the rig only observes the world (analyses
+        of recorded episodes, e.g. ``benchmarks/lead_classes.py``; not with an on-policy driver, which acts on
+        the sensors)."""
+        if not render and self._drivers.get((spec.town, spec.vehicles)) is not None:
+            raise ValueError("EpisodeRunner.run(render=False): an on-policy driver acts on the sensors")
         cfg = self.config
         world, rig, expert = self.get(spec.town, spec.vehicles)
         driver = self._drivers.get((spec.town, spec.vehicles))
@@ -109,12 +116,13 @@ class EpisodeRunner:
         for frame_index in range(cfg.frames_per_episode):
             if in_lane_change(world):
                 lane_change_frames.append(frame_index)
-            sensors = rig.read()  # observation at time t ...
+            sensors = rig.read() if render else None  # observation at time t ...
             clean, executed = expert.act(control_dt)  # ... the expert's action at t
             frame = frame_vectors(world, (clean.steer, clean.long))
-            for name, image in sensors.images.items():
-                frame[f"observation.images.{name}"] = image
-            frame["observation.lidar.range"] = sensors.lidar.range_image
+            if sensors is not None:
+                for name, image in sensors.images.items():
+                    frame[f"observation.images.{name}"] = image
+                frame["observation.lidar.range"] = sensors.lidar.range_image
             executed = executed_control(executed, sensors)
             on_frame(frame, sensors, world, list(pending))
             pending.clear()

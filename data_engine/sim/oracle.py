@@ -122,10 +122,15 @@ class Oracle:
         """Whether the lead vehicle within D is a (moving) background vehicle, not a parked car."""
         return self._perception()[2]
 
-    def _perception(self) -> tuple[Affordances, float, bool]:
+    def lead_index(self) -> int | None:
+        """The lead within D that ``vehicle_distance`` measures: a background vehicle's index (< ``traffic.n``),
+        or ``traffic.n + k`` for the k-th parked car (``_parked_cars``); None without a lead within D."""
+        return self._perception()[3]
+
+    def _perception(self) -> tuple[Affordances, float, bool, int | None]:
         return self._cached("affordances", self._compute_affordances)
 
-    def _compute_affordances(self) -> tuple[Affordances, float, bool]:
+    def _compute_affordances(self) -> tuple[Affordances, float, bool, int | None]:
         world = self.world
         ego = world.ego
         net = world.network
@@ -175,6 +180,7 @@ class Oracle:
         vehicle_distance = D
         lead_speed = 0.0
         lead_background = False
+        lead_index: int | None = None
         reach = D + half + 8.0
         near_tr = np.nonzero(np.hypot(tr.x - ego.x, tr.y - ego.y) < reach)[0]
         near_pk = np.nonzero(np.hypot(parked[0] - ego.x, parked[1] - ego.y) < reach)[0]
@@ -200,6 +206,7 @@ class Oracle:
                     vehicle_distance = float(min(max(gap[k], 0.0), D))
                     lead = int(near[k])
                     if gap[k] < D:  # the box window reaches past D; a lead beyond D is no lead
+                        lead_index = lead
                         lead_background = lead < tr.n
                         lead_speed = float(tr.speed[lead]) if lead_background else 0.0
         pedestrian_distance = D
@@ -244,7 +251,7 @@ class Oracle:
             hazard_stop=hazard_stop, command=int(route.command[idx]) if len(route.command) else int(
                 RoadOption.LANEFOLLOW),
             speed_limit=float(lane_now.speed_limit), in_junction=bool(lane_now.is_connector), target_point=target)
-        return value, lead_speed, lead_background
+        return value, lead_speed, lead_background, lead_index
 
     def _parked_cars(self) -> np.ndarray:
         """(5, P) x, y, yaw, length, width of the parked cars among the static props.

@@ -275,3 +275,27 @@ def test_expert_overrides_reach_the_manifest_and_a_resume_keeps_them(tmp_path, c
     assert "--expert" in err and "offset_rat" in err
     assert cli.main([*base, "--resume", "--expert", "offset_rate"]) == 2
     assert "KEY=VALUE" in capsys.readouterr().err
+
+
+def test_a_replay_without_sensors_reproduces_the_recorded_states(generation):
+    """EpisodeRunner.run(render=False) (benchmarks/lead_classes.py replays benchmarked episodes with it): the rig
+    only observes the world, so the replayed affordances and poses are the recorded ones, bit for bit."""
+    config, out, manifest = generation
+    shard = plan_shards(config)[0]
+    recorded_aff = _columns(out / manifest["shards"][0]["name"], "observation.affordances")
+    recorded_pose = _columns(out / manifest["shards"][0]["name"], "observation.pose")
+    replayed_aff, replayed_pose = [], []
+
+    def on_frame(frame, sensors, world, events) -> None:
+        assert sensors is None and not any(k.startswith("observation.images") for k in frame)
+        replayed_aff.append(np.asarray(frame["observation.affordances"], dtype=np.float64))
+        replayed_pose.append(np.asarray(frame["observation.pose"], dtype=np.float64))
+
+    runner = EpisodeRunner(config)
+    try:
+        for spec in shard.episodes:
+            runner.run(spec, on_frame, render=False)
+    finally:
+        runner.close()
+    np.testing.assert_array_equal(np.stack(replayed_aff), recorded_aff)
+    np.testing.assert_array_equal(np.stack(replayed_pose), recorded_pose)
