@@ -27,6 +27,9 @@
 #     MAIN_EPOCHS=5 STAGE=main bash benchmarks/perception_paper_experiment.sh   # image-only at the same budget
 #   PLAN=... DATA=data/paper-session-offsets MAIN=perception-offsets-signal64 MAIN_EXTRA="--signal-view-height 64" \
 #     MAIN_EPOCHS=5 STAGE=main bash benchmarks/perception_paper_experiment.sh   # the signal-view strip, same budget
+#   PLAN=perception/plans/paper-session-v4.json DATA=data/paper-session-v4 MAIN=perception-v4-presence MAIN_EPOCHS=3 \
+#     MAIN_EXTRA="--lane-weight 10 --signal-view-height 64 --signal-branch 32 --distance-presence" STAGE=main \
+#     bash benchmarks/perception_paper_experiment.sh   # the presence heads' A/B against the v4 recipe (BENCHMARKS.md)
 #   PLAN=perception/plans/smoke.json TINY=1 DATA=/tmp/smoke RUNS=/tmp/smoke/runs REPORTS=/tmp/smoke/reports \
 #     BUDGET=2 MAIN_EPOCHS=1 bash benchmarks/perception_paper_experiment.sh   # smoke test in minutes
 # Disk: the preprocessed caches are ~117 KB/frame for the cpu default (8.6 GB for the pool), ~270 KB/frame

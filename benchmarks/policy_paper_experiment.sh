@@ -27,6 +27,9 @@
 # REPORTS/policy/DENSE and REPORTS/policy/SPARSE. The first main run (2026-12-24 morning, 6 m hold window, the
 # error model of perception-main) was DENSE=sac-noisy: reports/policy/sac-noisy-dense, reports/driving/hold-6m/.
 #
+# TRAIN_EXTRA adds mtarl-policy train options to the main and the sparse run: sac-v5 (2026-12-25) is sac-v4 with
+# TRAIN_EXTRA="--start-pose-probability 0.5" (half the training episodes start standing off the route's centre,
+# against sac-v4's pose lock; policy/README.md), DENSE=sac-v5 SPARSE=sac-v5-sparse.
 #   bash benchmarks/policy_paper_experiment.sh                       # main + eval (+ predicted with PERCEPTION)
 #   PERCEPTION=runs/perception-offsets/best.pt STAGE=predicted bash benchmarks/policy_paper_experiment.sh
 #   STAGE=sparse bash benchmarks/policy_paper_experiment.sh          # one stage: main | baselines | eval | sparse |
