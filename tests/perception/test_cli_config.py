@@ -19,7 +19,7 @@ def test_train_options_are_the_config_fields() -> None:
     sub = next(a for a in build_parser()._subparsers._group_actions if a.dest == "command").choices["train"]
     options = {s for a in sub._actions for s in a.option_strings} - {"-h", "--help"}
     assert options == {flag for _, flag, _ in cli_fields(TrainConfig)} | {
-        "--image-size", "--signal-view-height", "--signal-view-rows", "--signal-branch"}
+        "--image-size", "--signal-view-height", "--signal-view-rows", "--signal-branch", "--distance-presence"}
     assert "--towns" in options and "--train-towns" not in options and "--model-overrides" not in options
     assert "lambda of each categorical (CE) head (default: 1.0)" in " ".join(sub.format_help().split())
 
