@@ -115,17 +115,22 @@ def _carry(world, route, s_from, s_to, speed, tl, steps_still=0):
     return events
 
 
+def _at_the_right_turn(scene):
+    """The ego on the green right turn's route, 15 m before its stop line: (world, light id, right route,
+    straight route, the line's route s, the ego's half length)."""
+    world, conns, routes = scene
+    right = routes["r"]
+    world.reset(0, route=right)
+    line_s = right.lane_entry_s[1]
+    world.place_ego(line_s - 15.0)
+    return world, conns["r"].tl_id, right, routes["s"], line_s, world.ego.cfg.length / 2.0
+
+
 def test_standing_past_the_line_then_driving_the_red_movement_is_a_violation(scene):
     """Crossed the line by 1 m on the green right turn (the straight beside it red), stood 15 s inside the
     route's corridor, then drove the red straight movement. Old: the 10 s timeout cleared the crossing as
     "drove the route's movement" while the car stood, and the red straight movement was never judged."""
-    world, conns, routes = scene
-    tl = conns["r"].tl_id
-    right, straight = routes["r"], routes["s"]
-    world.reset(0, route=right)
-    line_s = right.lane_entry_s[1]
-    front = world.ego.cfg.length / 2.0
-    world.place_ego(line_s - 15.0)
+    world, tl, right, straight, line_s, front = _at_the_right_turn(scene)
     events = _carry(world, right, line_s - 15.0, line_s - front + 1.0, 5.0, tl, steps_still=300)
     assert events == []  # crossed onto its green movement and standing: nothing decided yet
     assert world.ego.speed == 0.0
@@ -135,13 +140,7 @@ def test_standing_past_the_line_then_driving_the_red_movement_is_a_violation(sce
 
 def test_standing_past_the_line_then_driving_the_green_route_movement_is_no_violation(scene):
     """The same stand, then the route's own (green) movement: still no violation."""
-    world, conns, routes = scene
-    tl = conns["r"].tl_id
-    right = routes["r"]
-    world.reset(0, route=right)
-    line_s = right.lane_entry_s[1]
-    front = world.ego.cfg.length / 2.0
-    world.place_ego(line_s - 15.0)
+    world, tl, right, _, line_s, front = _at_the_right_turn(scene)
     events = _carry(world, right, line_s - 15.0, line_s - front + 1.0, 5.0, tl, steps_still=300)
     events += _carry(world, right, line_s - front + 1.0, right.lane_entry_s[2] + 5.0, 5.0, tl)
     assert events == []
@@ -151,13 +150,7 @@ def test_a_crossing_carried_back_behind_the_line_in_its_own_lane_is_dropped(scen
     """The front 1 m over the line on a mixed phase, then carried back 5 m in its own lane before standing
     (as a car that could reverse): it never entered the junction, and taking the red straight movement later
     is judged by its own crossing, once."""
-    world, conns, routes = scene
-    tl = conns["r"].tl_id
-    right, straight = routes["r"], routes["s"]
-    world.reset(0, route=right)
-    line_s = right.lane_entry_s[1]
-    front = world.ego.cfg.length / 2.0
-    world.place_ego(line_s - 15.0)
+    world, tl, right, straight, line_s, front = _at_the_right_turn(scene)
     events = _carry(world, right, line_s - 15.0, line_s - front + 1.0, 5.0, tl)
     assert world.events._pending is not None
     events += _carry(world, right, line_s - front - 4.0, line_s - front - 3.0, 5.0, tl, steps_still=5)
