@@ -27,6 +27,7 @@ from benchmarks._common import write_result
 from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE
 from perception.breakdown import ABSENT_MARGIN, detection_markdown, distance_detection
 from perception.predictions import read_predictions
+from perception.report import plot_detection
 
 PROVENANCE_KEYS = ("checkpoint_sha256", "data_fingerprint", "git_sha")
 
@@ -44,28 +45,6 @@ def detection_of_report(report: Path) -> dict[str, Any]:
             "by_distance": distance_detection(true, pred)}
 
 
-def plot(path: Path, detection: dict[str, list[dict[str, Any]]], title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7.0, 4.0))
-    for name, rows in detection.items():
-        within = [r for r in rows if r["n"] and "none" not in r["group"]]
-        ax.plot([r["group"] for r in within], [r["read_absent_pct"] for r in within], marker="o",
-                label=f"{name} (n={sum(r['n'] for r in within)})")
-    ax.set_xlabel("true distance (m)")
-    ax.set_ylabel(f"read as absent % (pred >= D - {ABSENT_MARGIN:g} m)")
-    ax.set_ylim(-2, 102)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("report", type=Path, help="a perception report directory with predictions.parquet")
@@ -77,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     write_result(args.report / "distance_detection.json", result, benchmark="distance_detection",
                  reference="the report's own frames and predictions (report_provenance names the checkpoint)")
-    plot(args.report / "distance_detection.png", result["by_distance"], args.report.name)
+    plot_detection(args.report / "distance_detection.png", result["by_distance"], args.report.name)
     print("\n".join(detection_markdown(result["by_distance"])))
     return 0
 

@@ -274,6 +274,27 @@ def _plot_mae_by_distance(path: Path, by_bin: Mapping[str, list[tuple[float, flo
     fig.savefig(path)
 
 
+def plot_detection(path: Path, detection: Mapping[str, list[Mapping[str, Any]]], title: str = "") -> None:
+    """Share of the objects within D read as absent, by true distance, one line per distance head
+    (:func:`perception.breakdown.distance_detection`'s rows)."""
+    from perception.breakdown import ABSENT_MARGIN
+
+    fig = _new_figure(7.0, 4.0)
+    ax = fig.add_subplot(1, 1, 1)
+    for name, rows in detection.items():
+        within = [r for r in rows if r["n"] and "none" not in str(r["group"])]
+        ax.plot([str(r["group"]) for r in within], [r["read_absent_pct"] for r in within], marker="o",
+                label=f"{name} (n={sum(r['n'] for r in within)})")
+    ax.set_xlabel("true distance (m)")
+    ax.set_ylabel(f"read as absent % (pred >= D - {ABSENT_MARGIN:g} m)")
+    ax.set_ylim(-2, 102)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    if title:
+        ax.set_title(title, fontsize=9)
+    fig.savefig(path)
+
+
 def _plot_scatter(path: Path, pred: np.ndarray, true: np.ndarray, name: str) -> None:
     field = FIELDS[name]
     pred_p, true_p = field.denormalise(pred), field.denormalise(true)
@@ -361,6 +382,9 @@ def write_report(out_dir: Path, metrics: Mapping[str, Any], predictions: Mapping
         for name, (pred, true) in regressions.items():
             _plot_scatter(stage / f"scatter_{name}.png", pred, true, name)
             plots.append(f"scatter_{name}.png")
+        if breakdown and breakdown.get("by_detection"):
+            plot_detection(stage / "distance_detection.png", breakdown["by_detection"])
+            plots.append("distance_detection.png")
 
         extra = dict(write_extra(stage)) if write_extra is not None else {}
         payload = {

@@ -90,6 +90,10 @@ def test_report_has_breakdowns_and_an_error_gallery(report):
     assert breakdown["by_town"][0]["positives.hazard_stop"] == payload["metrics"]["count.hazard_stop.1"]
     text = (out / "report.md").read_text()
     assert "## Breakdowns" in text and "by light state" in text and "By weather: ambient" in text
+    # ranged or missed: every frame in one bin per distance head, and its plot in the report
+    assert sum(row["n"] for row in breakdown["by_detection"]["vehicle_distance"]) == 20
+    assert "### Distances: ranged or missed" in text and "distance_detection.png" in text
+    assert (out / "distance_detection.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for name in CATEGORICAL_NAMES:
         t, p = frame[f"true.{name}"].to_numpy(), frame[f"pred.{name}"].to_numpy()
         for kind, count in (("fn", int(((t == 1) & (p == 0)).sum())), ("fp", int(((t == 0) & (p == 1)).sum()))):
