@@ -17,6 +17,9 @@ and whether it stands (< 0.5 m/s). Joined with the report's ``predictions.parque
 and true-distance bin, n, MAE, the share read as absent (``perception.breakdown.ABSENT_MARGIN``) and the median
 prediction. The replay is checked against the recording: the replayed ``vehicle_distance`` must equal the
 recorded truth (``replay_check`` in the JSON; a frame that differs by more than 0.05 m is left out and counted).
+The same replay says for every frame whether the ego is inside a lane-change blend of its route
+(``data_engine.dataset.episode.in_lane_change``), which data recorded before 2026-12-25 lacks: ``lane_change``
+holds :func:`perception.breakdown.lane_change_scores` of the report's lateral and heading predictions.
 Writes ``<report>/lead_classes.json``.
 """
 
@@ -36,8 +39,8 @@ from tqdm import tqdm
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmarks._common import write_result
-from data_engine.affordances import LOOKAHEAD_DISTANCE
-from perception.breakdown import ABSENT_MARGIN
+from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE
+from perception.breakdown import ABSENT_MARGIN, lane_change_scores
 from perception.predictions import read_predictions
 
 LEAD_KINDS = ("same_road", "past_a_junction", "crossing_or_oncoming", "parked")
@@ -96,8 +99,9 @@ def lead_kind(world) -> dict[str, Any] | None:
 
 
 def replay_episode(config, spec, frame_indices: set[int]) -> dict[int, dict[str, Any]]:
-    """Per wanted recorded frame: the replayed vehicle_distance and the lead's kind."""
-    from data_engine.dataset.episode import EpisodeRunner
+    """Per wanted recorded frame: the replayed vehicle_distance, the lead's kind and whether the ego is inside
+    a lane-change blend."""
+    from data_engine.dataset.episode import EpisodeRunner, in_lane_change
 
     runner = EpisodeRunner(config)
     out: dict[int, dict[str, Any]] = {}
@@ -106,7 +110,8 @@ def replay_episode(config, spec, frame_indices: set[int]) -> dict[int, dict[str,
     def on_frame(frame, sensors, world, events) -> None:
         index = next(counter)
         if index in frame_indices:
-            out[index] = {"vehicle_distance": float(world.affordances().vehicle_distance), "lead": lead_kind(world)}
+            out[index] = {"vehicle_distance": float(world.affordances().vehicle_distance), "lead": lead_kind(world),
+                          "lane_change": in_lane_change(world)}
 
     try:
         runner.run(spec, on_frame, render=False)
@@ -150,6 +155,10 @@ def markdown(summary: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _affordances(frame, prefix: str) -> np.ndarray:
+    return frame[[f"{prefix}.{n}" for n in AFFORDANCE_NAMES]].to_numpy(dtype=np.float64)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("report", type=Path, help="a perception report directory with predictions.parquet")
@@ -159,10 +168,8 @@ def main(argv: list[str] | None = None) -> int:
         frame = read_predictions(args.report)
         sources = episode_sources(args.plan)
         wanted: dict[str, set[int]] = collections.defaultdict(set)
-        for episode_id, index, true in zip(frame["episode_id"], frame["frame_index"],
-                                           frame["true.vehicle_distance"], strict=True):
-            if true < LOOKAHEAD_DISTANCE:
-                wanted[str(episode_id)].add(int(index))
+        for episode_id, index in zip(frame["episode_id"], frame["frame_index"], strict=True):
+            wanted[str(episode_id)].add(int(index))
         missing = [e for e in wanted if parse_episode_id(e) not in sources]
         if missing:
             raise ValueError(f"{args.plan}: no generation makes episodes {missing[:3]} (of {len(missing)})")
@@ -175,11 +182,13 @@ def main(argv: list[str] | None = None) -> int:
         for index, value in replay_episode(config, spec, wanted[episode_id]).items():
             replayed[(episode_id, index)] = value
     rows, mismatched, deviations = [], 0, []
+    lane_change = np.array([replayed[(str(e), int(i))]["lane_change"]
+                            for e, i in zip(frame["episode_id"], frame["frame_index"], strict=True)], dtype=bool)
     for episode_id, index, true, pred in zip(frame["episode_id"], frame["frame_index"],
                                              frame["true.vehicle_distance"], frame["pred.vehicle_distance"],
                                              strict=True):
-        value = replayed.get((str(episode_id), int(index)))
-        if value is None:
+        value = replayed[(str(episode_id), int(index))]
+        if true >= LOOKAHEAD_DISTANCE:
             continue
         deviations.append(abs(value["vehicle_distance"] - float(true)))
         if deviations[-1] > MATCH_TOLERANCE or value["lead"] is None:
@@ -193,10 +202,16 @@ def main(argv: list[str] | None = None) -> int:
               "report_provenance": {k: metrics.get(k) for k in ("checkpoint_sha256", "data_fingerprint", "git_sha")},
               "replay_check": {"frames_with_a_lead": len(deviations), "matched": len(rows), "left_out": mismatched,
                                "max_abs_deviation_m": float(max(deviations, default=0.0))},
-              "by_kind": summary}
+              "by_kind": summary,
+              "lane_change": {"frames_inside": int(lane_change.sum()), "frames": len(lane_change),
+                              **lane_change_scores(lane_change, _affordances(frame, "true"),
+                                                   _affordances(frame, "pred"))}}
     write_result(args.report / "lead_classes.json", result, benchmark="lead_classes",
                  reference="the report's own frames; the replay reproduces their recorded vehicle_distance")
     print("\n".join(markdown(summary)))
+    for name, rows_ in result["lane_change"].items():
+        if isinstance(rows_, list):
+            print(name, [(r["group"], r["n"], round(r["mae"], 3), round(r["slope"], 2)) for r in rows_])
     return 0
 
 

@@ -9,7 +9,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 
-from lead_classes import episode_sources, lead_kind, parse_episode_id, summarise
+from lead_classes import episode_sources, lead_kind, parse_episode_id, replay_episode, summarise
 
 from data_engine.sim.traffic import TrafficConfig
 from data_engine.sim.world import World, WorldConfig
@@ -26,6 +26,12 @@ def test_episode_ids_and_the_plans_episode_sources() -> None:
     assert sources
     for (town, vehicles, seed), (config, spec) in sources.items():
         assert (spec.town, spec.vehicles, spec.seed) == (town, vehicles, seed) and town in config.towns
+    config, spec = next(iter(sources.values()))
+    replayed = replay_episode(config, spec, {1, 3})
+    assert set(replayed) == {1, 3}
+    for value in replayed.values():
+        assert set(value) == {"vehicle_distance", "lead", "lane_change"} and isinstance(value["lane_change"], bool)
+        assert (value["lead"] is None) == (value["vehicle_distance"] >= 30.0)
 
 
 def test_lead_kind_names_a_parked_car_on_the_route_and_none_without_a_lead() -> None:
