@@ -81,3 +81,14 @@ def write_result(path: str | Path, payload: dict[str, Any], *, benchmark: str, r
     os.replace(tmp, out)
     print(f"wrote {out}")
     return out
+
+
+REPORT_PROVENANCE_KEYS = ("checkpoint_sha256", "data_fingerprint", "git_sha")
+
+
+def report_provenance(report: str | Path) -> dict[str, Any]:
+    """What produced a perception report's figures (its ``metrics.json`` keys ``REPORT_PROVENANCE_KEYS``; None for
+    a key it lacks, all None without a metrics.json): the reference of an analysis of its predictions."""
+    path = Path(report) / "metrics.json"
+    metrics = json.loads(path.read_text()) if path.is_file() else {}
+    return {k: metrics.get(k) for k in REPORT_PROVENANCE_KEYS}

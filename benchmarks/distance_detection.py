@@ -14,34 +14,25 @@ its ``metrics.json`` provenance (checkpoint sha256, data fingerprint, git SHA) i
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from benchmarks._common import write_result
-from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE
+from benchmarks._common import report_provenance, write_result
+from data_engine.affordances import LOOKAHEAD_DISTANCE
 from perception.breakdown import ABSENT_MARGIN, detection_markdown, distance_detection
-from perception.predictions import read_predictions
+from perception.predictions import affordance_matrices, read_predictions
 from perception.report import plot_detection
-
-PROVENANCE_KEYS = ("checkpoint_sha256", "data_fingerprint", "git_sha")
 
 
 def detection_of_report(report: Path) -> dict[str, Any]:
     """:func:`distance_detection` of the report's predictions, with the report's provenance."""
     frame = read_predictions(report)
-    true = frame[[f"true.{n}" for n in AFFORDANCE_NAMES]].to_numpy(dtype=np.float64)
-    pred = frame[[f"pred.{n}" for n in AFFORDANCE_NAMES]].to_numpy(dtype=np.float64)
-    metrics_path = report / "metrics.json"
-    metrics = json.loads(metrics_path.read_text()) if metrics_path.is_file() else {}
+    true, pred = affordance_matrices(frame)
     return {"report": str(report), "frames": len(frame), "absent_margin_m": ABSENT_MARGIN,
-            "lookahead_m": LOOKAHEAD_DISTANCE,
-            "report_provenance": {k: metrics.get(k) for k in PROVENANCE_KEYS},
+            "lookahead_m": LOOKAHEAD_DISTANCE, "report_provenance": report_provenance(report),
             "by_distance": distance_detection(true, pred)}
 
 

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import collections
-import json
 import math
 import sys
 from pathlib import Path
@@ -38,10 +37,10 @@ from tqdm import tqdm
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from benchmarks._common import write_result
-from data_engine.affordances import AFFORDANCE_NAMES, LOOKAHEAD_DISTANCE
+from benchmarks._common import report_provenance, write_result
+from data_engine.affordances import LOOKAHEAD_DISTANCE
 from perception.breakdown import ABSENT_MARGIN, lane_change_scores
-from perception.predictions import read_predictions
+from perception.predictions import affordance_matrices, read_predictions
 
 LEAD_KINDS = ("same_road", "past_a_junction", "crossing_or_oncoming", "parked")
 CROSSING_ANGLE = math.radians(45.0)
@@ -155,10 +154,6 @@ def markdown(summary: dict[str, Any]) -> list[str]:
     return lines
 
 
-def _affordances(frame, prefix: str) -> np.ndarray:
-    return frame[[f"{prefix}.{n}" for n in AFFORDANCE_NAMES]].to_numpy(dtype=np.float64)
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("report", type=Path, help="a perception report directory with predictions.parquet")
@@ -196,16 +191,14 @@ def main(argv: list[str] | None = None) -> int:
             continue
         rows.append({"true": float(true), "pred": float(pred), **value["lead"]})
     summary = summarise(rows)
-    metrics_path = args.report / "metrics.json"
-    metrics = json.loads(metrics_path.read_text()) if metrics_path.is_file() else {}
+    true, pred = affordance_matrices(frame)
     result = {"report": str(args.report), "plan": str(args.plan), "absent_margin_m": ABSENT_MARGIN,
-              "report_provenance": {k: metrics.get(k) for k in ("checkpoint_sha256", "data_fingerprint", "git_sha")},
+              "report_provenance": report_provenance(args.report),
               "replay_check": {"frames_with_a_lead": len(deviations), "matched": len(rows), "left_out": mismatched,
                                "max_abs_deviation_m": float(max(deviations, default=0.0))},
               "by_kind": summary,
               "lane_change": {"frames_inside": int(lane_change.sum()), "frames": len(lane_change),
-                              **lane_change_scores(lane_change, _affordances(frame, "true"),
-                                                   _affordances(frame, "pred"))}}
+                              **lane_change_scores(lane_change, true, pred)}}
     write_result(args.report / "lead_classes.json", result, benchmark="lead_classes",
                  reference="the report's own frames; the replay reproduces their recorded vehicle_distance")
     print("\n".join(markdown(summary)))

@@ -106,3 +106,10 @@ def read_predictions(path: Path | str):
     if missing:
         raise ValueError(f"{path}: missing columns {missing}")
     return frame
+
+
+def affordance_matrices(frame) -> tuple[np.ndarray, np.ndarray]:
+    """(true, pred): the (N, 9) float64 affordances of a :func:`read_predictions` frame, in the spec's order."""
+    true, pred = (frame[[f"{side}.{n}" for n in AFFORDANCE_NAMES]].to_numpy(dtype=np.float64)
+                  for side in ("true", "pred"))
+    return true, pred

@@ -80,11 +80,11 @@ class EpisodeRunner:
         None, the frame has no images or LiDAR): the same states, since the rig only observes the world (analyses
         of recorded episodes, e.g. ``benchmarks/lead_classes.py``; not with an on-policy driver, which acts on
         the sensors)."""
-        if not render and self._drivers.get((spec.town, spec.vehicles)) is not None:
-            raise ValueError("EpisodeRunner.run(render=False): an on-policy driver acts on the sensors")
         cfg = self.config
         world, rig, expert = self.get(spec.town, spec.vehicles)
-        driver = self._drivers.get((spec.town, spec.vehicles))
+        driver = self._drivers.get((spec.town, spec.vehicles))  # get() builds it on a scene's first episode
+        if not render and driver is not None:
+            raise ValueError("EpisodeRunner.run(render=False): an on-policy driver acts on the sensors")
         seeds = np.random.SeedSequence(spec.seed).spawn(4 if driver is not None else 3)
         expert.reset(np.random.default_rng(seeds[2]))
         world.reset(int(seeds[0].generate_state(1)[0]), route=expert.plan_route())
